@@ -1,0 +1,28 @@
+# wall_building: the two commands of the README quick start are `make trial` and `make test`.
+SHELL := /bin/bash
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+SEED ?= 1
+ARENA ?= config/arenas/default.yaml
+
+.PHONY: deps build test trial bench clean lint
+
+deps:
+	@scripts/install_deps.sh
+
+build: deps
+	@scripts/build.sh
+
+test: build
+	@scripts/run_tests.sh
+
+trial: build
+	@scripts/ros_env.sh python3 nodes/trial_flight --arena $(ARENA) --seed $(SEED)
+
+bench: build
+	@scripts/ros_env.sh python3 scripts/bench/run_all.py
+
+lint:
+	@catkin_lint -W2 --offline . || true
+
+clean:
+	rm -rf build

@@ -1,0 +1,8 @@
+# Installs the Python package src/wall_building (catkin_python_setup); do not call directly.
+from setuptools import find_packages, setup
+from catkin_pkg.python_setup import generate_distutils_setup
+
+setup(**generate_distutils_setup(
+    packages=find_packages('src'),
+    package_dir={'': 'src'},
+))
