@@ -91,7 +91,8 @@ CHANNEL_COMPOSITION = ({'R': 4, 'G': 2, 'B': 1},) * 3 + ({'O': 2},)   # per laye
 # --- W geometry rule tolerances (see w_shape.py) ---------------------------------------------
 W_CONTINUITY_TOL = 0.35          # [m] max distance end_i -> start_{i+1}
 W_ANGLE_TOL = math.radians(15.0)  # [rad] allowed deviation from 90 deg between adjacent channels
-W_JOINT_CONTACT = 0.45           # [m] adjacent blocks may overlap only this close to their joint
+W_JOINT_CONTACT = 0.60           # [m] adjacent W blocks may overlap only this close to their joint
+                                 #     (>= continuity tol + half the footprint width)
 
 # --- brick stacks ----------------------------------------------------------------------------
 UAV_STACK_SIZE = (8.0, 4.0)      # [m] (along the rows = heading, across) paper Sec. 1.2

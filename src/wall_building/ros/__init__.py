@@ -1,0 +1,1 @@
+"""ROS adapters (rospy nodes) over the ROS-free modules of wall_building."""

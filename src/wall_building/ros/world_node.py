@@ -1,0 +1,158 @@
+"""The simulator's world node: steps ``sim.world.World`` and publishes /clock, the UAV topics,
+/sim/world_state and /sim/events (see README, section "sim_world").
+
+Parameters (private, defaults in config/sim.yaml, loaded by launch/simulation.launch):
+  ~arena (str, required): arena YAML file;  ~seed (int, default 0);  ~physics_dt [s];
+  ~max_real_time_factor [-] (0 = as fast as possible);  ~uav_names (list);  ~rates/* [Hz];
+  ~lockstep_timeout [s real time].
+"""
+import threading
+import time
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rosgraph_msgs.msg import Clock
+from tf2_msgs.msg import TFMessage
+
+from wall_building.arena import ArenaError, load_arena
+from wall_building.msg import LockstepAck, SimEvent, WorldState
+from wall_building.sim.config import load_yaml, validate_sim_params
+from wall_building.sim.lockstep import Lockstep
+from wall_building.sim.world import World
+
+from .conversions import stamp as to_stamp
+from .uav_interface import UavRosInterface
+from .world_state import WorldStateCache
+
+
+class WorldNode:
+    def __init__(self):
+        defaults = load_yaml('sim.yaml')
+        params = {k: rospy.get_param('~' + k, v) for k, v in defaults.items()}
+        self.p = validate_sim_params(params)
+        arena_file = rospy.get_param('~arena', '')
+        if not arena_file:
+            raise ValueError('~arena: required (path of an arena YAML file)')
+        self.seed = int(rospy.get_param('~seed', 0))
+        arena = load_arena(arena_file)
+        n = int(rospy.get_param('~num_uavs', len(self.p['uav_names'])))
+        if not 1 <= n <= len(self.p['uav_names']):
+            raise ValueError(f'~num_uavs: {n} not in [1, {len(self.p["uav_names"])}]')
+        names = self.p['uav_names'][:n]
+        dt = self.p['physics_dt']
+        self.world = World(arena, names, self.seed, dt=dt)
+        rospy.loginfo('sim_world: arena %s, seed %d, %d UAVs %s, dt %.4f s, max RTF %.1f',
+                      arena_file, self.seed, n, names, dt, self.p['max_real_time_factor'])
+        self.lock = threading.RLock()
+        self.lockstep = Lockstep(self.p['lockstep_timeout'])
+        self.uavs = [UavRosInterface(name, self.world, self.lock) for name in names]
+        self.every = {k: (max(1, int(round(1.0 / (r * dt)))) if r > 0 else 0)
+                      for k, r in self.p['rates'].items()}
+        self.pub_clock = rospy.Publisher('/clock', Clock, queue_size=10)
+        self.pub_state = rospy.Publisher('sim/world_state', WorldState, queue_size=5)
+        self.pub_events = rospy.Publisher('sim/events', SimEvent, queue_size=100)
+        self.pub_tf = rospy.Publisher('/tf', TFMessage, queue_size=10)
+        self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
+        self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
+        self.state_cache = WorldStateCache()
+        self.step_count = 0
+        self.wait_real = 0.0
+
+    def _on_ack(self, msg):
+        err = self.lockstep.ack(msg.consumer, msg.stamp.to_sec(), msg.max_lag, msg.active, time.monotonic())
+        if err:
+            rospy.logwarn_throttle(5.0, 'sim_world: %s', err)
+
+    def run(self):
+        dt, rtf = self.world.dt, self.p['max_real_time_factor']
+        start_real, start_sim = time.monotonic(), self.world.t
+        self._publish(force=True)
+        while not rospy.is_shutdown():
+            t_next = self.world.t + dt
+            self._wait_for_consumers(t_next)
+            if rtf > 0:
+                ahead = (self.world.t - start_sim) / rtf - (time.monotonic() - start_real)
+                if ahead > 0:
+                    time.sleep(ahead)
+            with self.lock:
+                events = self.world.step()
+            self.step_count += 1
+            for e in events:
+                self._publish_event(e)
+            self._publish()
+
+    def _wait_for_consumers(self, t_next):
+        t0 = time.monotonic()
+        while not rospy.is_shutdown():
+            blockers = self.lockstep.wait(t_next, 0.5)
+            if not blockers:
+                break
+            gone = self.lockstep.expire(t_next, time.monotonic())
+            for name in gone:
+                rospy.logerr('sim_world: lockstep consumer %r silent for %.1f s: dropped; this run is '
+                             'no longer repeatable', name, self.lockstep.timeout)
+                self._publish_event_raw('LOCKSTEP', '', name, self.lockstep.timeout,
+                                        'consumer dropped after lockstep timeout')
+            rospy.logwarn_throttle(5.0, 'sim_world: waiting at t=%.3f for %s', self.world.t, blockers)
+        self.wait_real += time.monotonic() - t0
+
+    def _due(self, key, force):
+        k = self.every[key]
+        return k and (force or self.step_count % k == 0)
+
+    def _publish(self, force=False):
+        st = to_stamp(self.world.t)
+        if self._due('clock', force):
+            self.pub_clock.publish(Clock(clock=st))
+        with self.lock:
+            for u in self.uavs:
+                for key, fn in (('odom', u.publish_odom), ('ground_truth', u.publish_truth),
+                                ('imu', u.publish_imu), ('garmin', u.publish_garmin),
+                                ('diagnostics', u.publish_status), ('gripper', u.publish_gripper),
+                                ('battery', u.publish_battery)):
+                    if self._due(key, force):
+                        fn(st)
+            if self._due('tf', force):
+                self.pub_tf.publish(TFMessage([t for u in self.uavs for t in u.tf_transforms(st)]))
+            if self._due('world_state', force) and self.pub_state.get_num_connections() > 0:
+                self.pub_state.publish(self.state_cache.message(st, self._bodies()))
+        if self.step_count % max(1, int(round(1.0 / self.world.dt))) == 0:
+            self._publish_diagnostics(st)
+
+    def _bodies(self):
+        out = list(self.world.env.bodies())
+        for name, uav in self.world.uavs.items():
+            from .conversions import quaternion_from_matrix
+            crashed = uav.diagnostics()['state'] == 'CRASHED'
+            out.append({'name': name, 'type': 'UAV', 'state': 'CRASHED' if crashed else 'FLYING',
+                        'center': uav.truth.position, 'rotation': quaternion_from_matrix(uav.truth.rotation),
+                        'size': (0.65, 0.65, 0.45), 'attached_to': ''})
+        return out
+
+    def _publish_event(self, e):
+        self._publish_event_raw(e.kind, e.uav, e.other, e.value, e.text, e.stamp)
+
+    def _publish_event_raw(self, kind, uav, other, value, text, t=None):
+        m = SimEvent(kind=kind, uav=uav, other=other, value=float(value), text=text)
+        m.header.stamp = to_stamp(self.world.t if t is None else t)
+        self.pub_events.publish(m)
+        log = rospy.logwarn if kind in ('CRASH', 'BORDER', 'UAV_PROXIMITY', 'LOCKSTEP') else rospy.loginfo
+        log('sim event %s %s %s %.3f %s', kind, uav, other, value, text)
+
+    def _publish_diagnostics(self, st):
+        s = DiagnosticStatus(name='sim_world', hardware_id='simulator', level=DiagnosticStatus.OK,
+                             message='running')
+        s.values = [KeyValue('sim_time', f'{self.world.t:.3f}'), KeyValue('seed', str(self.seed)),
+                    KeyValue('lockstep_consumers', ','.join(sorted(self.lockstep.consumers()))),
+                    KeyValue('lockstep_wait_real_s', f'{self.wait_real:.3f}')]
+        self.pub_diag.publish(DiagnosticArray(header=rospy.Header(stamp=st), status=[s]))
+
+
+def main():
+    rospy.init_node('sim_world')
+    try:
+        node = WorldNode()
+    except (ValueError, ArenaError) as err:
+        rospy.logfatal('sim_world: cannot start: %s', err)
+        raise SystemExit(2)
+    node.run()

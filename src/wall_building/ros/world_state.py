@@ -1,0 +1,63 @@
+"""/sim/world_state at the physics rate without re-serialising ~100 unchanged bodies every step.
+
+Each body's serialised bytes are cached under a key of its pose and state; only bodies that moved
+(the UAVs, falling or carried bricks) are serialised again.  The message published is an ordinary
+wall_building/WorldState on the wire.
+"""
+import struct
+from io import BytesIO
+
+from wall_building.msg import Body, WorldState
+
+from .conversions import pose_msg, vector3
+
+_TYPE = {k[len('TYPE_'):]: getattr(Body, k) for k in dir(Body) if k.startswith('TYPE_')}
+_STATE = {k[len('STATE_'):]: getattr(Body, k) for k in dir(Body) if k.startswith('STATE_')}
+
+
+def body_msg(b):
+    """A Body message from one entry of ``Environment.bodies()`` (or a UAV entry)."""
+    t, s = b['type'], b['state']
+    if t not in _TYPE:
+        raise ValueError(f'body {b["name"]!r}: unknown type {t!r} (msg/Body.msg TYPE_*)')
+    if s not in _STATE:
+        raise ValueError(f'body {b["name"]!r}: unknown state {s!r} (msg/Body.msg STATE_*)')
+    return Body(name=b['name'], type=_TYPE[t], state=_STATE[s], pose=pose_msg(b['center'], b['rotation']),
+                size=vector3(b['size']), attached_to=b.get('attached_to') or '')
+
+
+class CachedWorldState(WorldState):
+    """A WorldState whose body list is a pre-serialised blob (see :class:`WorldStateCache`)."""
+    __slots__ = ['_blob', '_count']
+
+    def serialize(self, buff):
+        h = self.header
+        frame = h.frame_id.encode()
+        buff.write(struct.pack('<3I', h.seq, h.stamp.secs, h.stamp.nsecs))
+        buff.write(struct.pack('<I', len(frame)) + frame)
+        buff.write(struct.pack('<I', self._count))
+        buff.write(self._blob)
+
+
+class WorldStateCache:
+    """Builds CachedWorldState messages, serialising only the bodies that changed."""
+
+    def __init__(self):
+        self._cache = {}
+
+    def message(self, stamp, bodies):
+        parts = []
+        for b in bodies:
+            key = (b['state'], tuple(round(float(c), 6) for c in b['center']),
+                   tuple(round(float(c), 7) for c in b['rotation']), b.get('attached_to') or '')
+            hit = self._cache.get(b['name'])
+            if hit is None or hit[0] != key:
+                buf = BytesIO()
+                body_msg(b).serialize(buf)
+                hit = (key, buf.getvalue())
+                self._cache[b['name']] = hit
+            parts.append(hit[1])
+        m = CachedWorldState()
+        m.header.stamp, m.header.frame_id = stamp, 'world'
+        m._blob, m._count = b''.join(parts), len(parts)
+        return m

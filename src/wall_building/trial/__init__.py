@@ -1,0 +1,1 @@
+"""Trials: the simulated runs a user starts with `make trial`, their flights and reports."""

@@ -1,0 +1,138 @@
+"""Waypoint flights of several UAVs through their control interface (take off, waypoints, land).
+
+Used by the issue-2 trial (nodes/trial_flight) and the rostest test/rostest/sim_square.test.  It is
+a ROS client of exactly the interface a real UAV offers (uav_manager/*, control_manager/*,
+estimation_manager/odom_main); ground truth (sim/<uav>/ground_truth) is read only to report errors.
+"""
+import math
+import time
+
+import numpy as np
+import rospy
+from nav_msgs.msg import Odometry
+from std_srvs.srv import Trigger
+
+from wall_building.msg import ControlDiagnostics, LockstepAck, Reference
+from wall_building.srv import SetReference
+
+
+def _xyz(odom):
+    p = odom.pose.pose.position
+    return np.array((p.x, p.y, p.z))
+
+
+def _speed(odom):
+    v = odom.twist.twist.linear
+    return math.sqrt(v.x * v.x + v.y * v.y + v.z * v.z)
+
+
+class UavClient:
+    """Service proxies and latest state of one UAV."""
+
+    def __init__(self, name):
+        self.name = name
+        self.odom = self.truth = self.diag = None
+        ns = name + '/'
+        rospy.Subscriber(ns + 'estimation_manager/odom_main', Odometry, self._set('odom'), queue_size=1)
+        rospy.Subscriber('sim/' + ns + 'ground_truth', Odometry, self._set('truth'), queue_size=1)
+        rospy.Subscriber(ns + 'control_manager/diagnostics', ControlDiagnostics, self._set('diag'),
+                         queue_size=1)
+        self.srv = {k: rospy.ServiceProxy(ns + k, Trigger) for k in
+                    ('uav_manager/takeoff', 'uav_manager/land', 'uav_manager/land_home',
+                     'control_manager/hover')}
+        self.reference = rospy.ServiceProxy(ns + 'control_manager/reference', SetReference)
+
+    def _set(self, attr):
+        return lambda msg: setattr(self, attr, msg)
+
+    def wait_ready(self, timeout):
+        deadline = time.monotonic() + timeout
+        for s in list(self.srv.values()) + [self.reference]:
+            s.wait_for_service(timeout=max(0.1, deadline - time.monotonic()))
+        while None in (self.odom, self.truth, self.diag):
+            if time.monotonic() > deadline or rospy.is_shutdown():
+                raise RuntimeError(f'{self.name}: no odom/ground truth/diagnostics after {timeout} s')
+            time.sleep(0.05)
+
+    def call(self, key):
+        r = self.srv[key]()
+        if not r.success:
+            raise RuntimeError(f'{self.name}: {key} refused: {r.message}')
+
+    def goto(self, position, heading):
+        r = self.reference(Reference(position=_point(position), heading=float(heading)))
+        if not r.success:
+            raise RuntimeError(f'{self.name}: reference {list(position)} refused: {r.message}')
+
+
+def _point(p):
+    from geometry_msgs.msg import Point
+    return Point(float(p[0]), float(p[1]), float(p[2]))
+
+
+def mission(client, waypoints, heading, tolerance=0.25):
+    """Generator stepping one UAV through take-off, the waypoints and landing at home.
+
+    Yields once per control period; records per-waypoint errors in ``client.record``.
+    """
+    rec = client.record = {'waypoints': [], 'takeoff_time': None, 'landed_time': None}
+    home_truth = _xyz(client.truth)
+    client.call('uav_manager/takeoff')
+    rec['takeoff_time'] = rospy.get_time()
+    while not (client.diag.state == 'FLYING' and not client.diag.has_goal):
+        yield
+    for wp in waypoints:
+        client.goto(wp, heading)
+        t0 = rospy.get_time()
+        while True:
+            yield
+            err = np.linalg.norm(_xyz(client.odom) - wp)
+            if err < tolerance and _speed(client.odom) < 0.2 and not client.diag.has_goal:
+                break
+        rec['waypoints'].append({'target': [float(c) for c in wp], 'time': rospy.get_time() - t0,
+                                 'estimate_error': float(err),
+                                 'truth_error': float(np.linalg.norm(_xyz(client.truth) - wp)),
+                                 'truth_vertical_error': float(abs(client.truth.pose.pose.position.z - wp[2]))})
+    client.call('uav_manager/land_home')
+    while client.diag.state != 'LANDED':
+        yield
+    rec['landed_time'] = rospy.get_time()
+    rec['flight_time'] = rec['landed_time'] - rec['takeoff_time']
+    rec['landing_truth_error_xy'] = float(np.linalg.norm((_xyz(client.truth) - home_truth)[:2]))
+    rec['estimate_vs_truth_xy'] = float(np.linalg.norm((_xyz(client.odom) - _xyz(client.truth))[:2]))
+
+
+def square(start_xy, heading, altitude, side):
+    """Four corners of a square of ``side`` [m] ahead-left of the start, at ``altitude`` [m]."""
+    c, s = math.cos(heading), math.sin(heading)
+    fwd, left = np.array((c, s, 0.0)), np.array((-s, c, 0.0))
+    o = np.array((start_xy[0], start_xy[1], altitude))
+    return [o + side * fwd, o + side * (fwd + left), o + side * left, o.copy()]
+
+
+def fly_all(clients, plans, timeout_sim, rate_hz=10.0, lockstep_lag=0.5):
+    """Run every UAV's mission concurrently until all finish; returns the per-UAV records.
+
+    The client acknowledges each control period on /sim/lockstep/ack, so the simulation never
+    runs more than ``lockstep_lag`` [s] ahead of it and the flights do not depend on machine speed.
+    """
+    ack = rospy.Publisher('sim/lockstep/ack', LockstepAck, queue_size=10)
+    gens = {c.name: mission(c, *plans[c.name]) for c in clients}
+    t_end = rospy.get_time() + timeout_sim
+    rate = rospy.Rate(rate_hz)
+    try:
+        while gens and not rospy.is_shutdown():
+            for name in list(gens):
+                try:
+                    next(gens[name])
+                except StopIteration:
+                    del gens[name]
+            now = rospy.get_rostime()
+            ack.publish(LockstepAck(consumer=rospy.get_name(), stamp=now, max_lag=lockstep_lag, active=True))
+            if now.to_sec() > t_end:
+                raise RuntimeError(f'flights not finished after {timeout_sim} s sim time: {sorted(gens)}')
+            rate.sleep()
+    finally:
+        ack.publish(LockstepAck(consumer=rospy.get_name(), stamp=rospy.get_rostime(), max_lag=0.0,
+                                active=False))
+    return {c.name: c.record for c in clients}
