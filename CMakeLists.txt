@@ -6,24 +6,28 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  message_generation std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  diagnostic_msgs rosgraph_msgs tf2_msgs)
+  diagnostic_msgs geometry_msgs message_generation nav_msgs rosgraph_msgs sensor_msgs std_msgs
+  std_srvs tf2_msgs visualization_msgs)
 
 catkin_python_setup()
 
 add_message_files(FILES
-  Reference.msg ReferenceStamped.msg TrajectoryReference.msg ControlDiagnostics.msg
-  MassEstimate.msg ControlError.msg GripperState.msg Body.msg WorldState.msg SimEvent.msg
-  LockstepAck.msg)
-add_service_files(FILES SetReference.srv SetTrajectory.srv SetString.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+  Body.msg ControlDiagnostics.msg ControlError.msg GripperState.msg LockstepAck.msg
+  MassEstimate.msg Reference.msg ReferenceStamped.msg SimEvent.msg TrajectoryReference.msg
+  WorldState.msg)
+add_service_files(FILES SetReference.srv SetString.srv SetTrajectory.srv)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs std_srvs geometry_msgs sensor_msgs
-  nav_msgs visualization_msgs diagnostic_msgs rosgraph_msgs tf2_msgs)
+catkin_package(CATKIN_DEPENDS diagnostic_msgs geometry_msgs message_runtime nav_msgs
+  rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs visualization_msgs)
 
-file(GLOB WB_NODES ${PROJECT_SOURCE_DIR}/nodes/*)
-catkin_install_python(PROGRAMS ${WB_NODES} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Python nodes (thin executables over src/wall_building).  scripts/ holds developer tools (install,
+# build, test, benchmarks) that are not installed:
+#catkin_lint: ignore uninstalled_script
+catkin_install_python(PROGRAMS
+  nodes/arena_tool nodes/sim_world nodes/static_frames nodes/trial_flight
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -24,7 +24,7 @@ closest to the slot centre, then the first given; the others are mistakes ("occu
 Pass only resting bricks (not ones carried by a UAV).
 """
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import math
 from typing import List, Optional
 

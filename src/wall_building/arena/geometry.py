@@ -88,7 +88,7 @@ def ccw(poly):
 def edge_normals(poly_ccw):
     """(points (N,2), inward unit normals (N,2)) of the edges of a CCW convex polygon."""
     p = np.asarray(poly_ccw, dtype=float)
-    e = np.roll(p, -1, axis=0) - p
+    e = _edges(p)
     n = np.stack([-e[:, 1], e[:, 0]], axis=1)
     n /= np.hypot(n[:, 0], n[:, 1])[:, None]
     return p, n
@@ -103,17 +103,25 @@ def inside_depth(poly_ccw, pts):
     return np.min(d.sum(axis=2), axis=1)
 
 
+def _edges(poly):
+    """Edge vectors (N, 2) p[i+1] - p[i] of a closed polygon (faster than np.roll for small N)."""
+    e = np.empty_like(poly)
+    e[:-1] = poly[1:] - poly[:-1]
+    e[-1] = poly[0] - poly[-1]
+    return e
+
+
 def polygons_overlap(a, b, eps=1e-9):
     """True when two convex polygons (corner arrays) overlap with positive area (separating axis
     test); touching along an edge or at a corner is not an overlap."""
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
-    axes = []
-    for poly in (a, b):
-        e = np.roll(poly, -1, axis=0) - poly
-        axes.append(np.stack([-e[:, 1], e[:, 0]], axis=1))
-    axes = np.concatenate(axes).T            # (2, K)
+    amin, amax, bmin, bmax = a.min(axis=0), a.max(axis=0), b.min(axis=0), b.max(axis=0)
+    if (amax <= bmin + eps).any() or (bmax <= amin + eps).any():
+        return False                          # separated along x or y (cheap early out)
+    e = np.concatenate([_edges(a), _edges(b)])
+    axes = np.array([-e[:, 1], e[:, 0]])      # (2, K) edge normals
     pa = a @ axes
     pb = b @ axes
     sep = (pa.max(axis=0) <= pb.min(axis=0) + eps) | (pb.max(axis=0) <= pa.min(axis=0) + eps)
-    return not bool(np.any(sep))
+    return not bool(sep.any())

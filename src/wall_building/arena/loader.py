@@ -299,13 +299,17 @@ def _check_geometry(border, takeoff, starts, channels, ugv_walls, stacks, P):
         if a[4] == b[4] == 'ugv_wall':
             continue                    # segments of one UGV wall may touch
         if isinstance(a[4], tuple) and isinstance(b[4], tuple):
-            ia, ib = a[4][1], b[4][1]
-            if ib - ia == 1:            # adjacent W blocks may touch near their shared vertex
-                ca, cb = channels[ia], channels[ib]
+            # W blocks whose ends meet (a vertex) may touch within W_JOINT_CONTACT of that vertex
+            ca, cb = channels[a[4][1]], channels[b[4][1]]
+            ends = [(float(np.linalg.norm(pa - pb)), sa, sb)
+                    for sa, pa in ((-1.0, ca.start), (1.0, ca.end))
+                    for sb, pb in ((-1.0, cb.start), (1.0, cb.end))]
+            gap, sa, sb = min(ends)
+            if gap <= K.W_CONTINUITY_TOL:
                 cut = K.W_JOINT_CONTACT
-                a_short = rect_corners(ca.center - 0.5 * cut * ca.direction, ca.heading,
+                a_short = rect_corners(ca.center - sa * 0.5 * cut * ca.direction, ca.heading,
                                        ca.length - cut, K.FOOTPRINT_WIDTH)
-                b_short = rect_corners(cb.center + 0.5 * cut * cb.direction, cb.heading,
+                b_short = rect_corners(cb.center - sb * 0.5 * cut * cb.direction, cb.heading,
                                        cb.length - cut, K.FOOTPRINT_WIDTH)
                 if polygons_overlap(a_short, b[2]) or polygons_overlap(a[2], b_short):
                     P.append('%s: %s overlaps %s farther than %.2f m from their shared vertex'

@@ -170,15 +170,24 @@ def check_w(channels, continuity_tol=W_CONTINUITY_TOL, angle_tol=W_ANGLE_TOL):
         a, b = segs[i], segs[i + 1]
         gap = float(np.linalg.norm(a.end - b.start))
         if gap > continuity_tol:
-            if float(np.linalg.norm(a.end - b.end)) <= continuity_tol:
+            near = lambda p, q: float(np.linalg.norm(p - q)) <= continuity_tol  # noqa: E731
+            if near(a.end, b.end):
                 problems.append(WProblem(i + 1, 'heading',
                                          'channel %d points backwards along the W: its end, not its '
                                          'start, meets the end of channel %d (flip the heading by '
                                          '180 deg)' % (i + 1, i)))
-            elif i == 0 and float(np.linalg.norm(a.start - b.start)) <= continuity_tol:
+                b = segs[i + 1] = b.flipped()      # check the rest as if fixed
+            elif i == 0 and near(a.start, b.start):
                 problems.append(WProblem(0, 'heading',
                                          'channel 0 points backwards along the W: its start, not its '
                                          'end, meets channel 1 (flip the heading by 180 deg)'))
+                a = segs[0] = a.flipped()
+            elif near(a.start, b.end):
+                problems.append(WProblem(i + 1, 'center',
+                                         'channel %d ends where channel %d starts: the channels are '
+                                         'listed in reverse order (list them in W order, headings '
+                                         'along the chain)' % (i + 1, i)))
+                return problems
             else:
                 problems.append(WProblem(i + 1, 'center',
                                          'channel %d starts %.2f m from the end of channel %d (max '
