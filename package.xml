@@ -25,6 +25,14 @@
   <depend>diagnostic_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2_msgs</depend>
+  <!-- C++ nodelets (simulated cameras) -->
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>image_transport</depend>
+  <depend>libopencv-dev</depend>
+  <build_depend>eigen</build_depend>
+  <build_export_depend>eigen</build_export_depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>
@@ -36,5 +44,9 @@
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

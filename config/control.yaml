@@ -10,6 +10,8 @@ se3:                         # geometric tracking controller on SE(3) (paper Sec
   kp_horizontal: 3.0         # [1/s^2] MRS se3 horizontal kp 3.0
   kv_horizontal: 2.5         # [1/s] MRS 2.0; chosen a little higher (damping with the 50 ms motor lag)
   ka_horizontal: 1.0         # [-] acceleration feed-forward gain, MRS ka 1.0
+  jerk_feedforward_lead: 0.15  # [s] acceleration feed-forward taken this far ahead along the reference jerk
+                             # (~ attitude lag 1/kq + motor lag; stands in for the MRS jerk feed-forward); chosen
   kp_vertical: 15.0          # [1/s^2] MRS vertical kp 15.0
   kv_vertical: 8.0           # [1/s] MRS vertical kv 8.0
   ka_vertical: 1.0           # [-] MRS ka 1.0
@@ -21,8 +23,8 @@ se3:                         # geometric tracking controller on SE(3) (paper Sec
   thrust_saturation: 0.9     # [-] of max thrust, MRS throttle_saturation 0.9
 
 mass_estimator:              # the vertical integral of the SE(3) controller IS the mass estimate (paper Sec. 6.3)
-  km: 3.0                    # [kg/(m s)] dm/dt per vertical position error; MRS default 1.0, chosen 3.0 so
-                             # that a 1 kg brick is estimated within ~4 s (issue 2: "within a few seconds")
+  km: 4.0                    # [kg/(m s)] dm/dt per vertical position error; MRS default 1.0, chosen 4.0 so
+                             # that a 1 kg brick is estimated within ~3 s (issue 2: "within a few seconds")
   km_limit: 3.0              # [kg] |mass estimate - nominal| bound; MRS km_lim 3.0 ("at least 1/2 of the
                              # UAV's mass to allow landing detection")
 

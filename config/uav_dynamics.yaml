@@ -27,10 +27,13 @@ dynamics:
   gravity: 9.81              # [m/s^2]
 
 pixhawk:                     # the attitude-rate loop of the PixHawk 4 (paper Sec. 2), run at the physics rate
-  rate_p: [15.0, 15.0, 5.0]  # [1/s] angular-acceleration command per rate error (roll, pitch, yaw); chosen
-                             # for ~17 rad/s roll/pitch rate bandwidth with the 50 ms motor lag
-  rate_i: [10.0, 10.0, 2.0]  # [1/s^2] rate-error integral gain; chosen (PX4 MC_ROLLRATE_I/P ~ 1.3 1/s)
-  rate_i_limit: [4.0, 4.0, 1.0]  # [rad/s^2] integral authority; chosen (PX4 MC_RR_INT_LIM 0.3 of full)
+  rate_p: [30.0, 30.0, 5.0]  # [1/s] angular-acceleration command per rate error (roll, pitch, yaw), applied
+                             # through the NOMINAL inertia (the PixHawk does not know a carried brick);
+                             # chosen: still well damped with a 2 kg brick (roll inertia x3); 15 1/s
+                             # made the loop oscillate with a brick (tested)
+  rate_i: [20.0, 20.0, 2.0]  # [1/s^2] rate-error integral gain; chosen (PX4 MC_ROLLRATE_I/P ~ 0.7-1.3 1/s)
+  rate_i_limit: [30.0, 30.0, 3.0] # [rad/s^2] integral authority: ~0.3 of the roll/pitch authority at hover
+                             # (PX4 MC_RR_INT_LIM 0.3 of full); chosen
   max_rate: [3.5, 3.5, 2.0]  # [rad/s] commanded body-rate saturation; chosen (PX4 MC_ROLLRATE_MAX 220 deg/s)
 
 wind:                        # mean wind + Ornstein-Uhlenbeck gusts, world frame
@@ -44,10 +47,12 @@ wind:                        # mean wind + Ornstein-Uhlenbeck gusts, world frame
 ground_fallback:             # simple ground for unit tests WITHOUT the environment; the world gives real
   standalone_ground: false   # contact forces, so this stays false there.  True: penalty contacts on the
                              # four feet against z = ground_z whenever the Interaction has contact=False
-  stiffness: 4000.0          # [N/m] per foot; chosen (3 mm static sag)
-  damping: 80.0              # [N s/m] per foot; chosen (zeta ~0.7)
+  stiffness: 3000.0          # [N/m] per foot; chosen (3 mm static sag; stable at the 5 ms step)
+  damping: 40.0              # [N s/m] per foot; chosen (roll/pitch mode zeta ~0.7 explicit-stable)
   friction: 0.8              # [-] Coulomb coefficient on the feet; chosen
-  friction_damping: 60.0     # [N s/m] tangential viscous term capped by friction * normal; chosen
+  friction_stiffness: 500.0  # [N/m] per foot, stick-slip anchor spring; chosen (the feet are 0.42 m
+                             # below the body origin: stiffer makes the explicit pitch mode unstable)
+  friction_damping: 10.0     # [N s/m] tangential viscous term, capped with the spring by friction * normal
 
 sensors:
   imu:                       # PixHawk 4 (ICM-20689/BMI055), as streamed to the NUC

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 import rospy
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import BatteryState, Imu, Range
 from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
@@ -127,7 +127,9 @@ class UavRosInterface:
     # --- publishing (called by the world node with the lock held) --------------------------
     def publish_odom(self, stamp):
         est = self.uav.estimate()
-        frame = 'world' if est.get('frame', 'world') == 'world' else est['frame']
+        # GPS and OPTFLOW estimate in the world frame (with their drift); BRICK in the frame of the
+        # brick being approached (MRS: each estimator has its own origin frame)
+        frame = self.name + '/brick_origin' if est['frame'] == 'BRICK' else 'world'
         self.pub_odom.publish(self._odom(stamp, frame, est['position'], est['rotation'],
                                          est['velocity'], est['omega']))
 
@@ -155,7 +157,7 @@ class UavRosInterface:
         self.pub_imu.publish(m)
 
     def publish_garmin(self, stamp):
-        r = self.uav.garmin_range()
+        r = self.uav.garmin()
         m = Range(radiation_type=Range.INFRARED, field_of_view=GARMIN_FOV, min_range=0.1, max_range=36.0)
         m.header.stamp, m.header.frame_id = stamp, self.name + '/garmin'
         # REP 117: +inf = nothing within range
@@ -196,12 +198,12 @@ class UavRosInterface:
         self.pub_gripper.publish(m)
 
     def tf_transforms(self, stamp):
-        """world -> <uav>/fcu from the estimate (in world coordinates) and -> <uav>/fcu_truth."""
-        from geometry_msgs.msg import TransformStamped
+        """world -> <uav>/fcu from the GPS estimate (it runs whichever estimator is flown, so the
+        world frame stays defined during visual servoing) and world -> <uav>/fcu_truth."""
         out = []
-        est = self.uav.estimate()
-        pos_w = est.get('position_world', est['position'])
-        for child, pos, rot in ((self.name + '/fcu', pos_w, est['rotation']),
+        pos_w, _, heading = self.uav.est.pose('GPS')
+        rot = _rotation_with_heading(self.uav.estimate()['rotation'], heading)
+        for child, pos, rot in ((self.name + '/fcu', pos_w, rot),
                                 (self.name + '/fcu_truth', self.uav.truth.position, self.uav.truth.rotation)):
             t = TransformStamped()
             t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, 'world', child
@@ -210,3 +212,12 @@ class UavRosInterface:
             t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
             out.append(t)
         return out
+
+
+def _rotation_with_heading(rotation, heading):
+    """The rotation ``rotation`` with its heading (yaw of the body x axis) replaced by ``heading``."""
+    r = np.asarray(rotation, dtype=float)
+    current = math.atan2(r[1, 0], r[0, 0])
+    d = heading - current
+    c, s = math.cos(d), math.sin(d)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ r

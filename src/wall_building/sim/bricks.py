@@ -29,10 +29,11 @@ the mouth (L sin psi + W cos psi > mouth width, layer 1).  Otherwise a corner ov
 ``e = |lat| + L/2 sin psi + W/2 cos psi - floor_half`` > 0 means a corner strikes the sloped wing
 (layer 1, floor_half = floor_width / 2) or misses the supporting brick (layer 2, floor_half = W/2),
 and the brick bounces off with probability ``p = 1 - exp(-(e / e0)^2 * v / v0)``.  A perfectly
-aligned release (e <= 0) always stays.  Calibration (``calibrate_bounce.py`` style Monte Carlo in
+aligned release (e <= 0) always stays.  Calibration (Monte Carlo of this very code, repeated in
 test_sim_bricks.py): with lat ~ N(0, 0.08 m), psi ~ N(0, 8 deg), release height of the brick bottom
-above the floor ~ U(0.05, 0.3) m, released at rest, RED:GREEN = 11:6, e0 = 0.045 m and
-v0 = 1.85 m/s (the impact speed of a 0.175 m drop) give ~41 % bounces (RED ~37 %, GREEN ~50 %).
+above the floor ~ U(0.05, 0.3) m, released at rest, e0 = 0.08 m and v0 = 1.85 m/s (the impact
+speed of a 0.175 m drop) give RED 38 %, GREEN 50 %, 42 % for the paper's 11 RED : 6 GREEN
+(3000 releases; paper: 36 %, 50 %, 41 %).
 
 A brick that stays slides to the nearest free position along the channel (at most L/2 + 0.05 m
 away, never inside another brick), is centred across the channel, aligned with it, at
@@ -270,14 +271,19 @@ class BrickField:
             if abs(along) > ch.half or abs(lat) > 0.5 * ch.mouth_width + b.half_across(ch.heading):
                 continue
             below = [o for o in ch.layers[1] if abs(o.along - ch.half - along) < 0.5 * o.length]
-            layer = 2 if below else 1
-            floor = ch.floor_z + (b.height if below else 0.0)
+            top2 = [o for o in ch.layers[2] if abs(o.along - ch.half - along) < 0.5 * o.length]
+            layer = 3 if top2 else (2 if below else 1)
+            floor = ch.floor_z + (layer - 1) * b.height
             entry = floor if below else ch.floor_z + ch.wing_height
             if not floor - 0.05 <= box.zmin <= entry:
                 continue
             psi = line_angle(box.heading, ch.heading)
             v = math.sqrt(b.vz * b.vz + 2.0 * self.g * max(0.0, box.zmin - floor))
-            p, why = bounce_probability(lat, psi, v, b.length, b.width, layer, ch, self.e0, self.v0)
+            if layer == 3:
+                p, why = 1.0, 'landed on layer 2 (channels hold two layers)'
+            else:
+                p, why = bounce_probability(lat, psi, v, b.length, b.width, layer, ch, self.e0,
+                                            self.v0)
             bounce = p >= 1.0 or (p > 0.0 and self.rng.random() < p)
             slot = None if bounce else self._free_slot(ch, layer, along, b.length)
             if slot is None and not bounce:

@@ -11,13 +11,20 @@ Normal force: spring-damper on the penetration depth d [m] and its rate,
 spring travel (0.05 m), then ``face_hard`` (the rod is rigid).  Tangential force: a stick spring to
 the point's anchor on the surface plus damping, limited to the Coulomb cone ``mu Fn`` (the anchor
 slides when the cone is exceeded), so a landed UAV neither creeps nor jitters.  Stiffness and
-damping are chosen for the explicit 200 Hz step (the wrench is held over the step): per foot
-k = 4000 N/m gives a 3.5 kg UAV on four feet a 68 rad/s vertical mode (omega dt = 0.34) and 2.1 mm
-static deflection; damping is kept below c dt / m ~ 1 in every rigid mode (see
-config/environment.yaml).  Brick points share the stiffness of four points between all bottom
-points of the brick so a long brick is not stiffer than a short one.
+damping are chosen for the explicit 200 Hz step (the wrench is held over the step, the UAV
+integrates semi-implicitly): per foot k = 2500 N/m gives the 3.5 kg UAV on four feet a 53 rad/s
+vertical mode (omega dt = 0.27) and 3.4 mm static sag, and every damping term stays below
+c dt / J ~ 1 in the roll/pitch modes down to J = 0.045 kg m^2 (config/environment.yaml).  The
+points of a held brick share the stiffness of four points between all its bottom points, so a
+long brick is not stiffer than a short one.  Plates (6 mm) are ignored for contacts.
 """
 import math
+
+
+def _floats(a):
+    """Plain floats (nested lists for a matrix) of a numpy array or a sequence."""
+    return a.tolist() if hasattr(a, 'tolist') else [_floats(v) if hasattr(v, '__len__') else
+                                                      float(v) for v in a]
 
 
 class Kin:
@@ -26,11 +33,11 @@ class Kin:
     __slots__ = ('px', 'py', 'pz', 'r', 'vx', 'vy', 'vz', 'wb', 'wx', 'wy', 'wz')
 
     def __init__(self, state):
-        self.px, self.py, self.pz = state.position.tolist()
-        (a, b, c), (d, e, f), (g, h, i) = state.rotation.tolist()
+        self.px, self.py, self.pz = _floats(state.position)
+        (a, b, c), (d, e, f), (g, h, i) = _floats(state.rotation)
         self.r = (a, b, c, d, e, f, g, h, i)
-        self.vx, self.vy, self.vz = state.velocity.tolist()
-        w0, w1, w2 = self.wb = tuple(state.omega.tolist())
+        self.vx, self.vy, self.vz = _floats(state.velocity)
+        w0, w1, w2 = self.wb = tuple(_floats(state.omega))
         self.wx = a * w0 + b * w1 + c * w2
         self.wy = d * w0 + e * w1 + f * w2
         self.wz = g * w0 + h * w1 + i * w2
@@ -168,9 +175,8 @@ class ContactModel:
             a = old.get(key)
             if a is None:
                 a = (sx, sy, sz)
-                if vn < 0.0:
-                    res.impacts.append((-vn, kind, surf.name if surf else 'ground',
-                                        surf.kind if surf else 'ground'))
+                res.impacts.append((-vn if vn < 0.0 else 0.0, kind, surf.name if surf else 'ground',
+                                    surf.kind if surf else 'ground'))
             dx, dy, dz = sx - a[0], sy - a[1], sz - a[2]
             dn = dx * nx + dy * ny + dz * nz
             dx, dy, dz = dx - dn * nx, dy - dn * ny, dz - dn * nz

@@ -4,11 +4,11 @@ Frames: body = ``uavN/fcu`` (FLU), world = ``world``; SI units.  The magnet face
 ``frames.gripper.xyz`` in the body frame (uncompressed spring), the two magnets side by side along
 body x at +-(magnet_size[0] - magnet_diameter) / 2 (config/uav_frames.yaml).
 
-Attach rule: with the magnet on, magnet i engages a brick when its centre lies over one of the
-brick's plates (plate rectangle grown by ``plate_margin``) and its face is within
+Attach rule: with the magnet on, a brick attaches when the centre of at least one magnet lies
+over one of its plates (plate rectangle grown by ``plate_margin``) with its face within
 [-(spring_travel + 0.01), attach_gap] m of the plate top (touching it, up to a fully compressed
-spring).  The brick attaches when at least one magnet engages; Hall sensor i is then true for each
-engaged magnet i (and stays so while the brick is held).  A grasp off the plate (e.g. 0.2 m beyond
+spring).  The plate is then pulled flush against the face, and Hall sensor i is true for each
+magnet i whose centre lies over a plate (and stays so while the brick is held).  A grasp off the plate (e.g. 0.2 m beyond
 its end) or with the magnet off never attaches.  ON_WALL bricks cannot be grasped unless
 ``grasp_from_wall``.
 
@@ -59,7 +59,7 @@ class Gripper:
         self.hall = (False, False)
         self.offset = (0.0, 0.0, 0.0)
         self.rel_yaw = 0.0
-        self.release_pending = False
+        self.points = []                        # contact points of the held brick (body frame)
         self.contact_force = (0.0, 0.0, 0.0)    # world [N] surfaces -> held brick (last interact)
         self.contact_moment = (0.0, 0.0, 0.0)   # world [N m] of it about the face centre
         self._prev = None                       # (v world, omega body) of the previous step
@@ -84,16 +84,14 @@ class Gripper:
             if b is None or not (b.state == 'RESTING' or (b.state == 'ON_WALL' and self.from_wall)):
                 continue
             top = box.zmax + PLATE_T
-            hall = []
+            hall, touch = [], False
             for (mx, my, mz) in mags:
-                gap = mz - top
-                ok = lo <= gap <= hi
-                if ok:
-                    lx, ly, _ = box.to_local(mx, my, mz)
-                    ok = b.plate_at(lx, ly, self.plate_margin) >= 0
-                hall.append(ok)
+                lx, ly, _ = box.to_local(mx, my, mz)
+                over = b.plate_at(lx, ly, self.plate_margin) >= 0
+                hall.append(over)
+                touch = touch or (over and lo <= mz - top <= hi)
             n = hall[0] + hall[1]
-            if n > best_n:
+            if touch and n > best_n:          # the plate is pulled flush against both magnets
                 best, best_hall, best_n = b, (hall[0], hall[1]), n
         return best, best_hall
 
@@ -111,8 +109,7 @@ class Gripper:
 
     def detach(self):
         b = self.brick
-        self.brick, self.hall = None, (False, False)
-        self.release_pending = False
+        self.brick, self.hall, self.points = None, (False, False), []
         self.contact_force = self.contact_moment = (0.0, 0.0, 0.0)
         return b
 

@@ -27,6 +27,7 @@ class Se3Controller:
         self.kp = float(se3['kp_horizontal'])
         self.kv = float(se3['kv_horizontal'])
         self.ka = float(se3['ka_horizontal'])
+        self.lead = float(se3['jerk_feedforward_lead'])
         self.kpz = float(se3['kp_vertical'])
         self.kvz = float(se3['kv_vertical'])
         self.kaz = float(se3['ka_vertical'])
@@ -63,12 +64,14 @@ class Se3Controller:
         c, s = math.cos(dyaw), math.sin(dyaw)
         self.iwx, self.iwy = c * self.iwx - s * self.iwy, s * self.iwx + c * self.iwy
 
-    def update(self, dt, p, v, R, rp, rv, ra, heading, heading_rate, integrate, thrust_cap):
+    def update(self, dt, p, v, R, rp, rv, ra, rj, heading, heading_rate, integrate, thrust_cap):
         """One control step of length ``dt`` [s].
 
         :param p, v: estimated position [m] / velocity [m/s] (3-tuples, estimator frame)
         :param R: estimated rotation body -> estimator frame (row-major 9-tuple)
-        :param rp, rv, ra: reference position, velocity, acceleration (3-tuples)
+        :param rp, rv, ra, rj: reference position, velocity, acceleration, jerk (3-tuples); the
+            acceleration feed-forward is led by ``jerk * jerk_feedforward_lead`` to compensate the
+            attitude lag (the role of the MRS jerk feed-forward)
         :param heading: reference heading [rad]; :param heading_rate: its rate [rad/s]
         :param integrate: run the integrators (False during the take-off spool-up)
         :param thrust_cap: [N] upper bound on the thrust (spool-up ramp), ``inf`` otherwise
@@ -87,9 +90,10 @@ class Se3Controller:
                 lim = self.km_lim
                 self.dm = lim if dm > lim else (-lim if dm < -lim else dm)
         m = self.nominal_mass + self.dm
-        fx = m * (self.kp * ex + self.kv * evx + self.ka * ra[0] + self.iwx)
-        fy = m * (self.kp * ey + self.kv * evy + self.ka * ra[1] + self.iwy)
-        fz = m * (self.kpz * ez + self.kvz * evz + self.kaz * ra[2] + self.g)
+        ld = self.lead
+        fx = m * (self.kp * ex + self.kv * evx + self.ka * (ra[0] + ld * rj[0]) + self.iwx)
+        fy = m * (self.kp * ey + self.kv * evy + self.ka * (ra[1] + ld * rj[1]) + self.iwy)
+        fz = m * (self.kpz * ez + self.kvz * evz + self.kaz * (ra[2] + ld * rj[2]) + self.g)
         fmin = 0.05 * m * self.g
         if fz < fmin:
             fz = fmin

@@ -246,6 +246,8 @@ class Airframe:
     def _ground_wrench(self, qw, qx, qy, qz):
         """Penalty contact of the feet with the plane z = ground_z (standalone fallback only).
 
+        Normal: spring-damper on the penetration; tangential: stick-slip spring (stiffness = the
+        ``friction_stiffness``) to an anchor point + viscous term, capped by Coulomb friction.
         Returns (fx, fy, fz [N] world, tx, ty, tz [N m] body) or None when no foot touches.
         """
         gd = self.ground
@@ -258,15 +260,17 @@ class Airframe:
         owx = R[0] * wx + R[1] * wy + R[2] * wz
         owy = R[3] * wx + R[4] * wy + R[5] * wz
         owz = R[6] * wx + R[7] * wy + R[8] * wz
-        k, c, mu, ct = gd['k'], gd['c'], gd['mu'], gd['ct']
+        k, c, mu, ct, kt = gd['k'], gd['c'], gd['mu'], gd['ct'], gd['kt']
         Fx = Fy = Fz = Tx = Ty = Tz = 0.0
         hit = False
-        for bx, by, bz in gd['feet']:
+        anchors = gd.setdefault('anchors', [None] * len(gd['feet']))
+        for i, (bx, by, bz) in enumerate(gd['feet']):
             rx = R[0] * bx + R[1] * by + R[2] * bz
             ry = R[3] * bx + R[4] * by + R[5] * bz
             rz = R[6] * bx + R[7] * by + R[8] * bz
             d = gz - (self.pz + rz)
             if d <= 0.0:
+                anchors[i] = None
                 continue
             hit = True
             vfx = self.vx + owy * rz - owz * ry
@@ -274,12 +278,19 @@ class Airframe:
             vfz = self.vz + owx * ry - owy * rx
             N = k * d - c * vfz
             if N <= 0.0:
+                anchors[i] = None
                 continue
-            tfx, tfy = -ct * vfx, -ct * vfy
+            fpx, fpy = self.px + rx, self.py + ry
+            an = anchors[i]
+            if an is None:
+                an = anchors[i] = (fpx, fpy)
+            tfx = -kt * (fpx - an[0]) - ct * vfx
+            tfy = -kt * (fpy - an[1]) - ct * vfy
             tn = math.hypot(tfx, tfy)
-            if tn > mu * N:
+            if tn > mu * N:                      # slip: cap and drag the anchor along
                 tfx *= mu * N / tn
                 tfy *= mu * N / tn
+                anchors[i] = (fpx + tfx / kt, fpy + tfy / kt) if kt > 0.0 else None
             Fx += tfx; Fy += tfy; Fz += N
             # torque r x F in the world, rotated into the body below
             Tx += ry * N - rz * tfy

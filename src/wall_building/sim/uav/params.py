@@ -43,6 +43,7 @@ _SCHEMA = {
     'ground_fallback.damping': (0.0, 1e4),
     'ground_fallback.friction': (0.0, 5.0),
     'ground_fallback.friction_damping': (0.0, 1e4),
+    'ground_fallback.friction_stiffness': (0.0, 1e5),
     'sensors.imu.gyro_sigma': (0.0, 1.0),
     'sensors.imu.accel_sigma': (0.0, 10.0),
     'sensors.imu.orientation_sigma': (0.0, 0.5),
@@ -63,6 +64,7 @@ _SCHEMA = {
     'se3.kp_horizontal': (0.0, 50.0),
     'se3.kv_horizontal': (0.0, 50.0),
     'se3.ka_horizontal': (0.0, 2.0),
+    'se3.jerk_feedforward_lead': (0.0, 1.0),
     'se3.kp_vertical': (0.0, 100.0),
     'se3.kv_vertical': (0.0, 50.0),
     'se3.ka_vertical': (0.0, 2.0),
@@ -236,3 +238,26 @@ def landing_feet(frames):
     if not feet or any(len(f) != 3 or not all(math.isfinite(c) for c in f) for f in feet):
         raise ValueError('uav frames: landing_gear.feet: expected a list of [x, y, z]')
     return feet
+
+
+def quiet_params(params, wind=True, gps=True, optflow=True, sensors=False):
+    """Deep copy of ``params`` with noise sources switched off (for tests and debugging).
+
+    :param wind: calm air (no mean wind, no gusts); :param gps: no GPS drift/noise (GPS and the
+    shared height/heading errors); :param optflow: no optic-flow drift; :param sensors: no IMU
+    and Garmin noise
+    """
+    import copy
+    p = copy.deepcopy(params)
+    if wind:
+        p['wind'].update(mean_speed=0.0, gust_sigma_horizontal=0.0, gust_sigma_vertical=0.0)
+    if gps:
+        p['estimation']['gps'].update(drift_sigma=0.0, white_sigma=0.0, vertical_drift_sigma=0.0,
+                                      vertical_white_sigma=0.0, heading_sigma=0.0)
+    if optflow:
+        p['estimation']['optflow'].update(velocity_bias_sigma=0.0, scale_error_sigma=0.0,
+                                          velocity_white_sigma=0.0)
+    if sensors:
+        p['sensors']['imu'].update(gyro_sigma=0.0, accel_sigma=0.0, orientation_sigma=0.0)
+        p['sensors']['garmin'].update(sigma=0.0, sigma_near=0.0)
+    return p

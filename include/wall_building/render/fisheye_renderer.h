@@ -1,0 +1,86 @@
+/**
+ * @file fisheye_renderer.h
+ * @brief Colour image of the box scene through an OCamCalib fish-eye (ROS-free): per-pixel rays
+ *        precomputed from cam2world, per box a screen rectangle from its projected outline
+ *        (world2cam), a ray/box slab test inside it, flat shading by face normal and material,
+ *        a textured sand ground, sensor noise and a brightness gain.  Black beyond the lens
+ *        circle (fov/2 off the axis).
+ */
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "wall_building/render/ground_texture.h"
+#include "wall_building/render/ocam_model.h"
+#include "wall_building/render/scene.h"
+
+namespace wall_building
+{
+namespace render
+{
+struct FisheyeParams
+{
+  Colour sky{ 150, 160, 170 };           ///< BGR of rays that miss everything
+  GroundTextureParams ground;             ///< sand colour and texture
+  Eigen::Vector3d sun_dir{ 0.3, 0.2, 0.93 };  ///< towards the sun, world (normalised on use)
+  double ambient = 0.55;                  ///< [-] share of light reaching faces facing away
+  double wing_alpha = 0.15;               ///< [-] opacity of transparent boxes
+  double noise_sigma = 3.0;               ///< [grey levels] per-pixel sensor noise (0 = off)
+  double brightness = 1.0;                ///< [-] gain of the whole image (per-trial exposure)
+  /// Throws std::invalid_argument naming the bad value.
+  void validate() const;
+};
+
+class FisheyeRenderer
+{
+public:
+  FisheyeRenderer(const OcamModel& model, const FisheyeParams& p, uint64_t seed);
+
+  /// Renders into `bgr`, which must be CV_8UC3 of the model's image size (it may wrap a
+  /// message buffer).  `world_T_cam` is the optical frame's pose in the world.
+  void render(const Scene& scene, const Eigen::Isometry3d& world_T_cam, cv::Mat& bgr);
+
+  /// Pixel rectangle that holds every pixel whose ray can hit `box` (false: none does).
+  bool boxRect(const Box& box, const Eigen::Isometry3d& cam_T_world, cv::Rect& rect) const;
+
+  /// Testing aid: test every box against every pixel (no rectangles).
+  void setExhaustive(bool on)
+  {
+    exhaustive_ = on;
+  }
+  bool inLens(int row, int col) const
+  {
+    return mask_[size_t(row) * w_ + col] != 0;
+  }
+  const OcamModel& model() const
+  {
+    return model_;
+  }
+
+private:
+  void drawBackground(const Scene& scene, const Eigen::Isometry3d& world_T_cam, cv::Mat& bgr);
+  void drawBox(const Box& box, const Eigen::Isometry3d& cam_T_world, const cv::Rect& rect, cv::Mat& bgr,
+               bool transparent);
+  float shade(const Eigen::Vector3d& normal_world) const;
+
+  OcamModel model_;
+  FisheyeParams p_;
+  int w_, h_;
+  std::vector<float> rx_, ry_, rz_;  ///< unit ray of every pixel, optical frame
+  std::vector<uint8_t> mask_;        ///< 1 inside the lens circle
+  std::vector<float> tbuf_;          ///< ray length of the nearest surface [m]
+  std::vector<int8_t> noise_;        ///< pre-drawn sensor noise
+  GroundTexture texture_;
+  std::mt19937_64 rng_;
+  Eigen::Vector3d sun_;
+  float shade_norm_;
+  bool exhaustive_ = false;
+};
+
+}  // namespace render
+}  // namespace wall_building

@@ -1,0 +1,205 @@
+#include "sim_camera_base.h"
+
+#include <cmath>
+#include <vector>
+
+#include <wall_building/Body.h>
+#include <wall_building/LockstepAck.h>
+
+#include "ros_params.h"
+
+namespace wall_building
+{
+// The core's body types must be those of msg/Body.msg.
+static_assert(Body::TYPE_UAV == uint8_t(render::BodyType::UAV) &&
+                  Body::TYPE_BRICK_RED == uint8_t(render::BodyType::BRICK_RED) &&
+                  Body::TYPE_BRICK_GREEN == uint8_t(render::BodyType::BRICK_GREEN) &&
+                  Body::TYPE_BRICK_BLUE == uint8_t(render::BodyType::BRICK_BLUE) &&
+                  Body::TYPE_BRICK_ORANGE == uint8_t(render::BodyType::BRICK_ORANGE) &&
+                  Body::TYPE_UAV_WALL == uint8_t(render::BodyType::UAV_WALL) &&
+                  Body::TYPE_UAV_WALL_WING == uint8_t(render::BodyType::UAV_WALL_WING) &&
+                  Body::TYPE_UGV_WALL == uint8_t(render::BodyType::UGV_WALL) &&
+                  Body::TYPE_TAKEOFF_AREA == uint8_t(render::BodyType::TAKEOFF_AREA) &&
+                  Body::TYPE_BORDER == uint8_t(render::BodyType::BORDER),
+              "render::BodyType differs from msg/Body.msg");
+
+uint64_t fnv1a(const std::string& s)
+{
+  uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : s)
+  {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+namespace
+{
+Eigen::Isometry3d poseOf(const geometry_msgs::Pose& p)
+{
+  Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+  q = q.norm() > 1e-9 ? q.normalized() : Eigen::Quaterniond::Identity();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = q.toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return T;
+}
+}  // namespace
+
+void SimCameraBase::onInit()
+{
+  nh_ = getNodeHandle();
+  ros::NodeHandle pnh = getPrivateNodeHandle();
+  try
+  {
+    loadCommon(pnh);
+    initCamera(nh_, pnh);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("%s: cannot start: %s", getName().c_str(), e.what());
+    throw;
+  }
+  pub_ack_ = nh_.advertise<LockstepAck>("sim/lockstep/ack", 10);
+  NODELET_INFO("%s: %s camera of %s, frame %s, %.1f Hz, seed %llu, lockstep %s", getName().c_str(), section_.c_str(),
+               uav_name_.c_str(), frame_id_.c_str(), 1.0 / period_, static_cast<unsigned long long>(seed_),
+               lockstep_ ? "on" : "off");
+}
+
+void SimCameraBase::loadCommon(ros::NodeHandle& pnh)
+{
+  uav_name_ = params::get<std::string>(pnh, "uav_name");
+  if (uav_name_.empty())
+    throw std::runtime_error("parameter ~uav_name must not be empty");
+  lockstep_ = params::get<bool>(pnh, "lockstep", true);
+  const int seed = params::get<int>(pnh, "seed", 0);
+  seed_ = fnv1a(uav_name_ + "/" + section_) ^ (uint64_t(uint32_t(seed)) * 0x9E3779B97F4A7C15ULL);
+  const ros::NodeHandle cam(pnh, section_);
+  period_ = 1.0 / params::range(cam, "rate", 0.1, 200.0);
+  const std::string mount = params::get<std::string>(cam, "mount");
+  frame_id_ = uav_name_ + "/" + mount;
+
+  const ros::NodeHandle frames(pnh, "uav_frames");
+  const ros::NodeHandle m(frames, "frames/" + mount);
+  const Eigen::Vector3d xyz = params::vec3(m, "xyz"), rpy = params::vec3(m, "rpy");
+  body_T_cam_ = Eigen::Isometry3d::Identity();
+  body_T_cam_.linear() = render::matrixFromRpy(rpy.x(), rpy.y(), rpy.z());
+  body_T_cam_.translation() = xyz;
+
+  // Appearance: every colour by name (one reader for the whole list).
+  const ros::NodeHandle colours(pnh, "scene/colours");
+  render::SceneConfig& s = scene_cfg_;
+  const std::pair<const char*, render::Colour*> table[] = {
+    { "brick_red", &s.brick_red }, { "brick_green", &s.brick_green }, { "brick_blue", &s.brick_blue },
+    { "brick_orange", &s.brick_orange }, { "plate", &s.plate }, { "uav_wall", &s.uav_wall },
+    { "ugv_wall", &s.ugv_wall }, { "takeoff", &s.takeoff }, { "uav_body", &s.uav_body },
+    { "uav_leg", &s.uav_leg }, { "wing", &s.wing },
+  };
+  for (const auto& entry : table)
+    *entry.second = params::colour(colours, entry.first);
+
+  const ros::NodeHandle uav(pnh, "scene/uav_model");
+  s.feet = params::points(frames, "landing_gear/feet");
+  s.leg_tops = params::points(uav, "leg_tops");
+  if (s.leg_tops.size() != s.feet.size())
+    throw std::runtime_error("~scene/uav_model/leg_tops needs one point per foot of ~uav_frames/landing_gear/feet");
+  s.leg_width = params::range(uav, "leg_width", 0.001, 0.2);
+  s.gripper = params::get<bool>(uav, "gripper");
+  s.gripper_face = params::vec3(frames, "frames/gripper/xyz");
+  const auto mag = params::vector(frames, "gripper/magnet_size", 2);
+  s.magnet_size = Eigen::Vector2d(mag[0], mag[1]);
+  s.magnet_height = params::range(uav, "magnet_height", 0.001, 0.2);
+  s.rod_width = params::range(uav, "rod_width", 0.001, 0.2);
+  s.rod_top = params::get<double>(uav, "rod_top");
+  s.frame_size = params::vec3(uav, "frame_size");
+  s.arm_size = params::vec3(uav, "arm_size");
+  if (!(s.frame_size.array() > 0).all() || !(s.arm_size.array() > 0).all())
+    throw std::runtime_error("~scene/uav_model/frame_size and arm_size must be > 0");
+}
+
+void SimCameraBase::subscribersChanged(uint32_t image_subscribers)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (image_subscribers > 0 && !subscribed_)
+  {
+    sub_state_ = nh_.subscribe("sim/world_state", 10, &SimCameraBase::onWorldState, this,
+                               ros::TransportHints().tcpNoDelay());
+    subscribed_ = true;
+    next_frame_ = 0;
+    last_stamp_ = -1;
+    NODELET_DEBUG("%s: rendering (%u subscribers)", getName().c_str(), image_subscribers);
+  }
+  else if (image_subscribers == 0 && subscribed_)
+  {
+    sub_state_.shutdown();
+    subscribed_ = false;
+    if (lockstep_)
+      sendAck(ros::Time(std::max(0.0, last_stamp_)), false);
+    NODELET_DEBUG("%s: idle (no subscribers)", getName().c_str());
+  }
+}
+
+void SimCameraBase::sendAck(const ros::Time& stamp, bool active)
+{
+  auto ack = boost::make_shared<LockstepAck>();
+  ack->consumer = getName();
+  ack->stamp = stamp;
+  // The next frame comes with the first world state at or after the next multiple of the period,
+  // so the world may need up to one physics step more than a period.
+  ack->max_lag = period_ + std::max(0.5 * period_, max_interval_);
+  ack->active = active;
+  pub_ack_.publish(ack);
+}
+
+void SimCameraBase::onWorldState(const WorldStateConstPtr& msg)
+{
+  const double t = msg->header.stamp.toSec();
+  if (last_stamp_ >= 0)
+  {
+    if (t < last_stamp_ - 1e-9)
+    {
+      NODELET_WARN("%s: sim time went back from %.3f to %.3f s: restarting frame timing", getName().c_str(),
+                   last_stamp_, t);
+      next_frame_ = 0;
+      max_interval_ = 0;
+    }
+    else
+      max_interval_ = std::max(max_interval_, std::min(t - last_stamp_, period_));
+  }
+  last_stamp_ = t;
+  if (t + 1e-9 < next_frame_)
+    return;
+  next_frame_ = (std::floor(t / period_ + 1e-6) + 1.0) * period_;
+
+  const wall_building::Body* self = nullptr;
+  std::vector<render::Body> bodies;
+  bodies.reserve(msg->bodies.size());
+  for (const auto& b : msg->bodies)
+  {
+    if (b.type == Body::TYPE_UAV && b.name == uav_name_)
+      self = &b;
+    render::Body r;
+    r.name = b.name;
+    r.type = b.type;
+    const Eigen::Isometry3d T = poseOf(b.pose);
+    r.position = T.translation();
+    r.orientation = Eigen::Quaterniond(T.linear());
+    r.size = Eigen::Vector3d(b.size.x, b.size.y, b.size.z);
+    bodies.push_back(r);
+  }
+  if (!self)
+  {
+    NODELET_WARN_THROTTLE(5.0, "%s: UAV %s is not in sim/world_state: no image", getName().c_str(),
+                          uav_name_.c_str());
+  }
+  else
+  {
+    const render::Scene scene = render::buildScene(bodies, uav_name_, scene_cfg_);
+    renderFrame(scene, poseOf(self->pose) * body_T_cam_, msg->header.stamp);
+  }
+  if (lockstep_)
+    sendAck(msg->header.stamp, true);
+}
+
+}  // namespace wall_building

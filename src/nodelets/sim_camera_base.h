@@ -1,0 +1,78 @@
+/**
+ * @file sim_camera_base.h
+ * @brief What the two simulated camera nodelets share: the UAV's true pose from /sim/world_state
+ *        plus the sensor mount, the scene, frame timing on sim-time stamps, lazy subscription and
+ *        the lockstep acknowledgement.  The rendering itself is in the ROS-free core.
+ *
+ * Parameters (private; cameras.yaml and uav_frames.yaml loaded by launch/sim_cameras.launch):
+ *   ~uav_name (string, required)      UAV whose cameras these are, e.g. uav1
+ *   ~seed (int, default 0)            seed of the trial; combined with UAV and camera names
+ *   ~lockstep (bool, default true)    acknowledge every frame on sim/lockstep/ack
+ *   ~<section>/rate [Hz]              frame rate (section: depth or fisheye)
+ *   ~<section>/mount (string)         key of the optical frame in ~uav_frames/frames
+ *   ~uav_frames/frames/<mount>/{xyz [m], rpy [rad]}, ~uav_frames/landing_gear/feet [m]
+ *   ~scene/colours/<name> [B, G, R], ~scene/uav_model/...   appearance and UAV model
+ * Subscribes sim/world_state (wall_building/WorldState) only while the image has subscribers;
+ * publishes sim/lockstep/ack (wall_building/LockstepAck) after each frame.
+ */
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+
+#include <wall_building/WorldState.h>
+
+#include "wall_building/render/scene.h"
+
+namespace wall_building
+{
+class SimCameraBase : public nodelet::Nodelet
+{
+public:
+  /// @param section name of this camera's parameter section (depth, fisheye)
+  explicit SimCameraBase(const std::string& section) : section_(section)
+  {
+  }
+
+protected:
+  /// Camera-specific set-up: parameters (throw std::runtime_error on a bad one) and publishers.
+  virtual void initCamera(ros::NodeHandle& nh, ros::NodeHandle& pnh) = 0;
+  /// Renders and publishes one frame of `scene` seen from `world_T_cam` at sim time `stamp`.
+  virtual void renderFrame(const render::Scene& scene, const Eigen::Isometry3d& world_T_cam,
+                           const ros::Time& stamp) = 0;
+  /// To be called from the image publisher's connect callbacks with its subscriber count.
+  void subscribersChanged(uint32_t image_subscribers);
+
+  std::string uav_name_, frame_id_;
+  uint64_t seed_ = 0;  ///< this camera's seed (logged)
+  render::SceneConfig scene_cfg_;
+
+private:
+  void onInit() final;
+  void loadCommon(ros::NodeHandle& pnh);
+  void onWorldState(const WorldStateConstPtr& msg);
+  void sendAck(const ros::Time& stamp, bool active);
+
+  std::string section_;
+  double period_ = 0;                ///< [s] sim time between frames
+  bool lockstep_ = true;
+  Eigen::Isometry3d body_T_cam_ = Eigen::Isometry3d::Identity();
+  ros::NodeHandle nh_;
+  ros::Subscriber sub_state_;
+  ros::Publisher pub_ack_;
+  std::mutex mutex_;                 ///< guards sub_state_ and the subscribed flag
+  bool subscribed_ = false;
+  double next_frame_ = 0;            ///< [s] sim time of the next frame
+  double last_stamp_ = -1, max_interval_ = 0;
+};
+
+/// Stable 64-bit FNV-1a hash (seeds must not depend on the standard library).
+uint64_t fnv1a(const std::string& s);
+
+}  // namespace wall_building

@@ -1,0 +1,145 @@
+#include "wall_building/render/depth_noise.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace wall_building
+{
+namespace render
+{
+void DepthNoiseParams::validate() const
+{
+  auto bad = [](const std::string& what) { throw std::invalid_argument("depth noise: " + what); };
+  if (!(subpixel >= 0 && subpixel < 10))
+    bad("subpixel must be in [0, 10) px");
+  if (!(baseline > 0 && baseline < 1))
+    bad("baseline must be in (0, 1) m");
+  if (correlation_px < 1 || correlation_px > 256)
+    bad("correlation_px must be in [1, 256]");
+  if (!(dropout_fraction >= 0 && dropout_fraction < 1))
+    bad("dropout_fraction must be in [0, 1)");
+  if (dropout_blob_px < 1 || dropout_blob_px > 256)
+    bad("dropout_blob_px must be in [1, 256]");
+  if (!(min_range >= 0 && max_range > min_range && max_range < 65.0))
+    bad("need 0 <= min_range < max_range < 65 m");
+}
+
+DepthNoise::DepthNoise(int width, int height, double fx, const DepthNoiseParams& p, uint64_t seed)
+  : w_(width), h_(height), fx_(fx), p_(p), rng_(seed)
+{
+  p_.validate();
+  if (w_ <= 0 || h_ <= 0 || !(fx_ > 0))
+    throw std::invalid_argument("depth noise: width, height and fx must be > 0");
+  const int s = p_.correlation_px;
+  gw_ = w_ / s + 2;
+  gh_ = h_ / s + 2;
+  grid_.resize(size_t(gw_) * gh_);
+  rowbuf_.resize(gw_);
+  auto axis = [s](int n, std::vector<int>* cell, std::vector<float>& t, std::vector<float>& inv_norm) {
+    t.resize(n);
+    inv_norm.resize(n);
+    if (cell)
+      cell->resize(n);
+    for (int i = 0; i < n; ++i)
+    {
+      const double g = double(i) / s;
+      const double f = g - std::floor(g);
+      if (cell)
+        (*cell)[i] = static_cast<int>(std::floor(g));
+      t[i] = static_cast<float>(f);
+      inv_norm[i] = static_cast<float>(1.0 / std::sqrt((1 - f) * (1 - f) + f * f));
+    }
+  };
+  axis(w_, &col_cell_, col_t_, col_norm_);
+  axis(h_, nullptr, row_t_, row_norm_);
+  bw_ = (w_ + p_.dropout_blob_px - 1) / p_.dropout_blob_px;
+  bh_ = (h_ + p_.dropout_blob_px - 1) / p_.dropout_blob_px;
+  drop_.resize(size_t(bw_) * bh_);
+  z_row_.resize(w_);
+  r_row_.resize(w_);
+}
+
+void DepthNoise::fillGrid()
+{
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  for (float& g : grid_)
+    g = gauss(rng_);
+  std::bernoulli_distribution drop(p_.dropout_fraction);
+  for (uint8_t& d : drop_)
+    d = drop(rng_);
+}
+
+void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
+{
+  if (inv_depth.type() != CV_32FC1 || inv_depth.rows != h_ || inv_depth.cols != w_)
+    throw std::invalid_argument("depth noise: inverse depth must be CV_32FC1 of the image size");
+  if (out_mm.type() != CV_16UC1 || out_mm.rows != h_ || out_mm.cols != w_)
+    throw std::invalid_argument("depth noise: output must be CV_16UC1 of the image size");
+  if (p_.noise)
+    fillGrid();
+  const float fb = static_cast<float>(fx_ * p_.baseline);
+  const float k = static_cast<float>(p_.subpixel / (fx_ * p_.baseline));
+  const float zmin = static_cast<float>(p_.min_range), zmax = static_cast<float>(p_.max_range);
+  const int s = p_.correlation_px;
+  const float invalid = std::numeric_limits<float>::infinity();
+  for (int v = 0; v < h_; ++v)
+  {
+    const float* iz = inv_depth.ptr<float>(v);
+    uint16_t* out = out_mm.ptr<uint16_t>(v);
+    // Ideal depth, range limits, left band.
+    for (int u = 0; u < w_; ++u)
+    {
+      const float z = iz[u] > 0 ? 1.0f / iz[u] : invalid;
+      const float d = fb * iz[u];
+      z_row_[u] = (z < zmin || z > zmax || (p_.left_band && u < d)) ? 0.0f : z;
+      r_row_[u] = iz[u] > 0 ? u - d : invalid;
+    }
+    // Occlusion shadows: a pixel whose right-image position lies right of that of a pixel to its
+    // right is hidden from the right imager by that (nearer) surface.
+    if (p_.occlusion_shadows)
+    {
+      float min_r = invalid;
+      for (int u = w_ - 1; u >= 0; --u)
+      {
+        const float r = r_row_[u];
+        if (r == invalid)
+          continue;
+        if (r > min_r + 0.5f)
+          z_row_[u] = 0.0f;
+        else
+          min_r = std::min(min_r, r);
+      }
+    }
+    if (p_.noise)
+    {
+      const int gy = v / s;
+      const float ty = row_t_[v], ny = row_norm_[v];
+      const float* g0 = &grid_[size_t(gy) * gw_];
+      const float* g1 = g0 + gw_;
+      for (int j = 0; j < gw_; ++j)
+        rowbuf_[j] = ((1 - ty) * g0[j] + ty * g1[j]) * ny;
+      const uint8_t* drop = &drop_[size_t(v / p_.dropout_blob_px) * bw_];
+      for (int u = 0; u < w_; ++u)
+      {
+        float z = z_row_[u];
+        if (z <= 0)
+          continue;
+        const int c = col_cell_[u];
+        const float t = col_t_[u];
+        const float n = ((1 - t) * rowbuf_[c] + t * rowbuf_[c + 1]) * col_norm_[u];
+        z += z * z * k * n;
+        z_row_[u] = (drop[u / p_.dropout_blob_px] || z <= 0) ? 0.0f : z;
+      }
+    }
+    for (int u = 0; u < w_; ++u)
+    {
+      const float mm = z_row_[u] * 1000.0f + 0.5f;
+      out[u] = mm >= 65535.0f ? 65535 : static_cast<uint16_t>(mm);
+    }
+  }
+}
+
+}  // namespace render
+}  // namespace wall_building
