@@ -13,10 +13,12 @@ find_package(catkin REQUIRED COMPONENTS
 catkin_python_setup()
 
 add_message_files(FILES
-  Body.msg ControlDiagnostics.msg ControlError.msg GripperState.msg LockstepAck.msg
-  MassEstimate.msg Reference.msg ReferenceStamped.msg SimEvent.msg TrajectoryReference.msg
-  WorldState.msg)
-add_service_files(FILES SetReference.srv SetString.srv SetTrajectory.srv)
+  ArenaMap.msg Body.msg BrickLine.msg ControlDiagnostics.msg ControlError.msg Detection.msg
+  DetectionArray.msg GripperState.msg Heartbeat.msg LockstepAck.msg MapChannel.msg MassEstimate.msg
+  PlanProgress.msg Reference.msg ReferenceStamped.msg RelayStatistics.msg RelayTopicStatistics.msg
+  SimEvent.msg TrajectoryReference.msg WorldState.msg)
+add_service_files(FILES
+  GetArenaMap.srv GetClosestBrick.srv SetReference.srv SetString.srv SetTrajectory.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
@@ -31,7 +33,7 @@ catkin_package(
 # wall_building_render: ROS-free core (Eigen, OpenCV core) -- scene, OCam model, pinhole depth and
 # fish-eye renderers, depth noise.  wall_building_render_nodelets: the thin nodelets over it.
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(wall_building_render
   src/render/scene.cpp src/render/ocam_model.cpp src/render/depth_renderer.cpp
   src/render/depth_noise.cpp src/render/depth_camera.cpp src/render/ground_texture.cpp
@@ -62,7 +64,7 @@ if(CATKIN_ENABLE_TESTING)
   # gtests of the core; executables test_render_* land in devel/lib/wall_building (run_tests.sh).
   foreach(T ocam depth noise fisheye robustness)
     catkin_add_gtest(test_render_${T} test/gtest/test_render_${T}.cpp)
-    target_link_libraries(test_render_${T} wall_building_render ${OpenCV_LIBS})
+    target_link_libraries(test_render_${T} wall_building_render ${OpenCV_LIBS} gtest_main)
   endforeach()
 endif()
 # ---- end C++: simulated cameras ------------------------------------------------------------------
@@ -71,7 +73,8 @@ endif()
 # build, test, benchmarks) that are not installed:
 #catkin_lint: ignore uninstalled_script
 catkin_install_python(PROGRAMS
-  nodes/arena_tool nodes/sim_world nodes/static_frames nodes/trial_flight
+  nodes/arena_tool nodes/detection_map nodes/plan_scan nodes/relay nodes/sim_world
+  nodes/static_frames nodes/topological_mapper nodes/trial_flight
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -16,8 +16,7 @@ test: build
 	@scripts/run_tests.sh
 
 trial: build
-	@scripts/ros_env.sh roslaunch --skip-log-check wall_building trial.launch \
-	  arena:=$(abspath $(ARENA)) seed:=$(SEED) report:=$(abspath build/trial/report.json)
+	@scripts/trial.sh $(abspath $(ARENA)) $(SEED) $(abspath build/trial/report.json)
 
 bench: build
 	@scripts/ros_env.sh python3 scripts/bench/run_all.py

@@ -90,6 +90,8 @@ landoff:                     # take-off / landing profiles (MRS LandoffTracker +
   still_speed: 0.05          # [m/s] alternative touch-down: |vertical speed| below this ...; chosen
   still_timeout: 2.0         # [s] ... for this long while the reference is >= 0.3 m below; chosen
   home_tolerance: 0.3        # [m] land_home starts descending within this of home; chosen
+  disarm_on_touchdown: true  # motors off after a landing (issue 2); MRS uav_manager landing.disarm is
+                             # false by default (then the motors stay at idle as at the start)
 
 estimation:                  # estimators the controller flies on (paper Sec. 3.2: GPS, optic flow, brick)
   default: GPS
@@ -99,7 +101,8 @@ estimation:                  # estimators the controller flies on (paper Sec. 3.
     drift_sigma: 0.7         # [m] Gauss-Markov drift per horizontal axis; chosen within the NEO-M8N 2.5 m CEP
     drift_tau: 300.0         # [s] drift correlation time; chosen
     white_sigma: 0.07        # [m] white noise of a fix per horizontal axis; chosen
-    fusion_time_constant: 1.0  # [s] IMU/GPS complementary filter (the MRS lateral KF) time constant; chosen
+    fusion_time_constant: 1.0  # [s] 1/omega of the IMU/GPS 2nd-order complementary filter (the MRS lateral
+                             # KF); chosen
     vertical_drift_sigma: 0.05 # [m] barometer+Garmin fused height drift; chosen (Garmin +-2.5 cm)
     vertical_drift_tau: 30.0 # [s] chosen
     vertical_white_sigma: 0.02 # [m] chosen (Garmin LIDAR-Lite v3 +-2.5 cm)
@@ -113,7 +116,8 @@ estimation:                  # estimators the controller flies on (paper Sec. 3.
     rate: 20.0               # [Hz] bias process update; mvBlueFOX at 20 fps (paper Sec. 2)
   brick:                     # UAV pose in a brick's frame from visual detection (paper Sec. 6.2)
     timeout: 0.5             # [s] no measurement for this long -> unhealthy -> fallback (issue 2)
-    fusion_time_constant: 0.15 # [s] IMU/measurement complementary filter on position; chosen
+    fusion_time_constant: 0.3  # [s] 1/omega of the IMU/measurement 2nd-order complementary filter; chosen
+                             # (0.15 s let 2 cm detection noise shake the UAV at 0.15 rad/s rms)
     heading_time_constant: 0.3 # [s] same for heading; chosen
 
 safety:

@@ -14,29 +14,29 @@ detection_map:             # bank of LKFs, one per object hypothesis (Sec. 5.4)
   # --- nearest-neighbour association (Sec. 5.4; gates: project) ---
   brick_gate_xy: 0.3             # [m] horizontal gate, under half the 0.67 m spacing of RED bricks in a row (Sec. 1.2)
   brick_gate_z: 0.3              # [m] vertical gate: 1.5 brick heights (UGV pillars, Sec. 5.2)
-  brick_heading_gate: 0.5        # [rad] larger heading innovations correct the position only (wrong orientations, Fig. 11)
+  brick_heading_gate: 0.5        # [rad] larger heading innovations correct the position only (project; wrong orientations from altitude, Fig. 11)
   wall_gate_lateral: 0.5         # [m] mean distance of a detection's endpoints from the hypothesis line (projection, Sec. 5.4)
-  wall_gate_heading: 0.35        # [rad] max heading difference (mod pi) for a wall match
+  wall_gate_heading: 0.35        # [rad] max heading difference (mod pi) for a wall match (project)
   wall_min_overlap: 0.5          # [-] overlap / union of the projected intervals: "lengths matter" (Sec. 5.4)
   wall_max_length: 8.0           # [m] longer wall detections are rejected as invalid (a channel is 4 m, Sec. 1.2)
   # --- measurement noise (1 sigma at detection weight 1; divided by max(weight, min_weight)) ---
   brick_sigma_xy: 0.15           # [m] brick position (project: from 4.5 m scanning altitude, Sec. 5.1/8.1)
-  brick_sigma_z: 0.10            # [m]
-  brick_sigma_heading: 0.15      # [rad]
+  brick_sigma_z: 0.10            # [m] (project)
+  brick_sigma_heading: 0.15      # [rad] (project)
   wall_sigma_xy: 0.30            # [m] wall centre (RealSense RMS ~0.6 m in depth at 4.5 m, Sec. 5.2)
-  wall_sigma_z: 0.30             # [m] wall height
-  wall_sigma_heading: 0.10       # [rad]
-  wall_sigma_length: 0.50        # [m]
-  min_weight: 0.05               # [-] floor of the detection weight used to scale the noise
+  wall_sigma_z: 0.30             # [m] wall height (project, Sec. 5.2)
+  wall_sigma_heading: 0.10       # [rad] (project)
+  wall_sigma_length: 0.50        # [m] (project)
+  min_weight: 0.05               # [-] floor of the detection weight used to scale the noise (project)
   # --- process noise: random walk so hypotheses follow GPS drift (Sec. 5.4, 8.5) ---
   process_noise_xy: 0.005        # [m^2/s] (project: ~0.5 m over a 60 s revisit)
-  process_noise_z: 0.001         # [m^2/s]
-  process_noise_heading: 0.0005  # [rad^2/s]
-  process_noise_length: 0.001    # [m^2/s]
+  process_noise_z: 0.001         # [m^2/s] (project)
+  process_noise_heading: 0.0005  # [rad^2/s] (project)
+  process_noise_length: 0.001    # [m^2/s] (project)
   # --- periodic merge of nearby hypotheses, weighted by correction counts (Sec. 5.4) ---
-  merge_period: 2.0              # [s] how often the node merges (0: never)
+  merge_period: 2.0              # [s] how often the node merges, 0: never (project; Sec. 5.4 'periodically')
   brick_merge_distance: 0.3      # [m] same-colour bricks closer than this are one object (project, = gate)
-  brick_merge_dz: 0.3            # [m]
+  brick_merge_dz: 0.3            # [m] (project, = brick_gate_z)
   max_hypotheses: 5000           # [-] cap; the least corrected, oldest hypothesis goes first (project)
 
 bricks:                    # topological map of the UAV brick stack (Sec. 5.5, 8.1)
@@ -55,6 +55,8 @@ bricks:                    # topological map of the UAV brick stack (Sec. 5.5, 8
   stack_size_tolerance: 1.5      # [m] allowed excess of the brick-centre extent over the 8 x 4 m stack (Sec. 1.2)
   stack_pad: 0.4                 # [m] the stack polygon extends this far beyond the outermost brick centres (project)
   row_gap: 0.33                  # [m] lateral gap that separates two brick rows (project: half the 0.67 m row spacing, Sec. 1.2)
+  relabel_min_votes: 0.15        # [-] a surplus row with this share of votes for a colour missing there is relabelled to it (project; blue read as green, Sec. 8.1)
+  row_min_share: 0.75            # [-] a surplus row with less than this share of its own colour's votes is dropped (project)
   min_line_bricks: 2             # [-] a colour needs this many bricks for a brick line (project)
   gmm_seed: 0                    # [-] GaussianMixture random_state: the map is repeatable (project)
   gmm_inits: 3                   # [-] GaussianMixture n_init (project)

@@ -6,6 +6,8 @@
   <arg name="num_uavs" default="3"/>
   <arg name="rtf" default="1.0" doc="max real-time factor; 0 = as fast as possible"/>
   <arg name="sim_config" default="$(find wall_building)/config/sim.yaml"/>
+  <arg name="lockstep_wait_for" default="" doc="space-separated node names the world waits for at t=0"/>
+  <arg name="cameras" default="true" doc="simulated depth and fish-eye cameras per UAV (sim_cameras.launch)"/>
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="wall_building" type="sim_world" name="sim_world" output="screen" required="true">
@@ -14,6 +16,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="num_uavs" value="$(arg num_uavs)"/>
     <param name="max_real_time_factor" value="$(arg rtf)"/>
+    <param name="lockstep_wait_for" value="$(arg lockstep_wait_for)"/>
   </node>
 
   <include file="$(find wall_building)/launch/uav.launch">
@@ -24,5 +27,19 @@
   </include>
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 3)">
     <arg name="UAV_NAME" value="uav3"/>
+  </include>
+
+  <!-- Simulated cameras (issue 3): one nodelet manager per UAV, rendering only while subscribed. -->
+  <include file="$(find wall_building)/launch/sim_cameras.launch" if="$(arg cameras)">
+    <arg name="UAV_NAME" value="uav1"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+  <include file="$(find wall_building)/launch/sim_cameras.launch" if="$(eval arg('cameras') and int(num_uavs) >= 2)">
+    <arg name="UAV_NAME" value="uav2"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+  <include file="$(find wall_building)/launch/sim_cameras.launch" if="$(eval arg('cameras') and int(num_uavs) >= 3)">
+    <arg name="UAV_NAME" value="uav3"/>
+    <arg name="seed" value="$(arg seed)"/>
   </include>
 </launch>

@@ -11,6 +11,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="num_uavs" value="$(arg num_uavs)"/>
     <arg name="rtf" value="$(arg rtf)"/>
+    <arg name="lockstep_wait_for" value="/trial_flight"/>
   </include>
   <node pkg="wall_building" type="trial_flight" name="trial_flight" output="screen" required="true">
     <param name="arena" value="$(arg arena)"/>

@@ -78,8 +78,11 @@ def main(argv=None):
     rows.append(('raycast, oblique 20 m', per_call(
         lambda: env.raycast((2.0, 2.0, 5.0), (0.7, 0.7, -0.14), 40.0), n), None))
     rows.append(('bodies (%d)' % len(env.bodies()), per_call(env.bodies, n // 10), None))
-    # carrying: grasp a GREEN brick, then hold it far away / inside channel 0
     env.set_magnet('uav1', True)
+    above = state((b.box.cx, b.box.cy, 0.8))
+    rows.append(('step, magnet on 0.3 m above the stack', per_call(
+        lambda: env.step(0.0, DT, dict(far, uav1=above)), n), None))
+    # carrying: grasp a GREEN brick, then hold it far away / inside channel 0
     g = env.brick('uav_G_00')
     st = state((g.box.cx, g.box.cy, 0.206 - 0.01 + 0.32))
     env.interact('uav1', 0.0, st, DT)

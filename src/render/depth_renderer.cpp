@@ -60,7 +60,7 @@ void PinholeDepthRenderer::drawGround(const Eigen::Isometry3d& cam_T_world, doub
     for (int u = 0; u < k_.width; ++u)
     {
       const float iz = A * u + base;
-      row[u] = iz > 0 ? iz : 0.0f;
+      row[u] = iz > 1e-4f ? iz : 0.0f;  // nearer than 10 km: no glitter along the horizon
     }
   }
 }
@@ -86,8 +86,8 @@ void PinholeDepthRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_
     {
       const Eigen::Vector3d n = s * R.col(i);
       const Eigen::Vector3d p = c + s * ax[i];
-      const double k = n.dot(p);  // plane n . X = k; the camera (origin) is outside iff k > 0
-      if ((inside ? -k : k) <= 1e-9)
+      const double k = n.dot(p);  // plane n . X = k; the camera (origin) is on its outer side iff k < 0
+      if ((inside ? k : -k) <= 1e-9)
         continue;
       const Eigen::Vector3d quad[4] = { p + ax[j] + ax[l], p - ax[j] + ax[l], p - ax[j] - ax[l], p + ax[j] - ax[l] };
       // Sutherland-Hodgman against z >= near.

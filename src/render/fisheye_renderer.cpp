@@ -1,6 +1,8 @@
 #include "wall_building/render/fisheye_renderer.h"
 
 #include <algorithm>
+#include <array>
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -57,6 +59,7 @@ FisheyeRenderer::FisheyeRenderer(const OcamModel& model, const FisheyeParams& p,
   rz_.resize(n);
   mask_.resize(n);
   tbuf_.resize(n);
+  tground_.resize(n);
   for (int r = 0; r < h_; ++r)
     for (int c = 0; c < w_; ++c)
     {
@@ -71,6 +74,23 @@ FisheyeRenderer::FisheyeRenderer(const OcamModel& model, const FisheyeParams& p,
   std::normal_distribution<double> gauss(0.0, p_.noise_sigma);
   for (int8_t& v : noise_)
     v = static_cast<int8_t>(std::max(-127.0, std::min(127.0, std::round(gauss(rng_)))));
+  mask3_.resize(3 * n);
+  for (size_t i = 0; i < n; ++i)
+    mask3_[3 * i] = mask3_[3 * i + 1] = mask3_[3 * i + 2] = mask_[i];
+  // Sand colour of every (fine texel / 4, coarse texel / 16), exposure gain included: small
+  // enough (3 KB) to stay in the L1 cache.
+  sand_lut_.resize(64 * 16);
+  const Colour& sand = p_.ground.sand;
+  for (int f = 0; f < 64; ++f)
+    for (int c = 0; c < 16; ++c)
+    {
+      const float k = static_cast<float>(p_.brightness) * texture_.fineFactor(uint8_t(4 * f + 2)) *
+                      texture_.coarseFactor(uint8_t(16 * c + 8));
+      uint8_t* e = sand_lut_[size_t(f) * 16 + c].data();
+      e[0] = sat(sand.b * k);
+      e[1] = sat(sand.g * k);
+      e[2] = sat(sand.r * k);
+    }
   sun_ = p_.sun_dir.normalized();
   shade_norm_ = static_cast<float>(1.0 / (p_.ambient + (1.0 - p_.ambient) * sun_.z()));
 }
@@ -84,99 +104,175 @@ void FisheyeRenderer::render(const Scene& scene, const Eigen::Isometry3d& world_
 {
   if (bgr.type() != CV_8UC3 || bgr.rows != h_ || bgr.cols != w_)
     throw std::invalid_argument("fisheye: output must be CV_8UC3 of the model's image size");
-  drawBackground(scene, world_T_cam, bgr);
+  // 1. ray length to the ground; 2. the own UAV's parts and the opaque boxes, nearest first (so
+  // that farther ones mostly fail the cheap bounding-sphere test); 3. ground and sky colour where
+  // nothing nearer was drawn; 4. transparent boxes blended over; 5. exposure and noise.
   const Eigen::Isometry3d cam_T_world = world_T_cam.inverse();
-  cv::Rect rect;
-  for (const bool transparent : { false, true })
-    for (const Box& box : scene.boxes)
-      if ((box.material == Material::TRANSPARENT) == transparent && boxRect(box, cam_T_world, rect))
-        drawBox(box, cam_T_world, rect, bgr, transparent);
-  // Exposure and sensor noise; black beyond the lens circle.
-  const float gain = static_cast<float>(p_.brightness);
-  const bool noisy = p_.noise_sigma > 0;
+  groundDistance(scene, world_T_cam);
+  if (!exhaustive_)
+    drawSelf(scene, cam_T_world, bgr);
+  order_.clear();
+  const Eigen::Vector3d cam = world_T_cam.translation();
+  for (size_t i = 0; i < scene.boxes.size(); ++i)
+  {
+    const Box& b = scene.boxes[i];
+    if (b.material == Material::OPAQUE && (exhaustive_ || !b.self))
+      order_.emplace_back((cam - b.centre).norm() - b.half.norm(), i);
+  }
+  std::sort(order_.begin(), order_.end());
+  Spans& sp = spans_;
+  for (const auto& o : order_)
+    if (boxSpans(scene.boxes[o.second], cam_T_world, sp))
+      drawBox(scene.boxes[o.second], cam_T_world, sp, bgr, false);
+  drawBackground(scene, world_T_cam, bgr);
+  for (const Box& box : scene.boxes)
+    if (box.material == Material::TRANSPARENT && boxSpans(box, cam_T_world, sp))
+      drawBox(box, cam_T_world, sp, bgr, true);
+  // Sensor noise (the exposure gain is in every colour already); black beyond the lens circle.
   const size_t need = size_t(3) * w_ * h_;
-  const size_t off = need < NOISE_TABLE ? std::uniform_int_distribution<size_t>(0, NOISE_TABLE - need)(rng_) : 0;
-  const int8_t* nz = noise_.data() + off;
+  const bool noisy = p_.noise_sigma > 0 && need <= NOISE_TABLE;
+  const int8_t* nz = noisy ? noise_.data() + std::uniform_int_distribution<size_t>(0, NOISE_TABLE - need)(rng_) : nullptr;
+  const uint8_t* m3 = mask3_.data();
   for (int r = 0; r < h_; ++r)
   {
-    uint8_t* px = bgr.ptr<uint8_t>(r);
-    const uint8_t* m = &mask_[size_t(r) * w_];
-    for (int c = 0; c < w_; ++c, px += 3)
+    uint8_t* __restrict px = bgr.ptr<uint8_t>(r);
+    const uint8_t* __restrict m = m3 + size_t(3) * r * w_;
+    const int n3 = 3 * w_;
+    if (noisy)
     {
-      if (!m[c])
+      const int8_t* __restrict n = nz + size_t(3) * r * w_;
+      for (int k = 0; k < n3; ++k)
       {
-        px[0] = px[1] = px[2] = 0;
-        continue;
+        const int v = int(px[k]) + n[k];
+        px[k] = m[k] ? static_cast<uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v)) : 0;
       }
-      const size_t k = noisy && need <= NOISE_TABLE ? 3 * (size_t(r) * w_ + c) : 0;
-      for (int ch = 0; ch < 3; ++ch)
-        px[ch] = sat(gain * px[ch] + (noisy ? nz[k + ch] : 0));
     }
+    else
+      for (int k = 0; k < n3; ++k)
+        px[k] = m[k] ? px[k] : 0;
   }
+}
+
+void FisheyeRenderer::groundDistance(const Scene& scene, const Eigen::Isometry3d& world_T_cam)
+{
+  const Eigen::Matrix3f R = world_T_cam.linear().cast<float>();
+  const float oz = static_cast<float>(world_T_cam.translation().z());
+  const bool ground = scene.ground && oz > 0;
+  const float r0 = R(2, 0), r1 = R(2, 1), r2 = R(2, 2);
+  const size_t n = size_t(w_) * h_;
+  const float *RX = rx_.data(), *RY = ry_.data(), *RZ = rz_.data();
+  float* tg = tground_.data();
+  for (size_t i = 0; i < n; ++i)
+  {
+    const float dz = r0 * RX[i] + r1 * RY[i] + r2 * RZ[i];
+    tg[i] = ground && dz < -1e-6f ? -oz / dz : INF;
+  }
+  std::copy(tground_.begin(), tground_.end(), tbuf_.begin());
 }
 
 void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d& world_T_cam, cv::Mat& bgr)
 {
   const Eigen::Matrix3f R = world_T_cam.linear().cast<float>();
-  const Eigen::Vector3d o = world_T_cam.translation();
-  const bool ground = scene.ground && o.z() > 0;
-  const uint8_t sky[3] = { sat(p_.sky.b), sat(p_.sky.g), sat(p_.sky.r) };
-  const Colour& sand = texture_.sand();
-  const double pixel_angle = 1.0 / std::abs(model_.params().pol[0]);  // [rad] near the centre
+  const float R00 = R(0, 0), R01 = R(0, 1), R02 = R(0, 2), R10 = R(1, 0), R11 = R(1, 1), R12 = R(1, 2), R20 = R(2, 0),
+              R21 = R(2, 1), R22 = R(2, 2);
+  const float ox = float(world_T_cam.translation().x()), oy = float(world_T_cam.translation().y());
+  const float gain = static_cast<float>(p_.brightness);
+  const uint8_t sky0 = sat(gain * p_.sky.b), sky1 = sat(gain * p_.sky.g), sky2 = sat(gain * p_.sky.r);
+  const std::array<uint8_t, 3>* lut = sand_lut_.data();
+  const float pixel_angle = static_cast<float>(1.0 / std::abs(model_.params().pol[0]));  // [rad] near the centre
+  // Raw pointers and copies: the byte stores into the image may alias anything reached via `this`.
+  const float *RX = rx_.data(), *RY = ry_.data(), *RZ = rz_.data(), *tground = tground_.data(), *tbuf = tbuf_.data();
+  const uint8_t* mask = mask_.data();
+  const GroundTexture::View tex = texture_.view();
+  struct Mark
+  {
+    float cx, cy, ax, ay, hx, hy;
+    uint8_t b, g, r;
+  };
+  std::vector<Mark> marks;
+  for (const GroundMarking& m : scene.markings)
+    marks.push_back({ float(m.centre.x()), float(m.centre.y()), float(m.axis.x()), float(m.axis.y()), float(m.half.x()),
+                      float(m.half.y()), sat(gain * m.colour.b), sat(gain * m.colour.g), sat(gain * m.colour.r) });
+  const Mark* mk = marks.data();
+  const size_t nm = marks.size();
+  const int w = w_;
   for (int r = 0; r < h_; ++r)
   {
     uint8_t* px = bgr.ptr<uint8_t>(r);
-    for (int c = 0; c < w_; ++c, px += 3)
+    const size_t row0 = size_t(r) * w;
+    for (int c = 0; c < w; ++c, px += 3)
     {
-      const size_t i = size_t(r) * w_ + c;
-      tbuf_[i] = INF;
-      if (!mask_[i])
-        continue;
-      const float dz = R(2, 0) * rx_[i] + R(2, 1) * ry_[i] + R(2, 2) * rz_[i];
-      if (!ground || dz > -1e-6f)
+      const size_t i = row0 + c;
+      const float t = tground[i];
+      if (!mask[i] || tbuf[i] < t)
+        continue;  // outside the lens or something nearer drawn
+      if (t == INF)
       {
-        px[0] = sky[0];
-        px[1] = sky[1];
-        px[2] = sky[2];
+        px[0] = sky0;
+        px[1] = sky1;
+        px[2] = sky2;
         continue;
       }
-      const float dx = R(0, 0) * rx_[i] + R(0, 1) * ry_[i] + R(0, 2) * rz_[i];
-      const float dy = R(1, 0) * rx_[i] + R(1, 1) * ry_[i] + R(1, 2) * rz_[i];
-      const double t = -o.z() / dz;
-      const double x = o.x() + t * dx, y = o.y() + t * dy;
-      tbuf_[i] = static_cast<float>(t);
-      const GroundMarking* mark = nullptr;
-      for (const GroundMarking& m : scene.markings)
+      const float ex = RX[i], ey = RY[i], ez = RZ[i];
+      float x = ox + t * (R00 * ex + R01 * ey + R02 * ez);
+      float y = oy + t * (R10 * ex + R11 * ey + R12 * ez);
+      if (!(std::abs(x) < 1e6f && std::abs(y) < 1e6f))  // texture lookups need |x|, |y| < 1e6 m
+        x = y = 0.0f;
+      const float dz = R20 * ex + R21 * ey + R22 * ez;
+      const Mark* mark = nullptr;
+      for (size_t k = 0; k < nm; ++k)
       {
-        const double ex = x - m.centre.x(), ey = y - m.centre.y();
-        if (std::abs(ex * m.axis.x() + ey * m.axis.y()) <= m.half.x() &&
-            std::abs(-ex * m.axis.y() + ey * m.axis.x()) <= m.half.y())
+        const float mx = x - mk[k].cx, my = y - mk[k].cy;
+        if (std::abs(mx * mk[k].ax + my * mk[k].ay) <= mk[k].hx && std::abs(my * mk[k].ax - mx * mk[k].ay) <= mk[k].hy)
         {
-          mark = &m;
+          mark = mk + k;
           break;
         }
       }
       if (mark)
       {
-        px[0] = sat(mark->colour.b);
-        px[1] = sat(mark->colour.g);
-        px[2] = sat(mark->colour.r);
+        px[0] = mark->b;
+        px[1] = mark->g;
+        px[2] = mark->r;
         continue;
       }
-      const float f = texture_.factor(x, y, t * pixel_angle / std::max(0.2f, -dz));
-      px[0] = sat(sand.b * f);
-      px[1] = sat(sand.g * f);
-      px[2] = sat(sand.r * f);
+      const float footprint = t * pixel_angle / std::max(0.2f, -dz);
+      const uint8_t* col = lut[size_t(tex.fine(x, y, footprint) >> 2) * 16 + (tex.coarse(x, y) >> 4)].data();
+      px[0] = col[0];
+      px[1] = col[1];
+      px[2] = col[2];
     }
   }
 }
 
 bool FisheyeRenderer::boxRect(const Box& box, const Eigen::Isometry3d& cam_T_world, cv::Rect& rect) const
 {
-  const cv::Rect full(0, 0, w_, h_);
+  Spans sp;
+  if (!boxSpans(box, cam_T_world, sp))
+    return false;
+  int c0 = w_, c1 = -1;
+  for (int r = sp.r0; r <= sp.r1; ++r)
+  {
+    c0 = std::min(c0, sp.lo[r - sp.r0]);
+    c1 = std::max(c1, sp.hi[r - sp.r0]);
+  }
+  rect = cv::Rect(c0, sp.r0, c1 - c0 + 1, sp.r1 - sp.r0 + 1);
+  return c1 >= c0;
+}
+
+void FisheyeRenderer::Spans::full(int w, int h)
+{
+  r0 = 0;
+  r1 = h - 1;
+  lo.assign(h, 0);
+  hi.assign(h, w - 1);
+}
+
+bool FisheyeRenderer::boxSpans(const Box& box, const Eigen::Isometry3d& cam_T_world, Spans& sp) const
+{
   if (exhaustive_)
   {
-    rect = full;
+    sp.full(w_, h_);
     return true;
   }
   const Eigen::Vector3d c = cam_T_world * box.centre;
@@ -185,7 +281,7 @@ bool FisheyeRenderer::boxRect(const Box& box, const Eigen::Isometry3d& cam_T_wor
   const Eigen::Vector3d local = R.transpose() * (-c);
   if ((local.array().abs() <= box.half.array() + 0.01).all())
   {
-    rect = full;
+    sp.full(w_, h_);
     return true;
   }
   {
@@ -207,7 +303,7 @@ bool FisheyeRenderer::boxRect(const Box& box, const Eigen::Isometry3d& cam_T_wor
     }
     if (!miss && tn <= tf && tf > 0)
     {
-      rect = full;
+      sp.full(w_, h_);
       return true;
     }
   }
@@ -217,8 +313,14 @@ bool FisheyeRenderer::boxRect(const Box& box, const Eigen::Isometry3d& cam_T_wor
                                         (k & 4 ? 1 : -1) * box.half.z());
   const double amax = model_.maxAngle();
   const double aclamp = amax + 1.0 * DEG;
-  double rmin = INFINITY, rmax = -INFINITY, cmin = INFINITY, cmax = -INFINITY;
+  double rmin = INFINITY, rmax = -INFINITY;
   bool any_in = false;
+  // The projected edges, as polylines of (row, col): every pixel of the box's image lies on a row
+  // between the leftmost and rightmost edge crossing of that row.
+  std::vector<Eigen::Vector2d>& pts = scratch_pts_;
+  std::vector<int>& ends = scratch_ends_;
+  pts.clear();
+  ends.clear();
   for (int a = 0; a < 8; ++a)
     for (int bit = 1; bit < 8; bit <<= 1)
     {
@@ -228,14 +330,14 @@ bool FisheyeRenderer::boxRect(const Box& box, const Eigen::Isometry3d& cam_T_wor
       const Eigen::Vector3d& pb = corner[a | bit];
       const double ang = std::acos(std::max(-1.0, std::min(1.0, pa.normalized().dot(pb.normalized()))));
       const int n = std::max(1, std::min(256, static_cast<int>(std::ceil(ang / (2.0 * DEG)))));
-      for (int k = (a == 0 && bit == 1 ? 0 : 1); k <= n; ++k)
+      for (int k = 0; k <= n; ++k)
       {
         Eigen::Vector3d p = pa + (pb - pa) * (double(k) / n);
         const double rho = p.head<2>().norm();
         const double angle = std::atan2(rho, p.z());
         if (angle > 175.0 * DEG)
         {
-          rect = full;
+          sp.full(w_, h_);
           return true;
         }
         any_in = any_in || angle <= amax;
@@ -246,105 +348,232 @@ bool FisheyeRenderer::boxRect(const Box& box, const Eigen::Isometry3d& cam_T_wor
           continue;
         rmin = std::min(rmin, row);
         rmax = std::max(rmax, row);
-        cmin = std::min(cmin, col);
-        cmax = std::max(cmax, col);
+        pts.emplace_back(row, col);
       }
+      ends.push_back(static_cast<int>(pts.size()));
     }
-  // Corner 0 is the k = 0 sample of edge (0, 1); every other corner ends an edge (k = n).
   if (!any_in)
     return false;
-  const int margin = 2;
-  const int c0 = std::max(0, static_cast<int>(std::floor(cmin)) - margin);
-  const int c1 = std::min(w_ - 1, static_cast<int>(std::ceil(cmax)) + margin);
+  const int margin = 2;  // [px] curvature of the edges between samples, pixel centres
   const int r0 = std::max(0, static_cast<int>(std::floor(rmin)) - margin);
   const int r1 = std::min(h_ - 1, static_cast<int>(std::ceil(rmax)) + margin);
-  if (c0 > c1 || r0 > r1)
+  if (r0 > r1)
     return false;
-  rect = cv::Rect(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
-  return true;
+  const int n = r1 - r0 + 1;
+  std::vector<int> lo(n, INT_MAX), hi(n, INT_MIN);
+  auto mark = [&](int r, double col) {
+    if (r < r0 || r > r1)
+      return;
+    lo[r - r0] = std::min(lo[r - r0], static_cast<int>(std::floor(col)));
+    hi[r - r0] = std::max(hi[r - r0], static_cast<int>(std::ceil(col)));
+  };
+  int begin = 0;
+  for (const int end : ends)
+  {
+    for (int k = begin; k + 1 < end; ++k)
+    {
+      const Eigen::Vector2d& a = pts[k];
+      const Eigen::Vector2d& b = pts[k + 1];
+      mark(static_cast<int>(std::floor(a.x())), a.y());
+      mark(static_cast<int>(std::ceil(a.x())), a.y());
+      mark(static_cast<int>(std::floor(b.x())), b.y());
+      mark(static_cast<int>(std::ceil(b.x())), b.y());
+      const double ra = std::min(a.x(), b.x()), rb = std::max(a.x(), b.x());
+      for (int r = std::max(r0, static_cast<int>(std::ceil(ra))); r <= std::min(r1, static_cast<int>(std::floor(rb))); ++r)
+        mark(r, a.y() + (b.y() - a.y()) * ((r - a.x()) / (b.x() - a.x())));
+    }
+    begin = end;
+  }
+  // Widen by the margin in both directions (rows near the top and bottom extremes included).
+  sp.r0 = r0;
+  sp.r1 = r1;
+  sp.lo.assign(n, INT_MAX);
+  sp.hi.assign(n, INT_MIN);
+  bool any = false;
+  for (int i = 0; i < n; ++i)
+    for (int j = std::max(0, i - margin); j <= std::min(n - 1, i + margin); ++j)
+      if (lo[j] <= hi[j])
+      {
+        sp.lo[i] = std::max(0, std::min(sp.lo[i], lo[j] - margin));
+        sp.hi[i] = std::min(w_ - 1, std::max(sp.hi[i], hi[j] + margin));
+        any = any || sp.lo[i] <= sp.hi[i];
+      }
+  return any;
 }
 
-void FisheyeRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_T_world, const cv::Rect& rect,
-                              cv::Mat& bgr, bool transparent)
+FisheyeRenderer::BoxRay FisheyeRenderer::boxRay(const Box& box, const Eigen::Isometry3d& cam_T_world, bool transparent) const
 {
-  // Ray in the box frame: origin o + t M ray.
-  const Eigen::Matrix3f M = (box.rotation.transpose() * cam_T_world.linear().transpose()).cast<float>();
-  const Eigen::Vector3d od = box.rotation.transpose() * (cam_T_world.inverse().translation() - box.centre);
-  const float lo[3] = { float(-box.half.x() - od.x()), float(-box.half.y() - od.y()), float(-box.half.z() - od.z()) };
-  const float hi[3] = { float(box.half.x() - od.x()), float(box.half.y() - od.y()), float(box.half.z() - od.z()) };
-  // Face f = 2 axis + (negative side ? 1 : 0): outside colour, and a dark inside colour.
-  float face[12][3];
+  BoxRay b;
+  b.M = (box.rotation.transpose() * cam_T_world.linear().transpose()).cast<float>();
+  const Eigen::Vector3d cam = cam_T_world.inverse().translation();
+  const Eigen::Vector3d od = box.rotation.transpose() * (cam - box.centre);
+  for (int a = 0; a < 3; ++a)
+  {
+    b.lo[a] = float(-box.half(a) - od(a));
+    b.hi[a] = float(box.half(a) - od(a));
+  }
+  b.t_min = static_cast<float>(std::max(0.0, (cam - box.centre).norm() - box.half.norm()));
+  const float cols[3] = { box.colour.b, box.colour.g, box.colour.r };
   for (int f = 0; f < 6; ++f)
   {
     const Eigen::Vector3d n = (f & 1 ? -1.0 : 1.0) * box.rotation.col(f / 2);
-    const float s = transparent ? 1.0f : shade(n);
-    const float cols[3] = { box.colour.b, box.colour.g, box.colour.r };
+    const float s = static_cast<float>(p_.brightness) * (transparent ? 1.0f : shade(n));
     for (int ch = 0; ch < 3; ++ch)
     {
-      face[f][ch] = std::min(255.0f, cols[ch] * s);
-      face[6 + f][ch] = 0.35f * cols[ch];
+      b.face[f][ch] = std::min(255.0f, cols[ch] * s);
+      b.face[6 + f][ch] = std::min(255.0f, 0.35f * static_cast<float>(p_.brightness) * cols[ch]);  // seen from inside
     }
   }
+  for (int f = 0; f < 12; ++f)
+    for (int ch = 0; ch < 3; ++ch)
+      b.face8[f][ch] = sat(b.face[f][ch]);
+  return b;
+}
+
+inline bool FisheyeRenderer::hit(const BoxRay& b, float ex, float ey, float ez, float& t, int& face)
+{
+  const float d[3] = { b.M(0, 0) * ex + b.M(0, 1) * ey + b.M(0, 2) * ez, b.M(1, 0) * ex + b.M(1, 1) * ey + b.M(1, 2) * ez,
+                       b.M(2, 0) * ex + b.M(2, 1) * ey + b.M(2, 2) * ez };
+  float tn = -INF, tf = INF;
+  int fn = 0, ff = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (d[a] == 0.0f)
+    {
+      if (b.lo[a] > 0 || b.hi[a] < 0)
+        return false;
+      continue;
+    }
+    const float inv = 1.0f / d[a];
+    const bool pos = d[a] > 0;  // enters through the -side plane
+    const float te = (pos ? b.lo[a] : b.hi[a]) * inv, tx = (pos ? b.hi[a] : b.lo[a]) * inv;
+    if (te > tn)
+    {
+      tn = te;
+      fn = 2 * a + (pos ? 1 : 0);
+    }
+    if (tx < tf)
+    {
+      tf = tx;
+      ff = 2 * a + (pos ? 0 : 1);
+    }
+  }
+  if (tn > tf || tf <= 0)
+    return false;
+  if (tn > 0)
+  {
+    t = tn;
+    face = fn;
+  }
+  else  // the camera is inside: the inside of the exit face
+  {
+    t = tf;
+    face = 6 + ff;
+  }
+  return true;
+}
+
+void FisheyeRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_T_world, const Spans& sp, cv::Mat& bgr,
+                              bool transparent)
+{
+  const BoxRay b = boxRay(box, cam_T_world, transparent);
   const float alpha = static_cast<float>(p_.wing_alpha);
-  for (int r = rect.y; r < rect.y + rect.height; ++r)
+  // Raw pointers: the byte stores into the image may alias anything reached through `this`.
+  const float *RX = rx_.data(), *RY = ry_.data(), *RZ = rz_.data();
+  const uint8_t* mask = mask_.data();
+  float* tbuf = tbuf_.data();
+  const int w = w_;
+  for (int r = sp.r0; r <= sp.r1; ++r)
   {
     uint8_t* row = bgr.ptr<uint8_t>(r);
-    for (int c = rect.x; c < rect.x + rect.width; ++c)
+    const int c1 = sp.hi[r - sp.r0];
+    for (int c = sp.lo[r - sp.r0]; c <= c1; ++c)
     {
-      const size_t i = size_t(r) * w_ + c;
-      if (!mask_[i])
-        continue;
-      const float d[3] = { M(0, 0) * rx_[i] + M(0, 1) * ry_[i] + M(0, 2) * rz_[i],
-                           M(1, 0) * rx_[i] + M(1, 1) * ry_[i] + M(1, 2) * rz_[i],
-                           M(2, 0) * rx_[i] + M(2, 1) * ry_[i] + M(2, 2) * rz_[i] };
-      float tn = -INF, tf = INF;
-      int fn = 0, ff = 0;
-      bool miss = false;
-      for (int a = 0; a < 3; ++a)
-      {
-        if (d[a] == 0.0f)
-        {
-          if (lo[a] > 0 || hi[a] < 0)
-          {
-            miss = true;
-            break;
-          }
-          continue;
-        }
-        const float inv = 1.0f / d[a];
-        const float t1 = lo[a] * inv, t2 = hi[a] * inv;  // -side and +side planes
-        const bool pos = d[a] > 0;                       // enters through the -side
-        const float te = pos ? t1 : t2, tx = pos ? t2 : t1;
-        if (te > tn)
-        {
-          tn = te;
-          fn = 2 * a + (pos ? 1 : 0);
-        }
-        if (tx < tf)
-        {
-          tf = tx;
-          ff = 2 * a + (pos ? 0 : 1);
-        }
-      }
-      if (miss || tn > tf || tf <= 0)
-        continue;
-      const bool inside = tn <= 0;
-      const float t = inside ? tf : tn;
-      if (t >= tbuf_[i])
+      const size_t i = size_t(r) * w + c;
+      float t;
+      int f;
+      if (!mask[i] || tbuf[i] <= b.t_min || !hit(b, RX[i], RY[i], RZ[i], t, f) || t >= tbuf[i])
         continue;
       uint8_t* px = row + 3 * c;
       if (transparent)
       {
         for (int ch = 0; ch < 3; ++ch)
-          px[ch] = sat((1 - alpha) * px[ch] + alpha * face[fn][ch]);
+          px[ch] = sat((1 - alpha) * px[ch] + alpha * b.face[f][ch]);
         continue;
       }
-      tbuf_[i] = t;
-      const float* col = inside ? face[6 + ff] : face[fn];
-      px[0] = sat(col[0]);
-      px[1] = sat(col[1]);
-      px[2] = sat(col[2]);
+      tbuf[i] = t;
+      px[0] = b.face8[f][0];
+      px[1] = b.face8[f][1];
+      px[2] = b.face8[f][2];
     }
+  }
+}
+
+void FisheyeRenderer::drawSelf(const Scene& scene, const Eigen::Isometry3d& cam_T_world, cv::Mat& bgr)
+{
+  // The own UAV's parts are rigid with the camera: their image changes only with the mount, so
+  // it is cached (ray length and box face per pixel) and rebuilt when their camera-frame pose changes.
+  std::vector<const Box*> parts;
+  std::vector<double> key;
+  for (const Box& b : scene.boxes)
+    if (b.self && b.material == Material::OPAQUE)
+    {
+      parts.push_back(&b);
+      const Eigen::Vector3d c = cam_T_world * b.centre;
+      const Eigen::Matrix3d R = cam_T_world.linear() * b.rotation;
+      key.insert(key.end(), c.data(), c.data() + 3);
+      key.insert(key.end(), R.data(), R.data() + 9);
+      key.insert(key.end(), b.half.data(), b.half.data() + 3);
+    }
+  if (parts.empty() || parts.size() > 255)
+    return;
+  bool same = key.size() == self_key_.size();
+  for (size_t k = 0; same && k < key.size(); ++k)
+    same = std::abs(key[k] - self_key_[k]) < 1e-6;
+  if (!same)
+  {
+    self_key_ = key;
+    self_t_.assign(size_t(w_) * h_, INF);
+    self_code_.assign(size_t(w_) * h_, 0);
+    for (size_t p = 0; p < parts.size(); ++p)
+    {
+      Spans sp;
+      if (!boxSpans(*parts[p], cam_T_world, sp))
+        continue;
+      const BoxRay b = boxRay(*parts[p], cam_T_world, false);
+      for (int r = sp.r0; r <= sp.r1; ++r)
+        for (int c = sp.lo[r - sp.r0]; c <= sp.hi[r - sp.r0]; ++c)
+        {
+          const size_t i = size_t(r) * w_ + c;
+          float t;
+          int f;
+          if (mask_[i] && hit(b, rx_[i], ry_[i], rz_[i], t, f) && t < self_t_[i])
+          {
+            self_t_[i] = t;
+            self_code_[i] = static_cast<uint16_t>(1 + 12 * p + f);
+          }
+        }
+    }
+  }
+  std::vector<BoxRay> rays;
+  rays.reserve(parts.size());
+  for (const Box* b : parts)
+    rays.push_back(boxRay(*b, cam_T_world, false));  // shading follows the sun
+  const uint16_t* codes = self_code_.data();
+  const float* self_t = self_t_.data();
+  float* tbuf = tbuf_.data();
+  const size_t n = self_code_.size();
+  for (size_t i = 0; i < n; ++i)
+  {
+    const uint16_t code = codes[i];
+    if (!code || self_t[i] >= tbuf[i])
+      continue;
+    tbuf[i] = self_t[i];
+    const uint8_t* col = rays[(code - 1) / 12].face8[(code - 1) % 12];
+    uint8_t* px = bgr.ptr<uint8_t>(int(i / w_)) + 3 * (i % w_);
+    px[0] = col[0];
+    px[1] = col[1];
+    px[2] = col[2];
   }
 }
 

@@ -1,5 +1,7 @@
 #include "wall_building/render/ground_texture.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -56,18 +58,30 @@ GroundTexture::GroundTexture(const GroundTextureParams& p, uint64_t seed) : p_(p
   const auto ripples = valueNoise(FINE0, 16, rng);
   const auto clumps = valueNoise(FINE0, 128, rng);
   const auto grain = valueNoise(FINE0, 256, rng);
-  fine0_.resize(size_t(FINE0) * FINE0);
-  for (size_t i = 0; i < fine0_.size(); ++i)
-    fine0_[i] = static_cast<float>(1.0 + p_.fine_contrast * (0.35 * ripples[i] + 0.35 * clumps[i] + 0.3 * grain[i]));
-  fine1_.assign(size_t(FINE1) * FINE1, 0.0f);
+  auto quantise = [](double v) { return static_cast<uint8_t>(std::lround(std::max(-1.0, std::min(1.0, v)) * 127.0 + 128.0)); };
+  std::vector<double> fine(size_t(FINE0) * FINE0);
+  for (size_t i = 0; i < fine.size(); ++i)
+    fine[i] = 0.35 * ripples[i] + 0.35 * clumps[i] + 0.3 * grain[i];
+  fine0_.resize(fine.size());
+  for (size_t i = 0; i < fine.size(); ++i)
+    fine0_[i] = quantise(fine[i]);
+  std::vector<double> filtered(size_t(FINE1) * FINE1, 0.0);
   const int r = FINE0 / FINE1;
   for (int y = 0; y < FINE0; ++y)
     for (int x = 0; x < FINE0; ++x)
-      fine1_[size_t(y / r) * FINE1 + x / r] += fine0_[size_t(y) * FINE0 + x] / float(r * r);
+      filtered[size_t(y / r) * FINE1 + x / r] += fine[size_t(y) * FINE0 + x] / (r * r);
+  fine1_.resize(filtered.size());
+  for (size_t i = 0; i < filtered.size(); ++i)
+    fine1_[i] = quantise(filtered[i]);
   const auto broad = valueNoise(COARSE, 32, rng);  // ~4 m patches
   coarse_.resize(broad.size());
   for (size_t i = 0; i < broad.size(); ++i)
-    coarse_[i] = static_cast<float>(1.0 + p_.coarse_contrast * broad[i]);
+    coarse_[i] = quantise(broad[i]);
+  for (int v = 0; v < 256; ++v)
+  {
+    fine_lut_[v] = static_cast<float>(1.0 + p_.fine_contrast * (v - 128) / 127.0);
+    coarse_lut_[v] = static_cast<float>(1.0 + p_.coarse_contrast * (v - 128) / 127.0);
+  }
 }
 
 }  // namespace render

@@ -85,6 +85,7 @@ const Colour* brickColour(BodyType t, const SceneConfig& cfg)
 
 void addUavModel(const Eigen::Isometry3d& world_T_body, const SceneConfig& cfg, bool others, std::vector<Box>& out)
 {
+  const size_t first = out.size();
   const size_t n = std::min(cfg.leg_tops.size(), cfg.feet.size());
   for (size_t i = 0; i < n; ++i)
     out.push_back(segmentBox(world_T_body * cfg.leg_tops[i], world_T_body * cfg.feet[i], cfg.leg_width, cfg.uav_leg));
@@ -108,6 +109,9 @@ void addUavModel(const Eigen::Isometry3d& world_T_body, const SceneConfig& cfg, 
       out.push_back(arm);
     }
   }
+  if (!others)
+    for (size_t i = first; i < out.size(); ++i)
+      out[i].self = true;
 }
 
 Scene buildScene(const std::vector<Body>& bodies, const std::string& self_name, const SceneConfig& cfg)

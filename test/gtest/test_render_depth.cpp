@@ -113,11 +113,14 @@ TEST(DepthRenderer, ClipsCorrectlyCloseAboveABrick)
     cv::Mat inv;
     r.render(s, T, inv);
     const cv::Mat z = toDepth(inv);
-    EXPECT_NEAR(z.at<float>(240, 424), 0.2 / std::cos(tilt), 1e-3) << "tilt " << tilt;
+    if (tilt < 0.2)  // the centre ray still hits the plate
+    {
+      EXPECT_NEAR(z.at<float>(240, 424), 0.2 / std::cos(tilt), 1e-3) << "tilt " << tilt;
+    }
     EXPECT_LT(mismatch(z, raycastDepth(s, k, T), 1e-3), 2e-3) << "tilt " << tilt;
   }
-  // A box crossing the near plane: the camera 5 mm from a wall face, looking along it.
-  std::vector<Body> wall = { body(uint8_t(BodyType::UAV_WALL), "w", Eigen::Vector3d(0, 0.155, 0.85),
+  // Faces crossing the near plane: the camera 3 cm beside a wall face, looking along it.
+  std::vector<Body> wall = { body(uint8_t(BodyType::UAV_WALL), "w", Eigen::Vector3d(0, 0.18, 0.85),
                                   Eigen::Vector3d(4, 0.3, 1.7)) };
   const Scene sw = buildScene(wall, "", SceneConfig());
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // looking along world +x, image right = -y

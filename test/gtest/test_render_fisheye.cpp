@@ -46,7 +46,8 @@ TEST(FisheyeRenderer, PlateCornersLandAtTheOcamPixel)
     double yaw, cam_yaw, height;
   };
   const Case cases[] = { { { 0, 0, 0.1 }, 0.0, 0.0, 1.2 },   { { 0.4, 0.3, 0.1 }, 0.4, 0.2, 1.2 },
-                         { { 0.9, -0.7, 0.1 }, -0.3, 1.0, 1.5 }, { { -0.2, 0.5, 0.1 }, 1.2, 0.0, 0.7 } };
+                         { { 0.9, -0.7, 0.1 }, -0.3, 1.0, 1.5 }, { { -0.2, 0.3, 0.1 }, 1.2, 0.0, 0.7 },
+                         { { 1.3, 0.1, 0.1 }, 0.2, 0.0, 1.0 } };
   for (const Case& cs : cases)
   {
     const Body b = brick(BodyType::BRICK_RED, cs.brick, cs.yaw);

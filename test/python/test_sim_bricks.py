@@ -214,3 +214,13 @@ def test_same_seed_same_outcomes():
         return out
     assert outcomes(3) == outcomes(3)
     assert outcomes(3) != outcomes(4)
+
+
+def test_fast_fall_from_high_above_is_still_captured_by_the_channel():
+    f = world([in_channel(0.0, 0.0, 15.0)])
+    drop(f, 'b', (0.0, 0.0, -40.0))                 # ~43 m/s at the wall: 0.21 m per step,
+    #                                                 more than the 0.15 m entry window
+    ev = run(f)
+    b = f.by_id['b']
+    assert [e.kind for e in ev] == ['BRICK_ON_WALL']  # perfectly aligned: stays
+    assert b.box.cz == pytest.approx(1.8)

@@ -181,3 +181,18 @@ def test_held_brick_against_the_wall_top_pushes_up_and_tilts():
     assert inter.contact and inter.force[2] > -G
     # the support is at -x of the UAV: r x F with r_x < 0, F_z > 0 -> pitch torque > 0
     assert inter.torque[1] > 0.0
+
+
+def test_held_brick_on_a_sloped_wing_is_guided_toward_the_channel_axis():
+    roll = math.atan2(0.1, 0.075)                   # wing from 0.12 m (z 1.7) to 0.195 m (z 1.8)
+    wing = Box('wing', 'uav_wall_wing', (0.0, 0.1575, 1.75), 0.0, (4.0, 0.125, 0.01), roll=roll)
+    env = make_env([wing], bricks=[BrickInit('r', 'RED', (5.0, 0.0, 0.1), 0.0)])
+    grasp(env, x=5.0)
+    bottom = -0.32 - 0.006 - 0.2
+    # brick centre 0.05 m toward the wing: its +y bottom edge (lat 0.15) meets the slope at 1.74 m
+    st = state(0.0, 0.05, 1.745 - bottom)
+    inter = env.interact('uav1', 0.0, st, DT)
+    assert inter.contact
+    assert inter.force[1] < 0.0 and inter.force[2] > -G     # pushed toward the axis and up
+    st = state(0.0, 0.0, 1.745 - bottom)                     # centred: clear of the wing
+    assert not env.interact('uav1', 0.0, st, DT).contact

@@ -189,3 +189,17 @@ def test_same_seed_same_trial_different_seed_different_outcomes():
     assert len(outcomes) > 1
     assert 'BRICK_BOUNCED' in ' '.join(' '.join(o) for o in outcomes)
     assert 'BRICK_ON_WALL' in ' '.join(' '.join(o) for o in outcomes)
+
+
+def test_a_uav_does_not_see_its_own_sphere():
+    env = make_env()
+    s = Script(env)
+    s.others['uav2'] = state((25.0, 10.0, 3.0))
+    s.step(state((30.0, 10.0, 3.0)))
+    # RealSense-like mount 0.33 m from uav2's origin, looking at the UAV's centre and beyond
+    o = (25.23, 9.77, 2.92)
+    d = env.raycast(o, (-0.23, 0.23, -0.3), 40.0)
+    assert d == pytest.approx(2.92 / 0.3 * math.sqrt(0.23 ** 2 * 2 + 0.09), rel=1e-6)  # ground
+    # the same ray from 3 m away hits uav2's sphere
+    assert env.raycast((25.0, 7.0, 3.0), (0.0, 1.0, 0.0), 40.0) == \
+        pytest.approx(3.0 - PARAMS['raycast']['uav_radius'])

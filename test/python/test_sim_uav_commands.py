@@ -77,7 +77,7 @@ def test_takeoff_and_land_state_sequence(params, frames):
     assert f.states == ['LANDED', 'TAKING_OFF', 'FLYING', 'LANDING', 'LANDED']
     f.run(2.0)
     assert u.truth.position[2] == pytest.approx(0.42, abs=0.01)
-    assert u.af.thrust() == pytest.approx(4 * u.af.f_idle, rel=0.01)      # motors idle
+    assert u.af.thrust() < 1e-6 and u.diagnostics()['motors'] == 'OFF'   # disarmed on touch-down
     assert all(s in STATES for s in f.states)
     assert u.takeoff()[0]                                                 # and again
     f.until('FLYING')
@@ -199,7 +199,8 @@ def test_headings_are_wrapped(params, frames):
     assert u.goto(u.estimate()['position'], 4.0)[0]
     assert u.diagnostics()['reference'][1] == pytest.approx(4.0 - 2 * math.pi)
     f.run(6.0)
-    assert math.atan2(u.truth.rotation[1, 0], u.truth.rotation[0, 0]) == pytest.approx(4.0 - 2 * math.pi, abs=0.02)
+    heading = math.atan2(u.truth.rotation[1, 0], u.truth.rotation[0, 0])
+    assert heading == pytest.approx(4.0 - 2 * math.pi, abs=0.02)
 
 
 def _flight_log(params, frames, seed):

@@ -8,6 +8,7 @@
  */
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -45,7 +46,16 @@ public:
   /// message buffer).  `world_T_cam` is the optical frame's pose in the world.
   void render(const Scene& scene, const Eigen::Isometry3d& world_T_cam, cv::Mat& bgr);
 
-  /// Pixel rectangle that holds every pixel whose ray can hit `box` (false: none does).
+  /// Pixels whose ray can hit `box`, per row r0..r1 the columns lo[r - r0]..hi[r - r0].
+  struct Spans
+  {
+    int r0 = 0, r1 = -1;
+    std::vector<int> lo, hi;
+    void full(int w, int h);
+  };
+  /// Every pixel whose ray can hit `box` lies in `spans` (false: no pixel does).
+  bool boxSpans(const Box& box, const Eigen::Isometry3d& cam_T_world, Spans& spans) const;
+  /// Bounding rectangle of boxSpans.
   bool boxRect(const Box& box, const Eigen::Isometry3d& cam_T_world, cv::Rect& rect) const;
 
   /// Testing aid: test every box against every pixel (no rectangles).
@@ -63,8 +73,24 @@ public:
   }
 
 private:
+  /// A box prepared for ray tests: camera ray -> box frame, slab bounds relative to the camera,
+  /// nearest possible ray length, face colours (outside 0-5, inside 6-11).
+  struct BoxRay
+  {
+    Eigen::Matrix3f M;
+    float lo[3], hi[3];
+    float t_min;
+    float face[12][3];     ///< BGR, exposure gain included
+    uint8_t face8[12][3];
+  };
+  BoxRay boxRay(const Box& box, const Eigen::Isometry3d& cam_T_world, bool transparent) const;
+  /// Ray (ex, ey, ez) (camera frame, unit) against the box: ray length t [m] and face index of
+  /// the nearest hit.
+  static bool hit(const BoxRay& b, float ex, float ey, float ez, float& t, int& face);
+  void groundDistance(const Scene& scene, const Eigen::Isometry3d& world_T_cam);
   void drawBackground(const Scene& scene, const Eigen::Isometry3d& world_T_cam, cv::Mat& bgr);
-  void drawBox(const Box& box, const Eigen::Isometry3d& cam_T_world, const cv::Rect& rect, cv::Mat& bgr,
+  void drawSelf(const Scene& scene, const Eigen::Isometry3d& cam_T_world, cv::Mat& bgr);
+  void drawBox(const Box& box, const Eigen::Isometry3d& cam_T_world, const Spans& spans, cv::Mat& bgr,
                bool transparent);
   float shade(const Eigen::Vector3d& normal_world) const;
 
@@ -73,7 +99,17 @@ private:
   int w_, h_;
   std::vector<float> rx_, ry_, rz_;  ///< unit ray of every pixel, optical frame
   std::vector<uint8_t> mask_;        ///< 1 inside the lens circle
+  std::vector<uint8_t> mask3_;       ///< mask_ per colour byte
+  std::vector<std::array<uint8_t, 3>> sand_lut_;  ///< BGR of (fine texel / 4, coarse texel / 16)
   std::vector<float> tbuf_;          ///< ray length of the nearest surface [m]
+  std::vector<float> tground_;       ///< ray length to the ground [m] (inf: sky)
+  std::vector<std::pair<double, size_t>> order_;  ///< opaque boxes by distance
+  Spans spans_;
+  mutable std::vector<Eigen::Vector2d> scratch_pts_;
+  mutable std::vector<int> scratch_ends_;
+  std::vector<double> self_key_;     ///< camera-frame poses of the cached own-UAV parts
+  std::vector<float> self_t_;        ///< their ray length per pixel [m]
+  std::vector<uint16_t> self_code_;  ///< 1 + 12 part + face per pixel, 0 = none
   std::vector<int8_t> noise_;        ///< pre-drawn sensor noise
   GroundTexture texture_;
   std::mt19937_64 rng_;

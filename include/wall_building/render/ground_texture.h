@@ -33,35 +33,68 @@ class GroundTexture
 public:
   GroundTexture(const GroundTextureParams& p, uint64_t seed);
 
-  /// Brightness factor (about 1) of the sand at world (x, y) [m] for a pixel footprint [m].
-  inline float factor(double x, double y, double footprint) const
+  /// Raw view of the textures for inner loops (plain pointers the compiler can keep in registers).
+  struct View
   {
-    float f = 1.0f;
-    if (footprint < 0.025)
-      f = fine0_[lookup(x, y, 100.0, FINE0)];
-    else if (footprint < 0.1)
-      f = fine1_[lookup(x, y, 25.0, FINE1)];
-    return f * coarse_[lookup(x, y, 2.0, COARSE)];
+    const uint8_t *fine0_tex, *fine1_tex, *coarse_tex;
+    /// Fine texel (0..255, 128 = mean) at world (x, y) [m] for a pixel footprint [m].
+    inline uint8_t fine(float x, float y, float footprint) const
+    {
+      if (footprint < 0.025f)
+        return fine0_tex[lookup(x, y, 100.0f, FINE0)];
+      if (footprint < 0.1f)
+        return fine1_tex[lookup(x, y, 25.0f, FINE1)];
+      return 128;
+    }
+    /// Coarse texel (0..255, 128 = mean) at world (x, y) [m].
+    inline uint8_t coarse(float x, float y) const
+    {
+      return coarse_tex[lookup(x, y, 2.0f, COARSE)];
+    }
+  };
+  /// Usable for |x|, |y| < 1e6 m.
+  View view() const
+  {
+    return View{ fine0_.data(), fine1_.data(), coarse_.data() };
+  }
+  /// Brightness factors of texels.
+  float fineFactor(uint8_t v) const
+  {
+    return fine_lut_[v];
+  }
+  float coarseFactor(uint8_t v) const
+  {
+    return coarse_lut_[v];
+  }
+  /// Brightness factor (about 1) of the sand at world (x, y) [m] for a pixel footprint [m].
+  float factor(float x, float y, float footprint) const
+  {
+    const View v = view();
+    return fine_lut_[v.fine(x, y, footprint)] * coarse_lut_[v.coarse(x, y)];
   }
   const Colour& sand() const
   {
     return p_.sand;
   }
 
+  /// Texel index of (x, y) in a tile of n x n texels (n a power of 2) at `per_m` texels per
+  /// metre; |x|, |y| * per_m must fit an int.
+  static inline size_t lookup(float x, float y, float per_m, int n)
+  {
+    const float sx = x * per_m, sy = y * per_m;
+    int ix = static_cast<int>(sx), iy = static_cast<int>(sy);
+    ix -= sx < ix;  // floor
+    iy -= sy < iy;
+    return static_cast<size_t>(iy & (n - 1)) * n + static_cast<size_t>(ix & (n - 1));
+  }
   static constexpr int FINE0 = 512;   ///< texels of the fine tile (1 cm)
   static constexpr int FINE1 = 128;   ///< texels of its 4 x 4 filtered version (4 cm)
   static constexpr int COARSE = 256;  ///< texels of the coarse tile (0.5 m)
 
 private:
-  /// Texel index of (x, y) in a tile of n x n texels (n a power of 2) at `per_m` texels per metre.
-  static inline size_t lookup(double x, double y, double per_m, int n)
-  {
-    const int64_t ix = static_cast<int64_t>(std::floor(x * per_m)) & (n - 1);
-    const int64_t iy = static_cast<int64_t>(std::floor(y * per_m)) & (n - 1);
-    return static_cast<size_t>(iy * n + ix);
-  }
   GroundTextureParams p_;
-  std::vector<float> fine0_, fine1_, coarse_;
+  std::vector<uint8_t> fine0_, fine1_, coarse_;  ///< noise in [-1, 1] as 0..255 (128 = 0)
+  float fine_lut_[256], coarse_lut_[256];         ///< texel -> brightness factor
 };
 
 }  // namespace render

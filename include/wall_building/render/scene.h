@@ -65,6 +65,8 @@ struct Box
   Eigen::Vector3d half = Eigen::Vector3d::Zero();          ///< half extents [m], all > 0
   Colour colour;
   Material material = Material::OPAQUE;
+  /// Rigid with the cameras (the own UAV's legs and gripper): the fish-eye caches its image.
+  bool self = false;
 };
 
 /// A flat rectangle painted on the ground (z = 0).
@@ -124,7 +126,8 @@ struct SceneConfig
 /// (a carried brick is an ordinary body of the list).  Bodies with a non-positive size are skipped.
 Scene buildScene(const std::vector<Body>& bodies, const std::string& self_name, const SceneConfig& cfg);
 
-/// Adds the legs and gripper of a UAV with body pose `world_T_body`; `others` adds frame and arms.
+/// Adds the legs and gripper of a UAV with body pose `world_T_body`; `others` adds frame and
+/// arms, else (the cameras' own UAV) the boxes are marked `self`.
 void addUavModel(const Eigen::Isometry3d& world_T_body, const SceneConfig& cfg, bool others,
                  std::vector<Box>& out);
 

@@ -231,50 +231,62 @@ def _rows_of(across, idx, gap):
     return [idx[g] for g in gaps_1d(across[idx], gap)]
 
 
-def relabel_rows(bricks, across, labels, params, warnings):
-    """Fix colour labels row by row (labels: list of colour per brick, changed in place).
+def _foreign_votes(bricks, rows, colour):
+    foreign = Counter()
+    for k in rows:
+        for c, v in bricks[k].votes.items():
+            if c != colour:
+                foreign[c] += v
+    return foreign
 
-    A colour with more rows than the layout has (EXPECTED_ROWS) holds a row of another colour when
-    that row's majority share is clearly lower than the colour's other rows, or a missing colour
-    has votes in it: that row is relabelled to the missing colour, or dropped (label None)."""
+
+def relabel_rows(bricks, across, labels, params, warnings):
+    """Fix colour labels row by row (labels: colour per brick, changed in place and returned).
+
+    Only a colour with more rows than the layout has (EXPECTED_ROWS) is examined; its rows are
+    taken in order of increasing vote share.  A row with >= relabel_min_votes of its votes for
+    another colour that is missing a row, or whose other bricks lie in this same row, is relabelled
+    to that colour (blue read as green, Sec. 8.1); else a row with less than row_min_share of its
+    own colour's votes is dropped (label None).  Rows that remain beyond the layout's count are kept
+    with a warning: nothing tells which of them is mislabelled."""
+    p = params
     for colour in sorted(set(labels) - {None}):
         idx = np.array([k for k, c in enumerate(labels) if c == colour])
-        rows = _rows_of(across, idx, params.row_gap)
-        extra = len(rows) - EXPECTED_ROWS.get(colour, 0)
-        if extra <= 0:
+        rows = _rows_of(across, idx, p.row_gap)
+        if len(rows) <= EXPECTED_ROWS.get(colour, 0):
             continue
         share = [float(np.mean([bricks[k].votes.get(colour, 0.0) / bricks[k].total for k in r]))
                  for r in rows]
-        order = sorted(range(len(rows)), key=lambda r: (-share[r], -len(rows[r])))
-        keep, suspects = order[:len(order) - extra], order[len(order) - extra:]
-        for r in suspects:
-            foreign = Counter()
-            for k in rows[r]:
-                for c, v in bricks[k].votes.items():
-                    if c != colour:
-                        foreign[c] += v
-            present = Counter(lab for lab in labels if lab is not None)
-            missing = [c for c in foreign if present.get(c, 0) == 0 or
-                       len(_rows_of(across, np.array([k for k, lab in enumerate(labels) if lab == c]),
-                                    params.row_gap)) < EXPECTED_ROWS.get(c, 0)]
+        left = len(rows)
+        for r in sorted(range(len(rows)), key=lambda r: (share[r], len(rows[r]))):
+            foreign = _foreign_votes(bricks, rows[r], colour)
             total = sum(bricks[k].total for k in rows[r])
-            best = max(missing, key=lambda c: foreign[c]) if missing else None
-            clear = share[r] < min(share[q] for q in keep) - 0.1
-            if best is not None and foreign[best] >= 0.15 * total:
+            centre = float(np.mean(across[rows[r]]))
+            best = None
+            for c in sorted(foreign, key=lambda c: (-foreign[c], c)):
+                if foreign[c] < p.relabel_min_votes * total:
+                    break
+                others = np.array([k for k, lab in enumerate(labels) if lab == c])
+                if len(others) == 0 or np.any(np.abs(across[others] - centre) <= p.row_gap) or \
+                        len(_rows_of(across, others, p.row_gap)) < EXPECTED_ROWS.get(c, 0):
+                    best = c
+                    break
+            if best is not None:
                 for k in rows[r]:
                     labels[k] = best
                 warnings.append('a row of %d %s-labelled bricks relabelled %s (%.0f%% %s votes: %s '
-                                'read as %s)' % (len(rows[r]), colour, best, 100 * foreign[best] / total,
-                                                 best, best, colour))
-            elif clear:
+                                'read as %s)' % (len(rows[r]), colour, best,
+                                                 100 * foreign[best] / total, best, best, colour))
+                left -= 1
+            elif share[r] < p.row_min_share:
                 for k in rows[r]:
                     labels[k] = None
                 warnings.append('dropped a row of %d %s bricks (only %.0f%% %s votes)'
                                 % (len(rows[r]), colour, 100 * share[r], colour))
-            else:
-                warnings.append('%s: %d brick rows found, %d expected; all kept (cannot tell a '
-                                'mislabelled row)' % (colour, len(rows), EXPECTED_ROWS.get(colour, 0)))
-                break
+                left -= 1
+        if left > EXPECTED_ROWS.get(colour, 0):
+            warnings.append('%s: %d brick rows found, %d expected; kept (no vote tells a '
+                            'mislabelled row)' % (colour, left, EXPECTED_ROWS.get(colour, 0)))
     return labels
 
 

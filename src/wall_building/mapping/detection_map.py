@@ -31,7 +31,7 @@ from .kalman import AXIAL, LinearKalman, axial_diff, wrap_axial, weighted_state_
 BRICK_RED, BRICK_GREEN, BRICK_BLUE, BRICK_ORANGE, WALL = 1, 2, 3, 4, 10   # = Body.TYPE_*
 BRICK_TYPE_IDS = {BRICK_RED: 'RED', BRICK_GREEN: 'GREEN', BRICK_BLUE: 'BLUE', BRICK_ORANGE: 'ORANGE'}
 TYPE_OF_COLOUR = {v: k for k, v in BRICK_TYPE_IDS.items()}
-TYPE_NAMES = dict(BRICK_TYPE_IDS, **{WALL: 'WALL'})
+TYPE_NAMES = {**BRICK_TYPE_IDS, WALL: 'WALL'}
 COLOUR, DEPTH, FUSED = 0, 1, 2                                           # Detection.source
 
 BRICK_KINDS = (None, None, None, AXIAL)
@@ -265,36 +265,41 @@ class DetectionMap:
         return h
 
     # --- periodic merge (Sec. 5.4) ---------------------------------------------------------------
-    def _mergeable(self, a, b):
+    def _merge_pairs(self, X, typ):
+        """(distance, i, j) for i < j of mergeable hypotheses with states X (K, n) of one type:
+        bricks within brick_merge_distance / brick_merge_dz, walls passing the association test
+        both ways (each projected onto the other)."""
         p = self.p
-        if a.type != b.type:
-            return False
-        xa, xb = a.kf.x, b.kf.x
-        if a.type == WALL:
-            for s, t in ((xa, xb), (xb, xa)):
-                lat, dh, ov = segment_match(s[:2], s[3], s[4], t)
-                if not (lat[0] <= p.wall_gate_lateral and dh[0] <= p.wall_gate_heading
-                        and ov[0] >= p.wall_min_overlap):
-                    return False
-            return True
-        return (math.hypot(xa[0] - xb[0], xa[1] - xb[1]) <= p.brick_merge_distance
-                and abs(xa[2] - xb[2]) <= p.brick_merge_dz)
+        K = len(X)
+        if typ == WALL:
+            ok = np.zeros((K, K), dtype=bool)
+            for i in range(K):
+                lat, dh, ov = segment_match(X[i, :2], X[i, 3], X[i, 4], X)
+                ok[i] = (lat <= p.wall_gate_lateral) & (dh <= p.wall_gate_heading) & \
+                    (ov >= p.wall_min_overlap)
+            ok &= ok.T
+            ii, jj = np.nonzero(np.triu(ok, 1))
+        else:                                   # in row blocks: memory O(block x K)
+            ii, jj = [], []
+            for i0 in range(0, K, 512):
+                B = X[i0:i0 + 512]
+                ok = (np.hypot(B[:, None, 0] - X[None, :, 0], B[:, None, 1] - X[None, :, 1])
+                      <= p.brick_merge_distance) & (np.abs(B[:, None, 2] - X[None, :, 2]) <= p.brick_merge_dz)
+                a, j = np.nonzero(ok)
+                keep = a + i0 < j
+                ii.extend(a[keep] + i0)
+                jj.extend(j[keep])
+        return [(float(np.hypot(*(X[i, :2] - X[j, :2]))), int(i), int(j)) for i, j in zip(ii, jj)]
 
     def merge(self):
         """Merge every pair of nearby hypotheses of one type (bricks within brick_merge_distance,
         walls passing the association test both ways), closest pairs first, combining states and
         covariances in the ratio of their measurement counts.  Returns the number of merges."""
         merged = 0
-        for typ in set(h.type for h in self._hyps.values()):
+        for typ in sorted(set(h.type for h in self._hyps.values())):
             while True:
                 hs = self._candidates(typ)
-                if len(hs) < 2:
-                    break
-                X = np.array([h.kf.x for h in hs])
-                pairs = []
-                for i, j in self._near_pairs(X, typ):
-                    if self._mergeable(hs[i], hs[j]):
-                        pairs.append((float(np.hypot(*(X[i, :2] - X[j, :2]))), i, j))
+                pairs = self._merge_pairs(np.array([h.kf.x for h in hs]), typ) if len(hs) > 1 else []
                 if not pairs:
                     break
                 used = set()
@@ -305,19 +310,6 @@ class DetectionMap:
                     self._combine(hs[i], hs[j])
                     merged += 1
         return merged
-
-    def _near_pairs(self, X, typ):
-        """Index pairs (i < j) whose centres are close enough to be worth the full test."""
-        p = self.p
-        r = p.wall_max_length if typ == WALL else p.brick_merge_distance
-        out = []
-        for i0 in range(0, len(X), 256):
-            D = np.hypot(X[i0:i0 + 256, None, 0] - X[None, :, 0], X[i0:i0 + 256, None, 1] - X[None, :, 1])
-            for a, j in zip(*np.nonzero(D <= r)):
-                i = i0 + int(a)
-                if i < j:
-                    out.append((i, int(j)))
-        return out
 
     def _combine(self, a, b):
         """Fold hypothesis b into a (weights = measurement counts) and delete b."""

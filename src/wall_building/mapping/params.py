@@ -74,6 +74,8 @@ class BrickTopologyParams:
     stack_size_tolerance: float = _p('m', 0.0, 50.0)
     stack_pad: float = _p('m', 0.0, 5.0)
     row_gap: float = _p('m', 0.01, 5.0)
+    relabel_min_votes: float = _p('-', 0.0, 1.0)
+    row_min_share: float = _p('-', 0.0, 1.0)
     min_line_bricks: int = _p('-', 1, 1000, int)
     gmm_seed: int = _p('-', 0, 2 ** 31 - 1, int)
     gmm_inits: int = _p('-', 1, 100, int)

@@ -16,4 +16,23 @@ from .plan_state import PlanState
 
 __all__ = ['ScanParams', 'ScanPlan', 'coverage', 'plan_scan', 'shrink_convex', 'MapLine',
            'MissionMap', 'PlanItem', 'SplitParams', 'TeamPlan', 'UavPlan', 'map_from_arena',
-           'split_tasks', 'PlanState']
+           'split_tasks', 'PlanState', 'load_planning_config']
+
+
+def load_planning_config(path=None):
+    """(ScanParams, SplitParams, plan_state kwargs) from a planning YAML file (default: the
+    package's config/planning.yaml); unknown sections or keys raise ValueError."""
+    import os
+    import yaml
+    if path is None:
+        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..',
+                            'config', 'planning.yaml')
+    with open(path) as f:
+        d = yaml.safe_load(f) or {}
+    bad = set(d) - {'scan', 'split', 'plan_state'}
+    if bad:
+        raise ValueError('%s: unknown section(s) %s' % (path, sorted(bad)))
+    st = dict(d.get('plan_state') or {})
+    if set(st) - {'ban_time', 'max_attempts'}:
+        raise ValueError('%s: unknown plan_state key(s) %s' % (path, sorted(set(st) - {'ban_time', 'max_attempts'})))
+    return ScanParams.from_dict(d.get('scan')), SplitParams.from_dict(d.get('split')), st

@@ -182,6 +182,7 @@ class PlanState:
                 'abandoned': [i for i, s in self.status.items() if s == ABANDONED],
                 'attempts': {i: n for i, n in self.attempts.items() if n},
                 'current': self.current, 'holding': bool(self.holding),
+                'deferred': sorted(self.deferred),
                 'used': {c: sorted(v) for c, v in sorted(self.used.items()) if v},
                 'bans': [{'colour': c, 'index': j, 'until': float(t)}
                          for (c, j), t in sorted(self.bans.items())]}
@@ -227,6 +228,7 @@ class PlanState:
         for i, n in (d.get('attempts') or {}).items():
             if i in st.attempts:
                 st.attempts[i] = int(n)
+        st.deferred = {i for i in d.get('deferred') or [] if st.status.get(i) == PENDING}
         cur = d.get('current')
         if cur in st.status and st.status[cur] == PENDING:
             st.current = cur          # a held brick is not held any more after a restart

@@ -246,16 +246,20 @@ def _zigzag(poly_s, params, first_dir):
 def _sample(prims, ds, v_scan, a_lat):
     """Dense samples: points (N, 2), speed limit (N,) of the path's curvature."""
     pts, vlim = [], []
+    prev = v_scan
     for p in prims:
         n = max(1, int(math.ceil(_prim_length(p) / ds)))
         u = np.arange(n) / n
         if p[0] == 'line':
             pts.append(p[1] + u[:, None] * (p[2] - p[1]))
-            vlim.append(np.full(n, v_scan))
+            vl = np.full(n, v_scan)
         else:
             ang = p[3] + u * p[4]
             pts.append(p[1] + p[2] * np.stack([np.cos(ang), np.sin(ang)], axis=1))
-            vlim.append(np.full(n, min(v_scan, math.sqrt(a_lat * p[2]))))
+            vl = np.full(n, min(v_scan, math.sqrt(a_lat * p[2])))
+        vl[0] = min(vl[0], prev)            # a joint belongs to both primitives
+        prev = vl[-1]
+        vlim.append(vl)
     last = prims[-1]
     end = last[2] if last[0] == 'line' else last[1] + last[2] * np.array(
         [math.cos(last[3] + last[4]), math.sin(last[3] + last[4])])

@@ -200,10 +200,16 @@ class Codec:
                          bytes(payload)))
         return body + self._mac(body)
 
-    def decode(self, data, now):
-        """Packet from bytes received at receiver clock now [s]; raises DecodeError."""
+    @property
+    def max_frame(self):
+        """Largest packet accepted over TCP [bytes]: a max_message payload plus headers."""
+        return self.max_message + self.max_message // 100 + 65536
+
+    def decode(self, data, now, stream=False):
+        """Packet from bytes received at receiver clock now [s] (stream: a TCP frame, limited by
+        max_frame instead of max_datagram); raises DecodeError."""
         n = len(data)
-        if n > self.max_datagram:
+        if n > (self.max_frame if stream else self.max_datagram):
             raise DecodeError('oversize', '%d bytes' % n)
         if n < MIN_PACKET:
             raise DecodeError('short', '%d bytes' % n)

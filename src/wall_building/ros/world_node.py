@@ -34,6 +34,11 @@ class WorldNode:
         if not arena_file:
             raise ValueError('~arena: required (path of an arena YAML file)')
         self.seed = int(rospy.get_param('~seed', 0))
+        self.wait_for = rospy.get_param('~lockstep_wait_for', [])
+        if isinstance(self.wait_for, str):
+            self.wait_for = [n for n in self.wait_for.replace(',', ' ').split() if n]
+        if not isinstance(self.wait_for, list) or not all(isinstance(n, str) for n in self.wait_for):
+            raise ValueError(f'~lockstep_wait_for: {self.wait_for!r} is not a list of node names')
         arena = load_arena(arena_file)
         n = int(rospy.get_param('~num_uavs', len(self.p['uav_names'])))
         if not 1 <= n <= len(self.p['uav_names']):
@@ -65,8 +70,9 @@ class WorldNode:
 
     def run(self):
         dt, rtf = self.world.dt, self.p['max_real_time_factor']
-        start_real, start_sim = time.monotonic(), self.world.t
         self._publish(force=True)
+        self._wait_for_registration()
+        start_real, start_sim = time.monotonic(), self.world.t
         while not rospy.is_shutdown():
             t_next = self.world.t + dt
             self._wait_for_consumers(t_next)
@@ -81,12 +87,33 @@ class WorldNode:
                 self._publish_event(e)
             self._publish()
 
+    def _wait_for_registration(self):
+        """Hold sim time at its start until every consumer of ~lockstep_wait_for has registered,
+        so that a run with lockstepped clients is repeatable from t = 0."""
+        if not self.wait_for:
+            return
+        rospy.loginfo('sim_world: holding t=0 until lockstep consumers %s register', self.wait_for)
+        deadline = time.monotonic() + self.lockstep.timeout
+        while not rospy.is_shutdown():
+            missing = [n for n in self.wait_for if n not in self.lockstep.consumers()]
+            if not missing:
+                return
+            if time.monotonic() > deadline:
+                rospy.logerr('sim_world: lockstep consumers %s did not register within %.0f s; starting '
+                             'anyway: this run is not repeatable', missing, self.lockstep.timeout)
+                return
+            time.sleep(0.01)
+
     def _wait_for_consumers(self, t_next):
         t0 = time.monotonic()
         while not rospy.is_shutdown():
-            blockers = self.lockstep.wait(t_next, 0.5)
+            blockers = self.lockstep.wait(t_next, 0.25)
             if not blockers:
                 break
+            # A message published while a subscriber's connection was still being set up is lost;
+            # a consumer waiting for it would wait forever.  So, while blocked, re-publish the
+            # current state (same stamps) every 0.25 s of real time.
+            self._publish(force=True)
             gone = self.lockstep.expire(t_next, time.monotonic())
             for name in gone:
                 rospy.logerr('sim_world: lockstep consumer %r silent for %.1f s: dropped; this run is '

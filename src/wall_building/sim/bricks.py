@@ -202,7 +202,8 @@ class BrickField:
 
     # --- queries ---------------------------------------------------------------------------
     def support_under(self, b, below, exclude=None):
-        """(top z [m], item or None) of the highest support under brick b's centre with top <= below."""
+        """(top z [m], item or None) of the highest support under brick b's centre whose top is at
+        most ``below`` [m]."""
         x, y = b.box.cx, b.box.cy
         best, item = 0.0, None
         for it in self.grid.at(x, y):
@@ -257,14 +258,14 @@ class BrickField:
             b.vz -= self.g * dt
             box.set_pose((box.cx + b.vx * dt, box.cy + b.vy * dt, box.cz + b.vz * dt), box.heading)
             b.version += 1
-            if b.bounced < 0 and self._channel_capture(b, t, events):
+            if b.bounced < 0 and self._channel_capture(b, prev_bottom, t, events):
                 continue
             sup, item = self.support_under(b, prev_bottom + self.support_eps, exclude=b)
             if box.zmin <= sup:
                 self._land(b, sup, item, t, events)
         return events
 
-    def _channel_capture(self, b, t, events):
+    def _channel_capture(self, b, prev_bottom, t, events):
         box = b.box
         for ch in self.channels:
             along, lat = ch.local(box.cx, box.cy)
@@ -275,8 +276,8 @@ class BrickField:
             layer = 3 if top2 else (2 if below else 1)
             floor = ch.floor_z + (layer - 1) * b.height
             entry = floor if below else ch.floor_z + ch.wing_height
-            if not floor - 0.05 <= box.zmin <= entry:
-                continue
+            if box.zmin > entry or prev_bottom < floor - 0.05:
+                continue                          # not yet there / already below (beside) it
             psi = line_angle(box.heading, ch.heading)
             v = math.sqrt(b.vz * b.vz + 2.0 * self.g * max(0.0, box.zmin - floor))
             if layer == 3:
@@ -382,4 +383,5 @@ class BrickField:
         after = ' after bouncing off channel %d' % b.bounced if b.bounced >= 0 else ''
         b.bounced = -1
         events.append(SimEvent(t, 'BRICK_LANDED', b.last_uav, b.id, box.zmin,
-                               'on %s at (%.2f, %.2f, %.2f)%s' % (on, box.cx, box.cy, box.cz, after)))
+                               'on %s at (%.2f, %.2f, %.2f)%s'
+                               % (on, box.cx, box.cy, box.cz, after)))

@@ -29,7 +29,8 @@ def _floats(a):
 
 class Kin:
     """Plain-float snapshot of a RigidState: position p [m], rotation r (9 floats, row-major,
-    body -> world), velocity v [m/s] world, body rate wb [rad/s] and the same rate in world wx..wz."""
+    body -> world), velocity v [m/s] world, body rate wb [rad/s] and the same rate in world
+    wx..wz."""
     __slots__ = ('px', 'py', 'pz', 'r', 'vx', 'vy', 'vz', 'wb', 'wx', 'wy', 'wz')
 
     def __init__(self, state):
@@ -167,7 +168,8 @@ class ContactModel:
             else:
                 k, c, kt, ct, mu = self.cls[kind]
                 if kind == 'brick':
-                    k, c, kt, ct = k * brick_scale, c * brick_scale, kt * brick_scale, ct * brick_scale
+                    k, c = k * brick_scale, c * brick_scale
+                    kt, ct = kt * brick_scale, ct * brick_scale
                 fn = k * depth - c * vn
             if fn < 0.0:
                 fn = 0.0

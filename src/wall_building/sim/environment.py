@@ -87,6 +87,7 @@ class Environment:
             u.brick_scale = 1.0
             self.uavs[name] = u
         self._reach0 = {n: u.reach for n, u in self.uavs.items()}
+        self._own2 = max(self._reach0.values(), default=0.6) ** 2
         self._static_bodies = [self._static_body(b) for b in self.static]
         self._brick_cache = {}
         self.version = 0            # bumped by every step() in which any body moved
@@ -100,7 +101,8 @@ class Environment:
         bricks = []
         for fn in ('uav_bricks', 'ugv_bricks'):
             if hasattr(arena, fn):
-                bricks += [BrickInit(b.id, b.colour, b.center, b.heading) for b in getattr(arena, fn)()]
+                bricks += [BrickInit(b.id, b.colour, b.center, b.heading)
+                           for b in getattr(arena, fn)()]
         chans = [_as_channel(c, i) for i, c in enumerate(getattr(arena, 'channels', []))]
         return cls(boxes, bricks, chans, getattr(arena, 'border', None), uav_names, frames, params,
                    rng)
@@ -228,7 +230,8 @@ class Environment:
             for n, o in ((a, b), (b, a)):
                 u = self.uavs[n]
                 if not u.crashed:
-                    events.append(self._crash(u, t, d, o, 'collision with %s (%.2f m apart)' % (o, d)))
+                    events.append(self._crash(u, t, d, o,
+                                              'collision with %s (%.2f m apart)' % (o, d)))
                     if u.gripper.brick is not None and u.kin is not None:
                         self._held(u, u.kin, t, dt, events)
         if moved:
@@ -296,8 +299,8 @@ class Environment:
     def raycast(self, origin, direction, max_range):
         """Distance [m] from origin (3,) along direction (3,) (normalised here) to the first hit
         of the ground, a static box, a brick (also carried and falling ones) or another UAV's
-        sphere (``raycast.uav_radius``; spheres containing the origin are skipped); inf if none
-        within max_range [m]."""
+        sphere (``raycast.uav_radius``; a UAV whose origin is within its own reach, ~0.6 m, of the
+        ray's origin carries the sensor and is skipped); inf if none within max_range [m]."""
         ox, oy, oz = float(origin[0]), float(origin[1]), float(origin[2])
         dx, dy, dz = float(direction[0]), float(direction[1]), float(direction[2])
         n = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -335,8 +338,11 @@ class Environment:
                     best = d
             if r > 0.0 and u.pos is not None:
                 p = u.pos
+                ex, ey, ez = ox - p[0], oy - p[1], oz - p[2]
+                if ex * ex + ey * ey + ez * ez < self._own2:
+                    continue                  # the sensor is mounted on this UAV
                 d = G.ray_sphere(p[0], p[1], p[2], r, ox, oy, oz, dx, dy, dz, best)
-                if 0.0 < d < best:
+                if d < best:
                     best = d
         return best if best <= max_range else math.inf
 
@@ -409,5 +415,6 @@ def _as_channel(c, i):
         d = (4.0, 1.7, 0.24, 0.39, 0.10)
     return ChannelGeom(getattr(c, 'index', i), tuple(c.center)[:2], float(c.heading),
                        float(getattr(c, 'length', d[0])), float(getattr(c, 'floor_z', d[1])),
-                       float(getattr(c, 'floor_width', d[2])), float(getattr(c, 'mouth_width', d[3])),
+                       float(getattr(c, 'floor_width', d[2])),
+                       float(getattr(c, 'mouth_width', d[3])),
                        float(getattr(c, 'wing_height', d[4])))

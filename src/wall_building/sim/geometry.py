@@ -144,7 +144,8 @@ def _penetration_rolled(box, lx, ly, lz, dxf):
 
 
 def ray_box(box, ox, oy, oz, dx, dy, dz, max_range=INF):
-    """Distance [m] along a ray (origin o, unit direction d, world) to its first hit of a box, or inf.
+    """Distance [m] along a ray (origin o, unit direction d, world) to its first hit of a box
+    (inf if none).
 
     A ray starting inside the box hits at distance 0.
     """
@@ -153,14 +154,15 @@ def ray_box(box, ox, oy, oz, dx, dy, dz, max_range=INF):
     py, dyl = -s * rx + c * ry, -s * dx + c * dy
     if box.rolled:
         cr, sr = box.cr, box.sr
-        py, rz, dyl, dz = cr * py + sr * rz, -sr * py + cr * rz, cr * dyl + sr * dz, -sr * dyl + cr * dz
+        py, rz = cr * py + sr * rz, -sr * py + cr * rz
+        dyl, dz = cr * dyl + sr * dz, -sr * dyl + cr * dz
     return _slabs(((c * rx + s * ry, c * dx + s * dy, box.hx), (py, dyl, box.hy), (rz, dz, box.hz)),
                   max_range)
 
 
 def ray_obb(center, axes, half, ox, oy, oz, dx, dy, dz, max_range=INF):
-    """Like :func:`ray_box` for a box of any rotation: axes = three unit vectors (world) of the box's
-    x, y, z; half = half extents [m]."""
+    """Like :func:`ray_box` for a box of any rotation: axes = three unit vectors (world) of the
+    box's x, y, z; half = half extents [m]."""
     rx, ry, rz = ox - center[0], oy - center[1], oz - center[2]
     slabs = []
     for a, h in zip(axes, half):

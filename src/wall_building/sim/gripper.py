@@ -8,9 +8,9 @@ Attach rule: with the magnet on, a brick attaches when the centre of at least on
 over one of its plates (plate rectangle grown by ``plate_margin``) with its face within
 [-(spring_travel + 0.01), attach_gap] m of the plate top (touching it, up to a fully compressed
 spring).  The plate is then pulled flush against the face, and Hall sensor i is true for each
-magnet i whose centre lies over a plate (and stays so while the brick is held).  A grasp off the plate (e.g. 0.2 m beyond
-its end) or with the magnet off never attaches.  ON_WALL bricks cannot be grasped unless
-``grasp_from_wall``.
+magnet i whose centre lies over a plate (and stays so while the brick is held).  A grasp off the
+plate (e.g. 0.2 m beyond its end) or with the magnet off never attaches.  ON_WALL bricks cannot be
+grasped unless ``grasp_from_wall``.  The two Hall sensors are false whenever nothing is held.
 
 The brick then hangs rigidly at the pose it was grasped at, flush against the face: its centre at
 ``offset`` (body frame, lateral offset as grasped), its length axis at ``rel_yaw`` in the body xy
@@ -21,7 +21,7 @@ In-flight drop (paper Sec. 8: long bricks detach more often, "pendulum effect"):
 F_m and moment M_m (about the face centre) needed to hold the brick follow from its acceleration
 (the UAV's, filtered with ``hazard_filter_tau``), gravity, the rotational load I alpha of the brick
 about the face and the contact forces the surfaces put on it.  With capacity
-F_cap = n_engaged * holding_force * holding_efficiency and M_cap = F_cap * peel_arm, the
+F_cap = n_hall * holding_force * holding_efficiency and M_cap = F_cap * peel_arm, the
 utilisation is u = max(pull, 0) / F_cap + |M_m horizontal| / M_cap and the brick drops with hazard
 rate lambda = drop_rate_at_capacity * u ** drop_exponent [1/s] (seeded Bernoulli per step).
 """
@@ -78,10 +78,14 @@ class Gripper:
         kin: environment.Kin of the UAV; candidates: boxes near the face (broad phase)."""
         mags = [kin.to_world(m) for m in self.magnets]
         lo, hi = -(self.travel + 0.01), self.attach_gap
+        fx, fy, fz = kin.to_world(self.face)
         best, best_hall, best_n = None, (False, False), 0
         for box in candidates:
             b = box.owner
-            if b is None or not (b.state == 'RESTING' or (b.state == 'ON_WALL' and self.from_wall)):
+            if (b is None or fx < box.xmin - 0.1 or fx > box.xmax + 0.1 or fy < box.ymin - 0.1
+                    or fy > box.ymax + 0.1 or fz > box.zmax + 0.1 or fz < box.zmax - 0.1):
+                continue
+            if not (b.state == 'RESTING' or (b.state == 'ON_WALL' and self.from_wall)):
                 continue
             top = box.zmax + PLATE_T
             hall, touch = [], False

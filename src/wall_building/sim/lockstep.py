@@ -13,6 +13,10 @@ the run is then no longer repeatable.
 import math
 import threading
 
+# [s] tolerance of the comparisons: stamps travel as rospy.Time (integer nanoseconds) and the
+# world's clock is k * dt in floating point; 1 us is far below any physics step.
+_EPS = 1e-6
+
 
 class Lockstep:
     """Thread-safe table of lockstep consumers.  Times: sim [s] for stamps, real [s] for timeout."""
@@ -42,7 +46,7 @@ class Lockstep:
     def blocking(self, t_next):
         """Names of the consumers that advancing to sim time ``t_next`` would leave too far behind."""
         with self._cond:
-            return [n for n, (stamp, lag, _) in self._consumers.items() if t_next > stamp + lag + 1e-9]
+            return [n for n, (stamp, lag, _) in self._consumers.items() if t_next > stamp + lag + _EPS]
 
     def wait(self, t_next, real_timeout):
         """Block up to ``real_timeout`` [s] until no consumer blocks ``t_next``; return the blockers."""
@@ -51,13 +55,13 @@ class Lockstep:
             return self._blocking_locked(t_next)
 
     def _blocking_locked(self, t_next):
-        return [n for n, (stamp, lag, _) in self._consumers.items() if t_next > stamp + lag + 1e-9]
+        return [n for n, (stamp, lag, _) in self._consumers.items() if t_next > stamp + lag + _EPS]
 
     def expire(self, t_next, now_real):
         """Drop the consumers that block ``t_next`` and were silent for the timeout; return them."""
         with self._cond:
             gone = [n for n, (stamp, lag, last) in self._consumers.items()
-                    if t_next > stamp + lag + 1e-9 and now_real - last > self.timeout]
+                    if t_next > stamp + lag + _EPS and now_real - last > self.timeout]
             for n in gone:
                 del self._consumers[n]
             return gone

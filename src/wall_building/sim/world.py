@@ -41,7 +41,8 @@ class World:
         self.arena = arena
         self.seed = int(seed)
         self.dt = float(dt)
-        self.t = 0.0
+        self.t = 0.0             # [s] sim time = steps * dt (a counter, so it never accumulates error)
+        self.steps = 0
         self.names = list(uav_names)
         streams = np.random.SeedSequence(self.seed).spawn(1 + len(self.names))
         frames = load_yaml('uav_frames.yaml', config_dir)
@@ -64,7 +65,8 @@ class World:
         for name, uav in self.uavs.items():
             interaction = env.interact(name, t, uav.truth, dt)
             uav.step(t, dt, interaction, env.raycast)
-        self.t = t + dt
+        self.steps += 1
+        self.t = self.steps * dt
         events = env.step(self.t, dt, {name: uav.truth for name, uav in self.uavs.items()})
         for name, uav in self.uavs.items():
             if env.crashed(name) and uav.diagnostics()['state'] != 'CRASHED':

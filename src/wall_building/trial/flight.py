@@ -12,7 +12,8 @@ import rospy
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
 
-from wall_building.msg import ControlDiagnostics, LockstepAck, Reference
+from wall_building.msg import ControlDiagnostics, Reference
+from wall_building.ros.lockstep_client import LockstepClient
 from wall_building.srv import SetReference
 
 
@@ -32,11 +33,13 @@ class UavClient:
     def __init__(self, name):
         self.name = name
         self.odom = self.truth = self.diag = None
+        self.now = 0.0                     # sim time [s] of the current decision
         ns = name + '/'
-        rospy.Subscriber(ns + 'estimation_manager/odom_main', Odometry, self._set('odom'), queue_size=1)
-        rospy.Subscriber('sim/' + ns + 'ground_truth', Odometry, self._set('truth'), queue_size=1)
-        rospy.Subscriber(ns + 'control_manager/diagnostics', ControlDiagnostics, self._set('diag'),
-                         queue_size=1)
+        self.subs = [
+            rospy.Subscriber(ns + 'estimation_manager/odom_main', Odometry, self._set('odom'), queue_size=1),
+            rospy.Subscriber('sim/' + ns + 'ground_truth', Odometry, self._set('truth'), queue_size=1),
+            rospy.Subscriber(ns + 'control_manager/diagnostics', ControlDiagnostics, self._set('diag'),
+                             queue_size=1)]
         self.srv = {k: rospy.ServiceProxy(ns + k, Trigger) for k in
                     ('uav_manager/takeoff', 'uav_manager/land', 'uav_manager/land_home',
                      'control_manager/hover')}
@@ -46,13 +49,20 @@ class UavClient:
         return lambda msg: setattr(self, attr, msg)
 
     def wait_ready(self, timeout):
+        """Wait (real time) for the services and for the topic connections (not for messages:
+        the world may be holding sim time until this node registers for lockstep)."""
         deadline = time.monotonic() + timeout
         for s in list(self.srv.values()) + [self.reference]:
             s.wait_for_service(timeout=max(0.1, deadline - time.monotonic()))
-        while None in (self.odom, self.truth, self.diag):
+        while not all(s.get_num_connections() > 0 for s in self.subs):
             if time.monotonic() > deadline or rospy.is_shutdown():
-                raise RuntimeError(f'{self.name}: no odom/ground truth/diagnostics after {timeout} s')
-            time.sleep(0.05)
+                raise RuntimeError(f'{self.name}: odom/ground truth/diagnostics not connected after {timeout} s')
+            time.sleep(0.01)
+
+    def has_data_at(self, t):
+        """True when odom, ground truth and diagnostics stamped at sim time >= ``t`` arrived."""
+        return all(m is not None and m.header.stamp.to_sec() >= t - 1e-6
+                   for m in (self.odom, self.truth, self.diag))
 
     def call(self, key):
         r = self.srv[key]()
@@ -78,25 +88,25 @@ def mission(client, waypoints, heading, tolerance=0.25):
     rec = client.record = {'waypoints': [], 'takeoff_time': None, 'landed_time': None}
     home_truth = _xyz(client.truth)
     client.call('uav_manager/takeoff')
-    rec['takeoff_time'] = rospy.get_time()
+    rec['takeoff_time'] = client.now
     while not (client.diag.state == 'FLYING' and not client.diag.has_goal):
         yield
     for wp in waypoints:
         client.goto(wp, heading)
-        t0 = rospy.get_time()
+        t0 = client.now
         while True:
             yield
             err = np.linalg.norm(_xyz(client.odom) - wp)
             if err < tolerance and _speed(client.odom) < 0.2 and not client.diag.has_goal:
                 break
-        rec['waypoints'].append({'target': [float(c) for c in wp], 'time': rospy.get_time() - t0,
+        rec['waypoints'].append({'target': [float(c) for c in wp], 'time': client.now - t0,
                                  'estimate_error': float(err),
                                  'truth_error': float(np.linalg.norm(_xyz(client.truth) - wp)),
                                  'truth_vertical_error': float(abs(client.truth.pose.pose.position.z - wp[2]))})
     client.call('uav_manager/land_home')
     while client.diag.state != 'LANDED':
         yield
-    rec['landed_time'] = rospy.get_time()
+    rec['landed_time'] = client.now
     rec['flight_time'] = rec['landed_time'] - rec['takeoff_time']
     rec['landing_truth_error_xy'] = float(np.linalg.norm((_xyz(client.truth) - home_truth)[:2]))
     rec['estimate_vs_truth_xy'] = float(np.linalg.norm((_xyz(client.odom) - _xyz(client.truth))[:2]))
@@ -110,29 +120,36 @@ def square(start_xy, heading, altitude, side):
     return [o + side * fwd, o + side * (fwd + left), o + side * left, o.copy()]
 
 
-def fly_all(clients, plans, timeout_sim, rate_hz=10.0, lockstep_lag=0.5):
+def fly_all(clients, plans, timeout_sim, period=0.1, data_timeout=30.0):
     """Run every UAV's mission concurrently until all finish; returns the per-UAV records.
 
-    The client acknowledges each control period on /sim/lockstep/ack, so the simulation never
-    runs more than ``lockstep_lag`` [s] ahead of it and the flights do not depend on machine speed.
+    The missions decide every ``period`` [s sim] in lockstep with the simulator
+    (wall_building.ros.lockstep_client): the flights, and so the records, do not depend on the
+    machine's speed and repeat exactly for a seed.
     """
-    ack = rospy.Publisher('sim/lockstep/ack', LockstepAck, queue_size=10)
+    lock = LockstepClient(period)
     gens = {c.name: mission(c, *plans[c.name]) for c in clients}
-    t_end = rospy.get_time() + timeout_sim
-    rate = rospy.Rate(rate_hz)
+    k0 = lock.register() / period
+    k = 0
     try:
         while gens and not rospy.is_shutdown():
+            t = (k0 + k) * period
+            deadline = time.monotonic() + data_timeout
+            while not all(c.has_data_at(t) for c in clients):
+                if time.monotonic() > deadline or rospy.is_shutdown():
+                    raise RuntimeError(f'no UAV data stamped {t:.2f} s after {data_timeout} s real time')
+                time.sleep(0.0005)
+            for c in clients:
+                c.now = t
             for name in list(gens):
                 try:
                     next(gens[name])
                 except StopIteration:
                     del gens[name]
-            now = rospy.get_rostime()
-            ack.publish(LockstepAck(consumer=rospy.get_name(), stamp=now, max_lag=lockstep_lag, active=True))
-            if now.to_sec() > t_end:
+            if t > timeout_sim:
                 raise RuntimeError(f'flights not finished after {timeout_sim} s sim time: {sorted(gens)}')
-            rate.sleep()
+            lock.ack(t)
+            k += 1
     finally:
-        ack.publish(LockstepAck(consumer=rospy.get_name(), stamp=rospy.get_rostime(), max_lag=0.0,
-                                active=False))
+        lock.close()
     return {c.name: c.record for c in clients}

@@ -123,11 +123,13 @@ class UavCommands:
         self.trk.reset(p, h)
         self.trk.start_takeoff(z_goal)
         self.state = _TAKING_OFF
+        self.armed = True
         self._t_takeoff = self._t
         return True, f'{self.name}: taking off to z {z_goal:.2f} m'
 
     def land(self):
-        """Descend at the landing speed and switch the motors to idle on touch-down."""
+        """Descend at the landing speed; on touch-down (mass-estimate collapse, or no vertical
+        motion while the reference is below) the motors go off (``disarm_on_touchdown``)."""
         d = self._deny('land', (_FLYING,))
         if d:
             return d
@@ -260,7 +262,8 @@ class UavCommands:
         if d:
             return d
         if name not in NAMES:
-            return False, f'{self.name}: change_estimator: unknown estimator {name!r} (one of {", ".join(NAMES)})'
+            return False, (f'{self.name}: change_estimator: unknown estimator {name!r} '
+                           f'(one of {", ".join(NAMES)})')
         if name == self.active:
             return True, f'{self.name}: change_estimator: {name} already active'
         if name == BRICK and not self.est.brick_healthy(self._t):
@@ -285,7 +288,8 @@ class UavCommands:
 
     def feed_brick_measurement(self, t, position, heading):
         """Visual measurement of the UAV pose in a brick's frame (brick at the origin, its long
-        axis = +x) taken at sim time ``t`` [s]: position (3,) [m], heading [rad]."""
+        axis = +x) taken at sim time ``t`` [s]: position (3,) [m], heading [rad].  It is taken to
+        describe the pose at the time of the call (no latency model)."""
         if self.state == _CRASHED:
             return False, f'{self.name}: feed_brick_measurement: the UAV crashed'
         p, h = _vec3(position), _angle(heading)
@@ -295,5 +299,9 @@ class UavCommands:
             t = math.nan
         if p is None or h is None or not math.isfinite(t):
             return False, f'{self.name}: feed_brick_measurement: non-finite input'
-        self.est.feed_brick(t, p[0], p[1], p[2], h)
+        if t < self.est.brick_t:
+            return False, f'{self.name}: feed_brick_measurement: stamp {t} older than the last one'
+        af = self.af
+        R = af.rotation()
+        self.est.feed_brick(t, p[0], p[1], p[2], h, (af.px, af.py, af.pz, math.atan2(R[3], R[0])))
         return True, 'ok'

@@ -208,10 +208,10 @@ class Airframe:
         wnd = self.wind.update(t)
         rx, ry, rz = self.vx - wnd[0], self.vy - wnd[1], self.vz - wnd[2]
         sp = math.sqrt(rx * rx + ry * ry + rz * rz) * self.c2
-        c1d, c2d, c3d = self.c1
-        fx -= (c1d + sp) * rx
-        fy -= (c1d + sp) * ry
-        fz -= (c3d + sp) * rz
+        cx, cy, cz = self.c1
+        fx -= (cx + sp) * rx
+        fy -= (cy + sp) * ry
+        fz -= (cz + sp) * rz
         # --- translation
         m = self.mass
         inv = 1.0 / (m + me)

@@ -3,11 +3,11 @@
 Every estimator gives the UAV pose in its own frame: position [m], velocity [m/s] and heading
 [rad]; tilt and body rates come from the PixHawk and are shared.  Each is modelled as the MRS
 IMU-driven filter it stands for: prediction with the true motion (the IMU), correction toward its
-measurement through a first-order complementary filter, so the estimate is smooth and its
-velocity is consistent with its position: a critically damped second-order filter (position
-correction gain ``2/tau``, velocity correction ``1/tau^2`` on the innovation, as a KF with an
-accelerometer input behaves), so a 10 Hz fix does not make the velocity estimate jump.  All run in parallel at the control rate; only the
-active one is flown on.
+measurement by a critically damped second-order complementary filter (position correction
+``2/tau``, velocity correction ``1/tau^2`` on the innovation, as a KF with an accelerometer input
+behaves), so the estimate is smooth and a 10 Hz fix does not make the velocity estimate jump.
+All three run in parallel at the control rate (GPS fixes at 5-10 Hz are fused at the control
+rate); only the active one is flown on.
 
 * GPS: frame = world + drift.  Measurement error per horizontal axis = an EXACTLY discretised
   first-order Gauss-Markov drift (``x_{k+1} = a x_k + sqrt(1 - a^2) sigma w``, ``a = exp(-dt/tau)``,
@@ -20,7 +20,7 @@ active one is flown on.
   Starts coincident with GPS; height and heading shared with GPS.
 * BRICK: the UAV pose in a brick's frame, from ``feed(t, position, heading)`` (visual servoing,
   paper Sec. 6.2).  Between measurements it is predicted with the IMU (true displacement rotated
-  into the brick frame); each measurement is fused through a complementary filter.  Unhealthy when
+  into the brick frame); each measurement is fused through the same filter.  Unhealthy when
   no measurement came for ``timeout`` s (the caller then falls back).
 """
 import math
@@ -80,7 +80,7 @@ class EstimatorBank:
         self.bvc = [0.0, 0.0, 0.0]          # BRICK velocity correction (filter state) [m/s]
         self.bh = 0.0                       # BRICK heading estimate [rad]
         self._bm = None                     # (x, y, z, h, truth x, y, z, h) of the last measurement
-        self._truth = tuple(float(v) for v in truth)
+        self._truth = self._bt = tuple(float(v) for v in truth)
         self._vel = (0.0, 0.0, 0.0)
 
     # ---------------------------------------------------------------- processes
@@ -121,7 +121,7 @@ class EstimatorBank:
         self.of_eps_v[0], self.of_eps_v[1] = ovx, ovy
         # brick
         if self.brick_ok:
-            tx, ty, tz, th = self._truth
+            tx, ty, tz, th = self._bt               # truth at the previous brick prediction
             yaw = self.bh - th              # brick frame yaw w.r.t. the world
             c, sn = math.cos(yaw), math.sin(yaw)
             dx, dy, dz = x - tx, y - ty, z - tz
@@ -149,19 +149,22 @@ class EstimatorBank:
             mhp = mh + heading - mth
             self.bh = math.remainder(self.bh + math.remainder(mhp - self.bh, 2 * math.pi)
                                      * _lp_gain(dt, self.brick_tau_h), 2 * math.pi)
-        self._truth = (x, y, z, heading)
+        self._truth = self._bt = (x, y, z, heading)
         self._vel = (vx, vy, vz)
 
     # ---------------------------------------------------------------- brick input
-    def feed_brick(self, t, x, y, z, heading):
-        """A visual measurement of the UAV pose in the brick frame at sim time ``t`` [s]."""
-        tx, ty, tz, th = self._truth
+    def feed_brick(self, t, x, y, z, heading, truth=None):
+        """A visual measurement of the UAV pose in the brick frame at sim time ``t`` [s];
+        ``truth`` = the true (x, y, z, heading) at that moment (the IMU reference for propagating
+        the measurement; default: the truth of the last update)."""
+        tx, ty, tz, th = self._truth if truth is None else truth
         if not self.brick_ok or t - self.brick_t > self.brick_timeout:
             self.bp = [x, y, z]
             self.bv = [0.0, 0.0, 0.0]
             self.bvc = [0.0, 0.0, 0.0]
             self.bh = heading
             self.brick_ok = True
+            self._bt = (tx, ty, tz, th)
         self._bm = (x, y, z, heading, tx, ty, tz, th)
         self.brick_t = t
 

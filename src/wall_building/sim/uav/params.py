@@ -4,6 +4,7 @@
 key the simulated UAV reads (presence, type, range) and raises ``ValueError`` naming the first bad
 key, e.g. ``"uav params: dynamics.mass: 0.0 is not a number in [0.5, 20.0]"``.
 """
+import copy
 import math
 import os
 
@@ -98,6 +99,7 @@ _SCHEMA = {
     'landoff.still_speed': (0.0, 1.0),
     'landoff.still_timeout': (0.1, 60.0),
     'landoff.home_tolerance': (0.01, 10.0),
+    'landoff.disarm_on_touchdown': 'bool',
     'estimation.default': ('GPS', 'OPTFLOW'),
     'estimation.fallback': ('GPS', 'OPTFLOW'),
     'estimation.gps.rate': (0.1, 1000.0),
@@ -247,7 +249,6 @@ def quiet_params(params, wind=True, gps=True, optflow=True, sensors=False):
     shared height/heading errors); :param optflow: no optic-flow drift; :param sensors: no IMU
     and Garmin noise
     """
-    import copy
     p = copy.deepcopy(params)
     if wind:
         p['wind'].update(mean_speed=0.0, gust_sigma_horizontal=0.0, gust_sigma_vertical=0.0)

@@ -226,7 +226,8 @@ class Tracker:
         dvx, dvy = vdx - v[0], vdy - v[1]
         # feedback acceleration, also bounded so that the jerk limit can take it back to zero
         # by the time the velocity error is gone (no overshoot of the speed limit)
-        fbx, fby = _clip_norm2(kv * dvx, kv * dvy, math.sqrt(2.0 * c.h_jerk * math.sqrt(dvx * dvx + dvy * dvy)))
+        fb_lim = math.sqrt(2.0 * c.h_jerk * math.sqrt(dvx * dvx + dvy * dvy))
+        fbx, fby = _clip_norm2(kv * dvx, kv * dvy, fb_lim)
         adx, ady = _clip_norm2(aff[0] + fbx, aff[1] + fby, c.h_acc)
         jx, jy = _clip_norm2(adx - a[0], ady - a[1], c.h_jerk * dt)
         a[0] += jx
@@ -307,7 +308,7 @@ class Tracker:
         # ---------------- heading
         eh = wrap(self.goal_heading - self.heading)
         rd = hff + self.kh * eh
-        sb = math.sqrt(2.0 * c.hd_acc * abs(eh)) * 0.7
+        sb = math.sqrt(2.0 * c.hd_acc * abs(eh)) * 0.7     # braking profile, 30 % margin
         lim = c.hd_speed if c.hd_speed < sb + abs(hff) else sb + abs(hff)
         rd = lim if rd > lim else (-lim if rd < -lim else rd)
         dr = rd - self.heading_rate

@@ -10,13 +10,23 @@ the world; estimators, tracker and controller run inside it at ``simulation.cont
 (100 Hz) on the ESTIMATED state; the PixHawk rate loop and the motors at every physics step.
 Frames: world (x east, y north, z up); body FLU; references and estimates are in the active
 estimator's frame (GPS ~ world + drift, OPTFLOW ~ world + drift, BRICK = a brick's frame).
+
+What the caller (sim.world.World / the ROS node) must do:
+
+* call :meth:`UavSim.step` once per physics step with the environment's Interaction and ray-cast
+  (the Garmin ray is cast from inside step() at ``sensors.garmin.rate``);
+* feed brick detections with :meth:`~.commands.UavCommands.feed_brick_measurement` (>= 2 Hz, or
+  BRICK times out after ``estimation.brick.timeout`` and the UAV falls back to OPTFLOW);
+* read outputs (``truth``, estimate(), diagnostics(), imu(), garmin(), ...) at any rate: they
+  are cheap, computed from the state of the last step / control tick;
+* call :meth:`UavSim.crash` when the environment decides the UAV is lost.
 """
 import math
 
 import numpy as np
 
 from ..types import RigidState
-from .attitude import heading_of, rot_yaw_left, wrap
+from .attitude import rot_yaw_left, wrap
 from .commands import UavCommands
 from .controller import Se3Controller
 from .dynamics import MOTORS_ACTIVE, MOTORS_IDLE, MOTORS_OFF, Airframe
@@ -61,6 +71,7 @@ class UavSim(UavCommands):
         self.nominal_mass = float(dyn['mass'])
         self.safety = {k: float(v) for k, v in params['safety'].items()}
         self.landoff = {k: float(v) for k, v in params['landoff'].items()}
+        self.armed = True                   # LANDED and armed = motors idle; disarmed = motors off
         self.max_traj_points = int(params['tracker']['max_trajectory_points'])
         self.max_traj_dt = float(params['tracker']['max_trajectory_dt'])
         self.safety_area = self._polygon(safety_area)
@@ -173,7 +184,7 @@ class UavSim(UavCommands):
             return
         if state == LANDED:
             trk.reset(p, h)
-            self._cmd = (0.0, 0.0, 0.0, 0.0, MOTORS_IDLE, False)
+            self._cmd = (0.0, 0.0, 0.0, 0.0, MOTORS_IDLE if self.armed else MOTORS_OFF, False)
             return
         if R[8] < math.cos(self.safety['failsafe_tilt']):
             self.crash(f'tilt failsafe: tilt {math.acos(max(-1.0, min(1.0, R[8]))):.2f} rad > '
@@ -220,10 +231,11 @@ class UavSim(UavCommands):
             self._still_t = 0.0
         if self._cut_t >= lo['cutoff_timeout'] or self._still_t >= lo['still_timeout']:
             self.state = LANDED
+            self.armed = not self.landoff['disarm_on_touchdown']
             self.ctrl.reset()
             self.af.reset_rate_integral()
             self.trk.reset(p, self._est[2])
-            self._cmd = (0.0, 0.0, 0.0, 0.0, MOTORS_IDLE, False)
+            self._cmd = (0.0, 0.0, 0.0, 0.0, MOTORS_IDLE if self.armed else MOTORS_OFF, False)
 
     def _begin_landing(self, state):
         lo = self.landoff
@@ -275,8 +287,10 @@ class UavSim(UavCommands):
         c = self._truth_cache
         if c is None:
             af = self.af
-            c = RigidState(np.array((af.px, af.py, af.pz)), np.array((af.vx, af.vy, af.vz)),
-                           np.array(af.rotation()).reshape(3, 3), np.array((af.wx, af.wy, af.wz)))
+            # one buffer, four views: ~2x cheaper than four arrays (the world reads this twice a step)
+            buf = np.array((af.px, af.py, af.pz, af.vx, af.vy, af.vz, af.wx, af.wy, af.wz)
+                           + af.rotation())
+            c = RigidState(buf[0:3], buf[3:6], buf[9:18].reshape(3, 3), buf[6:9])
             self._truth_cache = c
         return c
 
@@ -314,6 +328,8 @@ class UavSim(UavCommands):
                 'reference': (np.array(trk.goal), trk.goal_heading),
                 'setpoint': (np.array(trk.p), trk.heading),
                 'landing_home': self.landing_home,
+                'motors': 'OFF' if self._cmd[4] == MOTORS_OFF else (
+                    'IDLE' if self._cmd[4] == MOTORS_IDLE else 'ON'),
                 'brick_estimator_healthy': self.est.brick_healthy(t),
                 'mass_estimate': self.mass_estimate(),
                 'crash_reason': self.crash_reason,
