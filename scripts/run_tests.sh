@@ -2,7 +2,7 @@
 # Every test of the project: pytest on the ROS-free Python modules, the C++ gtests, the rostests.
 # Results (JUnit XML) go to build/test_results/; the summary line is "N passed, N failed".
 # Exit status: non-zero when any test failed, any runner failed, or zero tests ran.
-set -uo pipefail
+set -o pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck disable=SC1091
 source "$root/scripts/ros_env.sh" || exit 1

@@ -31,6 +31,10 @@ def main(directory):
             n_pass = len(cases) - n_fail - n_skip
             if not cases:   # rostest writes a suite with counters only when the test node crashed
                 n_fail = int(s.get('failures', 0)) + int(s.get('errors', 0))
+            if os.path.basename(path).startswith('rostest-') and not n_fail:
+                # rostest's own summary of a .test file repeats the test node's rosunit-*.xml
+                # cases: count it only when it reports a failure (e.g. the node crashed)
+                n_pass = n_skip = 0
             passed, failed, skipped = passed + n_pass, failed + n_fail, skipped + n_skip
             print(f'  {os.path.relpath(path, directory)} [{s.get("name", "?")}]: '
                   f'{n_pass} passed, {n_fail} failed, {n_skip} skipped')

@@ -54,6 +54,7 @@ void SimCameraBase::onInit()
   try
   {
     loadCommon(pnh);
+    pub_ack_ = nh_.advertise<LockstepAck>("sim/lockstep/ack", 10);  // before any subscriber can connect
     initCamera(nh_, pnh);
   }
   catch (const std::exception& e)
@@ -61,7 +62,6 @@ void SimCameraBase::onInit()
     NODELET_FATAL("%s: cannot start: %s", getName().c_str(), e.what());
     throw;
   }
-  pub_ack_ = nh_.advertise<LockstepAck>("sim/lockstep/ack", 10);
   NODELET_INFO("%s: %s camera of %s, frame %s, %.1f Hz, seed %llu, lockstep %s", getName().c_str(), section_.c_str(),
                uav_name_.c_str(), frame_id_.c_str(), 1.0 / period_, static_cast<unsigned long long>(seed_),
                lockstep_ ? "on" : "off");
@@ -126,7 +126,7 @@ void SimCameraBase::subscribersChanged(uint32_t image_subscribers)
     sub_state_ = nh_.subscribe("sim/world_state", 10, &SimCameraBase::onWorldState, this,
                                ros::TransportHints().tcpNoDelay());
     subscribed_ = true;
-    next_frame_ = 0;
+    next_frame_ = -1;
     last_stamp_ = -1;
     NODELET_DEBUG("%s: rendering (%u subscribers)", getName().c_str(), image_subscribers);
   }
@@ -161,13 +161,15 @@ void SimCameraBase::onWorldState(const WorldStateConstPtr& msg)
     {
       NODELET_WARN("%s: sim time went back from %.3f to %.3f s: restarting frame timing", getName().c_str(),
                    last_stamp_, t);
-      next_frame_ = 0;
+      next_frame_ = -1;
       max_interval_ = 0;
     }
     else
       max_interval_ = std::max(max_interval_, std::min(t - last_stamp_, period_));
   }
   last_stamp_ = t;
+  if (next_frame_ < 0)  // first state after (re)subscribing: frames only on multiples of the period
+    next_frame_ = std::ceil(t / period_ - 1e-6) * period_;
   if (t + 1e-9 < next_frame_)
     return;
   next_frame_ = (std::floor(t / period_ + 1e-6) + 1.0) * period_;

@@ -68,7 +68,7 @@ private:
   ros::Publisher pub_ack_;
   std::mutex mutex_;                 ///< guards sub_state_ and the subscribed flag
   bool subscribed_ = false;
-  double next_frame_ = 0;            ///< [s] sim time of the next frame
+  double next_frame_ = -1;           ///< [s] sim time of the next frame (< 0: not yet known)
   double last_stamp_ = -1, max_interval_ = 0;
 };
 

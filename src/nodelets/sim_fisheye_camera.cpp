@@ -89,8 +89,8 @@ private:
     auto cb = [this](const image_transport::SingleSubscriberPublisher&) {
       subscribersChanged(pub_image_.getNumSubscribers());
     };
-    pub_image_ = it_->advertise("bluefox/image_raw", 2, cb, cb);
-    pub_info_ = nh.advertise<sensor_msgs::CameraInfo>("bluefox/camera_info", 2);
+    pub_image_ = it_->advertise("bluefox/image_raw", 5, cb, cb);
+    pub_info_ = nh.advertise<sensor_msgs::CameraInfo>("bluefox/camera_info", 5);
   }
 
   void renderFrame(const render::Scene& scene, const Eigen::Isometry3d& world_T_cam, const ros::Time& stamp) override

@@ -98,7 +98,9 @@ def probe(argv):
             emit(ev='team', status=st, states=states)
     subs.append(rospy.Subscriber(ns + '/relay/team', DiagnosticArray, on_team))
     subs.append(rospy.Subscriber(ns + '/relay/statistics', RelayStatistics,
-                                 lambda m: emit(ev='stats', drops=dict(zip(m.drop_reasons, m.drop_counts)))))
+                                 lambda m: emit(ev='stats', drops=dict(zip(m.drop_reasons, m.drop_counts)),
+                                                topics={t.topic: [t.sent, t.received, t.dropped] for t in m.topics},
+                                                peers=dict(zip(m.peers, m.peers_connected)))))
     emit(ev='ready')
     if a.publish:
         from wall_building.msg import ControlDiagnostics
@@ -347,9 +349,17 @@ def test_relay_between_three_masters(mode):
         p2 = team.start_uav('uav2')
         wait_for(lambda: events(p2, 'ready'), 20, 'the probe of uav2')
         p1 = team.start_uav('uav1', publish=map_file)
-        got = wait_for(lambda: events(p2, 'map', src='uav1'), 30, 'the map at uav2')
+        try:
+            got = wait_for(lambda: events(p2, 'map', src='uav1'), 30, 'the map at uav2')
+        except AssertionError:
+            raise AssertionError('map lost; stats uav1 %s, uav2 %s' % (
+                (events(p1, 'stats') or [None])[-1], (events(p2, 'stats') or [None])[-1]))
         assert got[0]['size'] == len(map_text) and got[0]['data'] == map_text[:40]
-        wait_for(lambda: events(p2, 'first', src='uav1', data='FIRST'), 15, 'the first message at uav2')
+        try:
+            wait_for(lambda: events(p2, 'first', src='uav1', data='FIRST'), 15, 'the first message at uav2')
+        except AssertionError:
+            raise AssertionError('first message lost; stats uav1 %s, uav2 %s, uav1 published %s' % (
+                (events(p1, 'stats') or [None])[-1], (events(p2, 'stats') or [None])[-1], events(p1, 'published')))
         assert events(p1, 'published')
         # uav3 joins late: the latched map is re-sent to it
         p3 = team.start_uav('uav3')

@@ -45,3 +45,12 @@ def test_rostest_crash_suite_without_cases_counts_as_failed(tmp_path):
 def test_unreadable_file_fails(tmp_path):
     (tmp_path / 'bad.xml').write_text('<testsuite')
     assert summary.main(str(tmp_path)) == 1
+
+
+def test_rostest_summary_counted_only_when_failing(tmp_path, capsys):
+    write(tmp_path / 'rostest-x.xml', [('a', '')])
+    write(tmp_path / 'rosunit-x.xml', [('a', '')])
+    assert summary.main(str(tmp_path)) == 0
+    assert '1 passed, 0 failed' in capsys.readouterr().out
+    write(tmp_path / 'rostest-y.xml', [('b', '<failure message="node crashed"/>')])
+    assert summary.main(str(tmp_path)) == 1

@@ -45,8 +45,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--arena', default=os.path.join(ROOT, 'config', 'arenas', 'default.yaml'))
     ap.add_argument('-n', type=int, default=20000, help='calls per measurement')
-    ap.add_argument('--record', action='store_true',
-                    help='also store the figures in build/bench/results.json (keys sim_env.*)')
+    ap.add_argument('--no-record', dest='record', action='store_false',
+                    help='do not store the figures in build/bench/results.json (keys sim_env.*)')
     a = ap.parse_args(argv)
     with open(os.path.join(ROOT, 'config', 'environment.yaml')) as f:
         params = yaml.safe_load(f)
