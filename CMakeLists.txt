@@ -44,7 +44,8 @@ target_link_libraries(wall_building_render ${OpenCV_LIBS})
 target_compile_options(wall_building_render PRIVATE -O3)
 
 add_library(wall_building_render_nodelets
-  src/nodelets/sim_camera_base.cpp src/nodelets/sim_depth_camera.cpp src/nodelets/sim_fisheye_camera.cpp)
+  src/nodelets/sim_camera_base.cpp src/nodelets/sim_depth_camera.cpp src/nodelets/sim_fisheye_camera.cpp
+  src/nodelets/image_sink.cpp)
 target_include_directories(wall_building_render_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(wall_building_render_nodelets wall_building_render ${catkin_LIBRARIES})
 add_dependencies(wall_building_render_nodelets ${PROJECT_NAME}_generate_messages_cpp)

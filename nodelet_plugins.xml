@@ -13,4 +13,10 @@
       subscribed.
     </description>
   </class>
+  <class name="wall_building/ImageSink" type="wall_building::ImageSink" base_class_type="nodelet::Nodelet">
+    <description>
+      Counts the images of the topics in ~topics, received in its manager without copies: a
+      stand-in consumer for benchmarks and tests of the simulated cameras.
+    </description>
+  </class>
 </library>

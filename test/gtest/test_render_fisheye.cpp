@@ -90,8 +90,14 @@ TEST(FisheyeRenderer, RectanglesNeverCutABox)
   const OcamModel model(bluefox());
   FisheyeRenderer fast(model, quiet(), 2), full(model, quiet(), 2);
   full.setExhaustive(true);
+  SceneConfig cfg;  // the own UAV's legs and gripper (cached by `fast`, ray-cast by `full`)
+  cfg.feet = { { 0.25, 0.25, -0.42 }, { 0.25, -0.25, -0.42 }, { -0.25, 0.25, -0.42 }, { -0.25, -0.25, -0.42 } };
+  cfg.leg_tops = { { 0.1, 0.1, -0.05 }, { 0.1, -0.1, -0.05 }, { -0.1, 0.1, -0.05 }, { -0.1, -0.1, -0.05 } };
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.linear() = matrixFromRpy(M_PI, 0.0, -M_PI / 2);
+  mount.translation() = Eigen::Vector3d(0.05, 0.17, -0.10);
   cv::Mat a(480, 752, CV_8UC3), b(480, 752, CV_8UC3);
-  for (int trial = 0; trial < 5; ++trial)
+  for (int trial = 0; trial < 6; ++trial)
   {
     std::vector<Body> bodies;
     for (int i = 0; i < 40; ++i)
@@ -105,14 +111,24 @@ TEST(FisheyeRenderer, RectanglesNeverCutABox)
     }
     bodies.push_back(body(uint8_t(BodyType::UAV_WALL_WING), "wing", Eigen::Vector3d(0.3, 0.1, 0.5),
                           Eigen::Vector3d(3, 0.2, 0.01), 0.5));
-    const Scene s = buildScene(bodies, "", SceneConfig());
-    Eigen::Isometry3d T = downCamera(Eigen::Vector3d(0.5 * U(rng), 0.5 * U(rng), 1.0 + 0.5 * std::abs(U(rng))), M_PI * U(rng));
-    T.linear() = T.linear() * Eigen::AngleAxisd(0.5 * U(rng), Eigen::Vector3d::UnitX()).toRotationMatrix();
-    fast.render(s, T, a);
-    full.render(s, T, b);
-    cv::Mat diff;
-    cv::absdiff(a, b, diff);
-    EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "trial " << trial;
+    Body self = body(uint8_t(BodyType::UAV), "uav1", Eigen::Vector3d(0.5 * U(rng), 0.5 * U(rng), 1.1 + 0.5 * std::abs(U(rng))),
+                     Eigen::Vector3d(0.65, 0.65, 0.45), M_PI * U(rng));
+    self.orientation = self.orientation * Eigen::AngleAxisd(0.3 * U(rng), Eigen::Vector3d::UnitX());
+    bodies.push_back(self);
+    bodies.push_back(body(uint8_t(BodyType::UAV), "uav2", Eigen::Vector3d(U(rng), U(rng), 1.5), Eigen::Vector3d(0.65, 0.65, 0.45)));
+    const Scene s = buildScene(bodies, "uav1", cfg);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = self.orientation.toRotationMatrix();
+    T.translation() = self.position;
+    T = T * mount;
+    for (int frame = 0; frame < 2; ++frame)  // the second frame reuses the cached self image
+    {
+      fast.render(s, T, a);
+      full.render(s, T, b);
+      cv::Mat diff;
+      cv::absdiff(a, b, diff);
+      EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "trial " << trial << " frame " << frame;
+    }
   }
 }
 

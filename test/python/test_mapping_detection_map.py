@@ -72,8 +72,9 @@ def test_bad_input_is_rejected_not_fused():
     m = dmap()
     r = m.add([brick(nan, 1), brick(1, 1, h=nan), brick(1, 1, w=nan),
                Detection(BRICK_RED, np.array([1.0, 1.0]), 0.0), Detection(99, np.array([1.0, 1, 0]), 0.0),
-               wall(10, 10, 0.0, 0.0), wall(10, 10, 0.0, float('inf')), wall(10, 10, 0.0, 30.0)])
-    assert r.rejected == {'not finite': 4, 'unknown type': 1, 'bad wall length': 3}
+               wall(10, 10, 0.0, 0.0), wall(10, 10, 0.0, float('inf')), wall(10, 10, 0.0, 30.0),
+               Detection(WALL, ['a', 'b', 'c'], 0.0, 1.0), Detection(WALL, np.array([1.0, 1, 1.7]), 0.0, None)])
+    assert r.rejected == {'not finite': 6, 'unknown type': 1, 'bad wall length': 3}
     assert len(m) == 0
 
 
@@ -114,6 +115,15 @@ def test_turned_brick_detection_corrects_position_only():
     m.add([brick(5.2, 5, h=D(100))])               # 90 deg off (Fig. 11)
     (o,) = m.objects()
     assert o.corrections == 10 and axial_diff(o.heading, D(10)) < 1e-6 and o.position[0] > 5.0
+
+
+def test_hypothesis_started_by_a_turned_detection_recovers_its_heading():
+    m = dmap()
+    m.add([brick(5, 5, h=D(100))])                 # the first detection is the turned one
+    for k in range(4):
+        m.add([brick(5, 5, h=D(10) + D(k))])
+    (o,) = m.objects()
+    assert o.corrections == 4 and axial_diff(o.heading, D(11.5)) < D(1.5)
 
 
 def test_wall_association_projects_segments_and_lengths_matter():

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from mapping_synth import cfg_with, evaluate, map_scan, run_scan, truth_arena
-from wall_building.mapping import MappingError, build_arena_map
+from wall_building.mapping import WALL, MappingError, build_arena_map
+from wall_building.mapping.kalman import axial_diff
 
 DEG = math.radians
 
@@ -86,3 +87,13 @@ def test_detection_map_preconditions_during_a_scan():
     ugv = np.array([w.center for w in arena.ugv_walls])
     assert all(np.min(np.hypot(*(ugv - w.position[:2]).T)) > 1.0 for w in walls)
     assert max(o.corrections for o in dm.objects()) >= 10
+
+
+def test_turned_brick_detections_leave_most_hypotheses_aligned():
+    """A quarter of the brick detections turned by 90 deg (Fig. 11): the heading gate and the
+    second heading mode keep almost every stack hypothesis aligned with its row."""
+    arena = truth_arena(52)
+    dm, _ = run_scan(arena, cfg_with(p_turned=0.25), seed=52)
+    objs = [o for o in dm.objects() if o.type != WALL and arena.uav_stack.contains(o.xy)]
+    wrong = [o for o in objs if axial_diff(o.heading, arena.uav_stack.heading) > 0.5]
+    assert len(objs) > 40 and len(wrong) <= 0.12 * len(objs), (len(wrong), len(objs))

@@ -170,7 +170,11 @@ def split_stacks(xy, params, diag):
     for k in range(2):
         near = np.hypot(*(xy - gmm.means_[k]).T) <= p.keep_distance
         clusters.append(np.nonzero((labels == k) & near)[0])
-    clusters = [c for c in clusters if len(c) > 0]
+    if any(len(c) == 0 for c in clusters):
+        diag.warnings.append('one GMM cluster has no brick within %.1f m of its mean' % p.keep_distance)
+        clusters = [c for c in clusters if len(c) > 0]
+        if not clusters:
+            raise _fail('no brick lies within %.1f m of a GMM cluster mean' % p.keep_distance)
     if len(clusters) == 2 and _min_gap(xy[clusters[0]], xy[clusters[1]]) < p.min_stack_gap:
         diag.warnings.append('the two brick clusters touch (%.2f m apart): one stack, no UGV stack '
                              'seen' % _min_gap(xy[clusters[0]], xy[clusters[1]]))
@@ -198,7 +202,10 @@ def stack_frame(bricks, params, diag):
     the PCA major axis), then bricks beyond the 8 x 4 m stack + stack_size_tolerance dropped."""
     p = params
     xy = np.array([b.xy for b in bricks])
-    med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
+    try:
+        med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
+    except ValueError as e:
+        raise _fail('UAV stack bricks scattered: %s' % e)
     if not med.converged:
         diag.warnings.append('brick median did not converge in %d iterations' % med.iterations)
     keep = med.keep.copy()

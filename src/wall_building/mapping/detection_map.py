@@ -13,8 +13,11 @@ Each detection passes the preconditions (``check``), is associated with its near
 hypothesis (bricks: same colour within the gates; walls: the detection's endpoints projected
 orthogonally onto the hypothesis line, compared by lateral distance, heading and overlap of the
 projected intervals) and corrects it, or starts a new hypothesis.  ``corrections`` counts the
-corrections applied (0 for a hypothesis seen once).  ``merge`` combines nearby hypotheses in the
-ratio of their measurement counts (corrections + 1), for GPS drift.
+corrections applied (0 for a hypothesis seen once).  A brick detection turned by more than
+brick_heading_gate corrects the position only and votes for a second heading mode, which takes over
+when it gets the majority.  ``merge`` combines nearby hypotheses in the ratio of their measurement
+counts (corrections + 1: the paper's "ratio of the number of corrections", defined for a
+hypothesis seen once), for GPS drift.
 
 Object types use the numeric values of msg/Body.msg (and msg/Detection.msg).
 """
@@ -26,7 +29,7 @@ import numpy as np
 
 from ..arena.constants import BRICK_TYPES
 from ..arena.geometry import ccw, inside_depth
-from .kalman import AXIAL, LinearKalman, axial_diff, wrap_axial, weighted_state_mean
+from .kalman import AXIAL, LinearKalman, axial_diff, axial_mean, wrap_axial, weighted_state_mean
 
 BRICK_RED, BRICK_GREEN, BRICK_BLUE, BRICK_ORANGE, WALL = 1, 2, 3, 4, 10   # = Body.TYPE_*
 BRICK_TYPE_IDS = {BRICK_RED: 'RED', BRICK_GREEN: 'GREEN', BRICK_BLUE: 'BLUE', BRICK_ORANGE: 'ORANGE'}
@@ -84,10 +87,14 @@ class AddResult:
 
 
 class _Hyp:
-    __slots__ = ('id', 'type', 'kf', 'corrections')
+    """One hypothesis.  Bricks also keep a second heading mode: detections turned by more than the
+    heading gate vote for ``alt_heading``; when it has more votes than the current heading, the
+    two swap (a hypothesis started by a wrongly oriented detection recovers, Fig. 11)."""
+    __slots__ = ('id', 'type', 'kf', 'corrections', 'heading_votes', 'alt_heading', 'alt_votes')
 
     def __init__(self, hid, typ, kf):
         self.id, self.type, self.kf, self.corrections = hid, typ, kf, 0
+        self.heading_votes, self.alt_heading, self.alt_votes = 1, 0.0, 0
 
     @property
     def n(self):
@@ -168,12 +175,15 @@ class DetectionMap:
         p = self.p
         if d.type not in TYPE_NAMES:
             return 'unknown type'
-        pos = np.asarray(d.position, dtype=float)
-        if pos.shape != (3,) or not np.all(np.isfinite(pos)) or not math.isfinite(d.heading) \
-                or not math.isfinite(d.weight) or not math.isfinite(d.stamp):
+        try:
+            pos = np.asarray(d.position, dtype=float)
+            if pos.shape != (3,) or not np.all(np.isfinite(pos)) or not math.isfinite(d.heading) \
+                    or not math.isfinite(d.weight) or not math.isfinite(d.stamp):
+                return 'not finite'
+            if d.type == WALL and not (math.isfinite(d.length) and 0.0 < d.length <= p.wall_max_length):
+                return 'bad wall length'
+        except (TypeError, ValueError):
             return 'not finite'
-        if d.type == WALL and not (math.isfinite(d.length) and 0.0 < d.length <= p.wall_max_length):
-            return 'bad wall length'
         if self.border is not None and float(inside_depth(self.border, pos[:2])[0]) < p.border_margin:
             return 'outside arena'
         now = d.stamp if now is None else now
@@ -248,11 +258,29 @@ class DetectionMap:
             return False
         h.kf.predict(d.stamp)
         idx = list(range(len(z)))
-        if abs(wrap_axial(z[3] - h.kf.x[3])) > self.p.brick_heading_gate and d.type != WALL:
-            idx.remove(3)                    # a wrongly oriented brick: its position still counts
+        if d.type != WALL:
+            if axial_diff(z[3], h.kf.x[3]) <= self.p.brick_heading_gate:
+                h.heading_votes += 1
+            else:                            # a turned detection: its position still counts
+                idx.remove(3)
+                self._vote_alt_heading(h, z[3], R[3])
         h.kf.correct(z[idx], R[idx], idx)
         h.corrections += 1
         return True
+
+    def _vote_alt_heading(self, h, heading, var):
+        if h.alt_votes and axial_diff(heading, h.alt_heading) <= self.p.brick_heading_gate:
+            h.alt_heading = axial_mean([h.alt_heading, heading], [h.alt_votes, 1])
+            h.alt_votes += 1
+        else:
+            h.alt_heading, h.alt_votes = wrap_axial(heading), 1
+        if h.alt_votes > h.heading_votes:   # the other mode has the majority: swap
+            old = h.kf.x[3]
+            h.kf.x[3] = h.alt_heading
+            h.kf.P[3, :] = 0.0
+            h.kf.P[:, 3] = 0.0
+            h.kf.P[3, 3] = var / h.alt_votes
+            h.alt_heading, h.alt_votes, h.heading_votes = old, h.heading_votes, h.alt_votes
 
     def _create(self, typ, z, R, stamp):
         if len(self._hyps) >= self.p.max_hypotheses:
@@ -320,6 +348,8 @@ class DetectionMap:
         a.kf.x = weighted_state_mean([a.kf.x, b.kf.x], [wa, wb], a.kf.kinds)
         a.kf.P = (wa * a.kf.P + wb * b.kf.P) / (wa + wb)
         a.corrections = wa + wb - 1
+        a.heading_votes += b.heading_votes
+        a.alt_votes += b.alt_votes
         del self._hyps[b.id]
 
     # --- outputs ---------------------------------------------------------------------------------

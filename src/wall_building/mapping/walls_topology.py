@@ -259,7 +259,10 @@ def map_walls(objects, params, diag=None):
         raise _fail('only %d wall detections with >= %d corrections (%d channels needed)'
                     % (len(idx), p.min_corrections, N_CHANNELS))
     xy = np.array([objects[k].position[:2] for k in idx], dtype=float)
-    med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
+    try:
+        med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
+    except ValueError as e:
+        raise _fail('wall detections scattered: %s' % e)
     if not med.converged:
         diag.warnings.append('wall median did not converge in %d iterations' % med.iterations)
     idx = [k for k, keep in zip(idx, med.keep) if keep]

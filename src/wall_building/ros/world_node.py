@@ -20,9 +20,12 @@ from wall_building.sim.config import load_yaml, validate_sim_params
 from wall_building.sim.lockstep import Lockstep
 from wall_building.sim.world import World
 
-from .conversions import stamp as to_stamp
+from .conversions import quaternion_from_matrix, quaternion_from_yaw, stamp as to_stamp
 from .uav_interface import UavRosInterface
 from .world_state import WorldStateCache
+
+
+UAV_BOX = (0.65, 0.65, 0.45)   # [m] bounding box of the Tarot 650 with legs (paper Sec. 2)
 
 
 class WorldNode:
@@ -60,6 +63,10 @@ class WorldNode:
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
         self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
         self.state_cache = WorldStateCache()
+        self.warned = {}
+        self.markings = [{'name': b.name, 'type': 'TAKEOFF_AREA', 'state': 'STATIC', 'center': b.center,
+                          'rotation': quaternion_from_yaw(b.heading), 'size': b.size, 'attached_to': ''}
+                         for b in arena.ground_markings()]
         self.step_count = 0
         self.wait_real = 0.0
 
@@ -143,18 +150,31 @@ class WorldNode:
                 self.pub_tf.publish(TFMessage([t for u in self.uavs for t in u.tf_transforms(st)]))
             if self._due('world_state', force) and self.pub_state.get_num_connections() > 0:
                 self.pub_state.publish(self.state_cache.message(st, self._bodies()))
+        if self.step_count % max(1, int(round(0.1 / self.world.dt))) == 0:
+            self._log_uav_warnings()
         if self.step_count % max(1, int(round(1.0 / self.world.dt))) == 0:
             self._publish_diagnostics(st)
 
     def _bodies(self):
         out = list(self.world.env.bodies())
+        out.extend(self.markings)
         for name, uav in self.world.uavs.items():
-            from .conversions import quaternion_from_matrix
             crashed = uav.diagnostics()['state'] == 'CRASHED'
             out.append({'name': name, 'type': 'UAV', 'state': 'CRASHED' if crashed else 'FLYING',
                         'center': uav.truth.position, 'rotation': quaternion_from_matrix(uav.truth.rotation),
-                        'size': (0.65, 0.65, 0.45), 'attached_to': ''})
+                        'size': UAV_BOX, 'attached_to': ''})
         return out
+
+    def _log_uav_warnings(self):
+        """Log each new warning of a UAV's control system once (e.g. a BRICK estimator fallback)."""
+        for name, uav in self.world.uavs.items():
+            warnings = uav.warnings
+            seen = self.warned.get(name, 0)
+            if warnings and warnings[-1][0] != seen:
+                for t, text in warnings:
+                    if t > seen:
+                        rospy.logwarn('%s (t=%.2f)', text, t)
+                self.warned[name] = warnings[-1][0]
 
     def _publish_event(self, e):
         self._publish_event_raw(e.kind, e.uav, e.other, e.value, e.text, e.stamp)
