@@ -13,6 +13,7 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rosgraph_msgs.msg import Clock
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 
 from wall_building.arena import ArenaError, load_arena
 from wall_building.msg import LockstepAck, SimEvent, WorldState
@@ -21,6 +22,7 @@ from wall_building.sim.lockstep import Lockstep
 from wall_building.sim.world import World
 
 from .conversions import quaternion_from_matrix, quaternion_from_yaw, stamp as to_stamp
+from .markers import world_markers
 from .uav_interface import UavRosInterface
 from .world_state import WorldStateCache
 
@@ -61,6 +63,7 @@ class WorldNode:
         self.pub_events = rospy.Publisher('sim/events', SimEvent, queue_size=100)
         self.pub_tf = rospy.Publisher('/tf', TFMessage, queue_size=10)
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
+        self.pub_markers = rospy.Publisher('sim/markers', MarkerArray, queue_size=2)
         self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
         self.state_cache = WorldStateCache()
         self.warned = {}
@@ -152,6 +155,10 @@ class WorldNode:
                 self.pub_state.publish(self.state_cache.message(st, self._bodies()))
         if self.step_count % max(1, int(round(0.1 / self.world.dt))) == 0:
             self._log_uav_warnings()
+        if self.step_count % max(1, int(round(0.2 / self.world.dt))) == 0 and \
+                self.pub_markers.get_num_connections() > 0:   # 5 Hz, for rviz
+            with self.lock:
+                self.pub_markers.publish(world_markers(self._bodies(), st))
         if self.step_count % max(1, int(round(1.0 / self.world.dt))) == 0:
             self._publish_diagnostics(st)
 

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Real-time factor of the whole simulator with three UAVs and all six cameras streaming (issue 3).
+
+Launches scripts/bench/sim_rtf_cameras.launch on a free port (simulation.launch with three UAVs,
+rtf 0, lockstep cameras, an ImageSink nodelet per UAV manager consuming both images without
+copies), lets it warm up, then measures sim time over MEASURE wall seconds and the frames each
+camera delivered.  Figure: sim_rtf_cameras (target >= 2x real time on 2 cores, never below 1x).
+The UAVs stand on the ground; rendering costs about the same as in flight (bench_render.py).
+"""
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results import record  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+WARMUP_TIMEOUT = 90.0   # [s] wall
+MEASURE = 30.0          # [s] wall
+RATES = {'rgbd/depth/image_rect_raw': 30.0, 'bluefox/image_raw': 20.0}   # [Hz] config/cameras.yaml
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(('localhost', 0))
+        return s.getsockname()[1]
+
+
+def main():
+    port = free_port()
+    os.environ['ROS_MASTER_URI'] = 'http://localhost:%d' % port
+    log_dir = os.path.join(HERE, '..', '..', 'build', 'bench')
+    os.makedirs(log_dir, exist_ok=True)
+    log = open(os.path.join(log_dir, 'sim_rtf_cameras.log'), 'w')
+    proc = subprocess.Popen(['roslaunch', '-p', str(port), os.path.join(HERE, 'sim_rtf_cameras.launch')],
+                            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        import rosgraph
+        import rospy
+        from rosgraph_msgs.msg import Clock
+        t_end = time.monotonic() + WARMUP_TIMEOUT
+        while not rosgraph.is_master_online() and time.monotonic() < t_end:
+            time.sleep(0.2)
+        rospy.init_node('bench_sim_rtf_cameras', disable_signals=True)
+        clock = {'t': 0.0}
+        rospy.Subscriber('/clock', Clock, lambda m: clock.__setitem__('t', m.clock.to_sec()), queue_size=1)
+        names = ['uav1', 'uav2', 'uav3']
+        keys = ['/%s/image_sink/frames/%d' % (n, i) for n in names for i in range(len(RATES))]
+
+        def frames():
+            return {k: rospy.get_param(k, 0) for k in keys}
+        while time.monotonic() < t_end and not (clock['t'] > 2.0 and all(v > 0 for v in frames().values())):
+            time.sleep(0.5)
+        f0, s0, w0 = frames(), clock['t'], time.monotonic()
+        if not all(v > 0 for v in f0.values()):
+            print('cameras did not stream within %.0f s: %s (log: build/bench/sim_rtf_cameras.log)'
+                  % (WARMUP_TIMEOUT, f0), file=sys.stderr)
+            return 1
+        time.sleep(MEASURE)
+        time.sleep(1.1)   # the sinks write their counts every second
+        f1, s1, w1 = frames(), clock['t'], time.monotonic() - 1.1
+        rtf = (s1 - s0) / (w1 - w0)
+        sim = s1 - s0
+        for k in keys:
+            topic = list(RATES)[int(k[-1])]
+            print('%s: %.1f frames per sim second (configured %.0f Hz)' % (k.split('/')[1] + '/' + topic,
+                                                                           (f1[k] - f0[k]) / sim, RATES[topic]))
+        print('%.1f s sim in %.1f s wall' % (sim, w1 - w0))
+        record('sim_rtf_cameras', rtf, 'x real time (3 UAVs, 6 cameras streaming, 2 cores)',
+               'target >= 2x, never below 1x')
+        return 0
+    finally:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+        log.close()
+
+
+if __name__ == '__main__':
+    sys.exit(main())
