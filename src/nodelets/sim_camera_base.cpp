@@ -73,6 +73,10 @@ void SimCameraBase::loadCommon(ros::NodeHandle& pnh)
   if (uav_name_.empty())
     throw std::runtime_error("parameter ~uav_name must not be empty");
   lockstep_ = params::get<bool>(pnh, "lockstep", true);
+  lag_periods_ = params::get<double>(pnh, "lockstep_lag", 3.0);
+  if (!(lag_periods_ >= 1.2 && lag_periods_ <= 50.0))
+    throw std::runtime_error("parameter ~lockstep_lag = " + std::to_string(lag_periods_) +
+                             " frame periods not in [1.2, 50]");
   const int seed = params::get<int>(pnh, "seed", 0);
   seed_ = fnv1a(uav_name_ + "/" + section_) ^ (uint64_t(uint32_t(seed)) * 0x9E3779B97F4A7C15ULL);
   const ros::NodeHandle cam(pnh, section_);
@@ -123,7 +127,10 @@ void SimCameraBase::subscribersChanged(uint32_t image_subscribers)
   std::lock_guard<std::mutex> lock(mutex_);
   if (image_subscribers > 0 && !subscribed_)
   {
-    sub_state_ = nh_.subscribe("sim/world_state", 10, &SimCameraBase::onWorldState, this,
+    // The queue holds every world state the world may publish within the lockstep lag (at the
+    // 200 Hz physics rate): none may be dropped, or a frame would land on a later state.
+    const uint32_t queue = static_cast<uint32_t>(std::ceil(lag_periods_ * period_ / 0.005)) + 50;
+    sub_state_ = nh_.subscribe("sim/world_state", queue, &SimCameraBase::onWorldState, this,
                                ros::TransportHints().tcpNoDelay());
     subscribed_ = true;
     next_frame_ = -1;
@@ -145,9 +152,10 @@ void SimCameraBase::sendAck(const ros::Time& stamp, bool active)
   auto ack = boost::make_shared<LockstepAck>();
   ack->consumer = getName();
   ack->stamp = stamp;
-  // The next frame comes with the first world state at or after the next multiple of the period,
-  // so the world may need up to one physics step more than a period.
-  ack->max_lag = period_ + std::max(0.5 * period_, max_interval_);
+  // The next frame comes with the first world state at or after the next multiple of the period
+  // (up to a physics step later); the rest of the lag lets the world run on while this frame
+  // renders.  The images themselves do not depend on the lag.
+  ack->max_lag = lag_periods_ * period_;
   ack->active = active;
   pub_ack_.publish(ack);
 }
@@ -157,15 +165,19 @@ void SimCameraBase::onWorldState(const WorldStateConstPtr& msg)
   const double t = msg->header.stamp.toSec();
   if (last_stamp_ >= 0)
   {
-    if (t < last_stamp_ - 1e-9)
+    const double dt = t - last_stamp_;
+    if (dt < -1e-9)
     {
       NODELET_WARN("%s: sim time went back from %.3f to %.3f s: restarting frame timing", getName().c_str(),
                    last_stamp_, t);
       next_frame_ = -1;
-      max_interval_ = 0;
+      min_interval_ = INFINITY;
     }
-    else
-      max_interval_ = std::max(max_interval_, std::min(t - last_stamp_, period_));
+    else if (dt > 1.5 * min_interval_ + 1e-6)
+      NODELET_WARN_THROTTLE(5.0, "%s: world states between %.3f and %.3f s lost (queue overflow?): frames "
+                            "may land on later states", getName().c_str(), last_stamp_, t);
+    if (dt > 1e-9)
+      min_interval_ = std::min(min_interval_, dt);
   }
   last_stamp_ = t;
   if (next_frame_ < 0)  // first state after (re)subscribing: frames only on multiples of the period

@@ -8,6 +8,8 @@
  *   ~uav_name (string, required)      UAV whose cameras these are, e.g. uav1
  *   ~seed (int, default 0)            seed of the trial; combined with UAV and camera names
  *   ~lockstep (bool, default true)    acknowledge every frame on sim/lockstep/ack
+ *   ~lockstep_lag (default 3) [frame periods]  max_lag of the acks: how far the world may run
+ *                                     ahead of the last frame (it renders meanwhile)
  *   ~<section>/rate [Hz]              frame rate (section: depth or fisheye)
  *   ~<section>/mount (string)         key of the optical frame in ~uav_frames/frames
  *   ~uav_frames/frames/<mount>/{xyz [m], rpy [rad]}, ~uav_frames/landing_gear/feet [m]
@@ -17,6 +19,7 @@
  */
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -69,7 +72,9 @@ private:
   std::mutex mutex_;                 ///< guards sub_state_ and the subscribed flag
   bool subscribed_ = false;
   double next_frame_ = -1;           ///< [s] sim time of the next frame (< 0: not yet known)
-  double last_stamp_ = -1, max_interval_ = 0;
+  double lag_periods_ = 3.0;         ///< lockstep lag [frame periods]
+  double last_stamp_ = -1;           ///< [s] stamp of the last world state
+  double min_interval_ = INFINITY;   ///< [s] smallest interval between world states seen
 };
 
 /// Stable 64-bit FNV-1a hash (seeds must not depend on the standard library).

@@ -57,6 +57,9 @@ DepthNoise::DepthNoise(int width, int height, double fx, const DepthNoiseParams&
   bw_ = (w_ + p_.dropout_blob_px - 1) / p_.dropout_blob_px;
   bh_ = (h_ + p_.dropout_blob_px - 1) / p_.dropout_blob_px;
   drop_.resize(size_t(bw_) * bh_);
+  col_blob_.resize(w_);
+  for (int u = 0; u < w_; ++u)
+    col_blob_[u] = u / p_.dropout_blob_px;
   z_row_.resize(w_);
   r_row_.resize(w_);
 }
@@ -83,60 +86,65 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
   const float k = static_cast<float>(p_.subpixel / (fx_ * p_.baseline));
   const float zmin = static_cast<float>(p_.min_range), zmax = static_cast<float>(p_.max_range);
   const int s = p_.correlation_px;
-  const float invalid = std::numeric_limits<float>::infinity();
+  const float BIG = 1e30f;  // right-image column of "no surface": occluded by anything
+  const bool band = p_.left_band;
+  float* __restrict zr = z_row_.data();
+  float* __restrict rr = r_row_.data();
+  float* __restrict rb = rowbuf_.data();
+  const int* __restrict cell = col_cell_.data();
+  const int* __restrict blob = col_blob_.data();
+  const float* __restrict ct = col_t_.data();
+  const float* __restrict cn = col_norm_.data();
+  const int w = w_;
   for (int v = 0; v < h_; ++v)
   {
-    const float* iz = inv_depth.ptr<float>(v);
-    uint16_t* out = out_mm.ptr<uint16_t>(v);
-    // Ideal depth, range limits, left band.
-    for (int u = 0; u < w_; ++u)
+    const float* __restrict iz = inv_depth.ptr<float>(v);
+    uint16_t* __restrict out = out_mm.ptr<uint16_t>(v);
+    // Ideal depth, range limits, left band (the match u - f B / z must lie in the right image).
+    for (int u = 0; u < w; ++u)
     {
-      const float z = iz[u] > 0 ? 1.0f / iz[u] : invalid;
-      const float d = fb * iz[u];
-      z_row_[u] = (z < zmin || z > zmax || (p_.left_band && u < d)) ? 0.0f : z;
-      r_row_[u] = iz[u] > 0 ? u - d : invalid;
+      const float inv = iz[u];
+      const float z = inv > 0 ? 1.0f / inv : 0.0f;
+      const float d = fb * inv;
+      const bool ok = z >= zmin && z <= zmax && !(band && u < d);
+      zr[u] = ok ? z : 0.0f;
+      rr[u] = inv > 0 ? u - d : BIG;
     }
     // Occlusion shadows: a pixel whose right-image position lies right of that of a pixel to its
     // right is hidden from the right imager by that (nearer) surface.
     if (p_.occlusion_shadows)
     {
-      float min_r = invalid;
-      for (int u = w_ - 1; u >= 0; --u)
+      float min_r = BIG;
+      for (int u = w - 1; u >= 0; --u)
       {
-        const float r = r_row_[u];
-        if (r == invalid)
-          continue;
-        if (r > min_r + 0.5f)
-          z_row_[u] = 0.0f;
-        else
-          min_r = std::min(min_r, r);
+        const float r = rr[u];
+        zr[u] = r > min_r + 0.5f ? 0.0f : zr[u];
+        min_r = std::min(min_r, r);
       }
     }
     if (p_.noise)
     {
       const int gy = v / s;
       const float ty = row_t_[v], ny = row_norm_[v];
-      const float* g0 = &grid_[size_t(gy) * gw_];
-      const float* g1 = g0 + gw_;
+      const float* __restrict g0 = &grid_[size_t(gy) * gw_];
+      const float* __restrict g1 = g0 + gw_;
       for (int j = 0; j < gw_; ++j)
-        rowbuf_[j] = ((1 - ty) * g0[j] + ty * g1[j]) * ny;
-      const uint8_t* drop = &drop_[size_t(v / p_.dropout_blob_px) * bw_];
-      for (int u = 0; u < w_; ++u)
+        rb[j] = ((1 - ty) * g0[j] + ty * g1[j]) * ny;
+      const uint8_t* __restrict drop = &drop_[size_t(v / p_.dropout_blob_px) * bw_];
+      for (int u = 0; u < w; ++u)
       {
-        float z = z_row_[u];
-        if (z <= 0)
-          continue;
-        const int c = col_cell_[u];
-        const float t = col_t_[u];
-        const float n = ((1 - t) * rowbuf_[c] + t * rowbuf_[c + 1]) * col_norm_[u];
-        z += z * z * k * n;
-        z_row_[u] = (drop[u / p_.dropout_blob_px] || z <= 0) ? 0.0f : z;
+        const float z = zr[u];
+        const int c = cell[u];
+        const float t = ct[u];
+        const float n = ((1 - t) * rb[c] + t * rb[c + 1]) * cn[u];
+        const float zn = z + z * z * k * n;
+        zr[u] = (z <= 0 || drop[blob[u]] || zn <= 0) ? 0.0f : zn;
       }
     }
-    for (int u = 0; u < w_; ++u)
+    for (int u = 0; u < w; ++u)
     {
-      const float mm = z_row_[u] * 1000.0f + 0.5f;
-      out[u] = mm >= 65535.0f ? 65535 : static_cast<uint16_t>(mm);
+      const float mm = std::min(zr[u] * 1000.0f + 0.5f, 65535.0f);
+      out[u] = static_cast<uint16_t>(mm);
     }
   }
 }

@@ -1,8 +1,13 @@
 #include "wall_building/render/fisheye_renderer.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <climits>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -60,6 +65,9 @@ FisheyeRenderer::FisheyeRenderer(const OcamModel& model, const FisheyeParams& p,
   mask_.resize(n);
   tbuf_.resize(n);
   tground_.resize(n);
+  row_x_.resize(w_);
+  row_y_.resize(w_);
+  row_f_.resize(w_);
   for (int r = 0; r < h_; ++r)
     for (int c = 0; c < w_; ++c)
     {
@@ -196,10 +204,29 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
   const Mark* mk = marks.data();
   const size_t nm = marks.size();
   const int w = w_;
+  float* __restrict X = row_x_.data();
+  float* __restrict Y = row_y_.data();
+  float* __restrict F = row_f_.data();
   for (int r = 0; r < h_; ++r)
   {
-    uint8_t* px = bgr.ptr<uint8_t>(r);
     const size_t row0 = size_t(r) * w;
+    // Ground point and pixel footprint of every pixel of the row (vectorisable, no branches;
+    // garbage where there is no ground, never read there).
+    {
+      const float* __restrict ex = RX + row0;
+      const float* __restrict ey = RY + row0;
+      const float* __restrict ez = RZ + row0;
+      const float* __restrict tg = tground + row0;
+      for (int c = 0; c < w; ++c)
+      {
+        const float t = std::min(tg[c], 1e7f);
+        const float dz = R20 * ex[c] + R21 * ey[c] + R22 * ez[c];
+        X[c] = ox + t * (R00 * ex[c] + R01 * ey[c] + R02 * ez[c]);
+        Y[c] = oy + t * (R10 * ex[c] + R11 * ey[c] + R12 * ez[c]);
+        F[c] = t * pixel_angle / std::max(0.2f, -dz);
+      }
+    }
+    uint8_t* px = bgr.ptr<uint8_t>(r);
     for (int c = 0; c < w; ++c, px += 3)
     {
       const size_t i = row0 + c;
@@ -213,12 +240,7 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
         px[2] = sky2;
         continue;
       }
-      const float ex = RX[i], ey = RY[i], ez = RZ[i];
-      float x = ox + t * (R00 * ex + R01 * ey + R02 * ez);
-      float y = oy + t * (R10 * ex + R11 * ey + R12 * ez);
-      if (!(std::abs(x) < 1e6f && std::abs(y) < 1e6f))  // texture lookups need |x|, |y| < 1e6 m
-        x = y = 0.0f;
-      const float dz = R20 * ex + R21 * ey + R22 * ez;
+      float x = X[c], y = Y[c];
       const Mark* mark = nullptr;
       for (size_t k = 0; k < nm; ++k)
       {
@@ -236,8 +258,9 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
         px[2] = mark->r;
         continue;
       }
-      const float footprint = t * pixel_angle / std::max(0.2f, -dz);
-      const uint8_t* col = lut[size_t(tex.fine(x, y, footprint) >> 2) * 16 + (tex.coarse(x, y) >> 4)].data();
+      if (!(std::abs(x) < 1e6f && std::abs(y) < 1e6f))  // texture lookups need |x|, |y| < 1e6 m
+        x = y = 0.0f;
+      const uint8_t* col = lut[size_t(tex.fine(x, y, F[c]) >> 2) * 16 + (tex.coarse(x, y) >> 4)].data();
       px[0] = col[0];
       px[1] = col[1];
       px[2] = col[2];
@@ -483,29 +506,78 @@ void FisheyeRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_T_wor
   const uint8_t* mask = mask_.data();
   float* tbuf = tbuf_.data();
   const int w = w_;
+  auto shadePixel = [&](uint8_t* row, int c, size_t i) {
+    float t;
+    int f;
+    if (!mask[i] || tbuf[i] <= b.t_min || !hit(b, RX[i], RY[i], RZ[i], t, f) || t >= tbuf[i])
+      return;
+    uint8_t* px = row + 3 * c;
+    if (transparent)
+    {
+      for (int ch = 0; ch < 3; ++ch)
+        px[ch] = sat((1 - alpha) * px[ch] + alpha * b.face[f][ch]);
+      return;
+    }
+    tbuf[i] = t;
+    px[0] = b.face8[f][0];
+    px[1] = b.face8[f][1];
+    px[2] = b.face8[f][2];
+  };
+#ifdef __SSE2__
+  // Four pixels at a time find the candidates; shadePixel decides each (identical arithmetic).
+  const __m128 m00 = _mm_set1_ps(b.M(0, 0)), m01 = _mm_set1_ps(b.M(0, 1)), m02 = _mm_set1_ps(b.M(0, 2));
+  const __m128 m10 = _mm_set1_ps(b.M(1, 0)), m11 = _mm_set1_ps(b.M(1, 1)), m12 = _mm_set1_ps(b.M(1, 2));
+  const __m128 m20 = _mm_set1_ps(b.M(2, 0)), m21 = _mm_set1_ps(b.M(2, 1)), m22 = _mm_set1_ps(b.M(2, 2));
+  const __m128 lo[3] = { _mm_set1_ps(b.lo[0]), _mm_set1_ps(b.lo[1]), _mm_set1_ps(b.lo[2]) };
+  const __m128 hi[3] = { _mm_set1_ps(b.hi[0]), _mm_set1_ps(b.hi[1]), _mm_set1_ps(b.hi[2]) };
+  const __m128 tmin = _mm_set1_ps(b.t_min), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
+#endif
   for (int r = sp.r0; r <= sp.r1; ++r)
   {
     uint8_t* row = bgr.ptr<uint8_t>(r);
+    const size_t row0 = size_t(r) * w;
     const int c1 = sp.hi[r - sp.r0];
-    for (int c = sp.lo[r - sp.r0]; c <= c1; ++c)
+    int c = sp.lo[r - sp.r0];
+#ifdef __SSE2__
+    for (; c + 3 <= c1; c += 4)
     {
-      const size_t i = size_t(r) * w + c;
-      float t;
-      int f;
-      if (!mask[i] || tbuf[i] <= b.t_min || !hit(b, RX[i], RY[i], RZ[i], t, f) || t >= tbuf[i])
+      const size_t i = row0 + c;
+      uint32_t m4;
+      std::memcpy(&m4, mask + i, 4);
+      if (!m4)
         continue;
-      uint8_t* px = row + 3 * c;
-      if (transparent)
+      const __m128 tb = _mm_loadu_ps(tbuf + i);
+      const int active = _mm_movemask_ps(_mm_cmpgt_ps(tb, tmin));
+      if (!active)
+        continue;
+      const __m128 ex = _mm_loadu_ps(RX + i), ey = _mm_loadu_ps(RY + i), ez = _mm_loadu_ps(RZ + i);
+      const __m128 d[3] = {
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(m00, ex), _mm_mul_ps(m01, ey)), _mm_mul_ps(m02, ez)),
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(m10, ex), _mm_mul_ps(m11, ey)), _mm_mul_ps(m12, ez)),
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(m20, ex), _mm_mul_ps(m21, ey)), _mm_mul_ps(m22, ez))
+      };
+      __m128 tn = _mm_set1_ps(-INF), tf = _mm_set1_ps(INF);
+      for (int a = 0; a < 3; ++a)
       {
-        for (int ch = 0; ch < 3; ++ch)
-          px[ch] = sat((1 - alpha) * px[ch] + alpha * b.face[f][ch]);
-        continue;
+        const __m128 inv = _mm_div_ps(one, d[a]);
+        const __m128 t1 = _mm_mul_ps(lo[a], inv), t2 = _mm_mul_ps(hi[a], inv);
+        tn = _mm_max_ps(tn, _mm_min_ps(t1, t2));
+        tf = _mm_min_ps(tf, _mm_max_ps(t1, t2));
       }
-      tbuf[i] = t;
-      px[0] = b.face8[f][0];
-      px[1] = b.face8[f][1];
-      px[2] = b.face8[f][2];
+      // Candidates: the slabs overlap in front of the camera, nearer than what is drawn.  Lanes
+      // with NaN (a ray parallel to a face through the camera) fail here and go to shadePixel.
+      const __m128 front = _mm_cmpgt_ps(tn, zero);  // t = tn > 0 ? tn : tf (inside: the exit face)
+      const __m128 t = _mm_or_ps(_mm_and_ps(front, tn), _mm_andnot_ps(front, tf));
+      const __m128 cand = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(tn, tf), _mm_cmpgt_ps(tf, zero)), _mm_cmplt_ps(t, tb));
+      const __m128 nan = _mm_or_ps(_mm_cmpunord_ps(tn, tn), _mm_cmpunord_ps(tf, tf));
+      const int todo = (_mm_movemask_ps(cand) | _mm_movemask_ps(nan)) & active;
+      for (int l = 0; l < 4; ++l)
+        if (todo & (1 << l))
+          shadePixel(row, c + l, i + l);
     }
+#endif
+    for (; c <= c1; ++c)
+      shadePixel(row, c, row0 + c);
   }
 }
 

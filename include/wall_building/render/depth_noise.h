@@ -78,6 +78,7 @@ private:
   int gw_, gh_;                   ///< noise grid size
   std::vector<float> grid_, rowbuf_;
   std::vector<int> col_cell_;     ///< grid column of each image column
+  std::vector<int> col_blob_;     ///< dropout blob column of each image column
   std::vector<float> col_t_, col_norm_, row_t_, row_norm_;
   int bw_, bh_;                   ///< dropout blob grid size
   std::vector<uint8_t> drop_;

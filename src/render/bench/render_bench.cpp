@@ -9,9 +9,10 @@
  *   ocam W H fov_deg xc yc c d e N pol[N] M invpol[M] | mount depth|fisheye x y z roll pitch yaw
  *   leg top_x top_y top_z foot_x foot_y foot_z | body type name x y z qx qy qz qw sx sy sz
  *   view label uav_name     (render the cameras of that UAV body)
- * Prints one line per view and a summary line "mean depth_ms D fisheye_ms F".
+ * Prints one line per view and a summary line "mean depth_ms D fisheye_ms F": CPU time of this
+ * thread per frame (CLOCK_THREAD_CPUTIME_ID), so a busy machine does not inflate the figures.
  */
-#include <chrono>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -130,7 +131,11 @@ int main(int argc, char** argv)
   FisheyeParams fp;
   FisheyeRenderer fish(OcamModel(op), fp, 1);
   cv::Mat mm(k.height, k.width, CV_16UC1), bgr(op.height, op.width, CV_8UC3);
-  using clock = std::chrono::steady_clock;
+  auto cpu_ms = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+  };
   double sum_d = 0, sum_f = 0;
   for (const auto& view : views)
   {
@@ -150,15 +155,15 @@ int main(int argc, char** argv)
     size_t boxes = 0;
     for (int f = 0; f < frames; ++f)
     {
-      auto t0 = clock::now();
+      const double t0 = cpu_ms();
       const Scene scene = buildScene(bodies, view.second, cfg);
       depth.render(scene, body_pose * mounts["depth"], mm);
-      auto t1 = clock::now();
+      const double t1 = cpu_ms();
       const Scene scene2 = buildScene(bodies, view.second, cfg);
       fish.render(scene2, body_pose * mounts["fisheye"], bgr);
-      auto t2 = clock::now();
-      td += std::chrono::duration<double, std::milli>(t1 - t0).count();
-      tf += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      const double t2 = cpu_ms();
+      td += t1 - t0;
+      tf += t2 - t1;
       boxes = scene.boxes.size();
     }
     td /= frames;

@@ -233,9 +233,13 @@ class RelayCore:
         self.server = TcpServer(cfg.host, cfg.port, self._on_frame, self.codec.max_frame,
                                 idle_timeout=cfg.idle_timeout).start()
         self.fault.start()
-        for p in cfg.peers:
-            self.links[p.name] = TcpLink(p.addr, lambda n=p.name: self._resend_latched(n),
-                                         cfg.queue_size, name=p.name).start()
+        self.udp.on_error = self.server.on_error = self.warn
+        for p in cfg.peers:       # all links known before any connects (on_connect uses them)
+            link = TcpLink(p.addr, lambda n=p.name: self._resend_latched(n), cfg.queue_size, name=p.name)
+            link.on_error = self.warn
+            self.links[p.name] = link
+        for link in self.links.values():
+            link.start()
         for fn, n in ((self._udp_tx, 'relay-udp-tx'), (self._ticker, 'relay-tick')):
             t = threading.Thread(target=fn, name=n, daemon=True)
             t.start()
@@ -267,6 +271,8 @@ class RelayCore:
         t = self.topics.get(topic)
         if t is None:
             return self.drop('unknown_topic')
+        if self.udp is None:
+            return self.drop('not_started', topic)
         if echo:
             return self.drop('echo', topic)
         if type_ != t.type:
@@ -431,6 +437,8 @@ class RelayCore:
             drops['rate_limited'] = sum(lim.replaced for lim in self.limiters.values())
             drops['fault_injected'] = self.fault.dropped + self.fault.overflow
             drops['queue_full_udp'] = self.udp_queue.dropped
+            drops['socket_errors'] = (self.udp.errors + self.server.errors if self.udp else 0) + \
+                sum(link.errors for link in self.links.values() if link.connects)
             topics = {n: (s.sent, s.sent_bytes, s.received, s.received_bytes, s.dropped)
                       for n, s in self.tstats.items()}
             totals = (self._bytes_out, self._bytes_in)
@@ -455,3 +463,4 @@ class RelayCore:
                 'bandwidth_out': rate(totals[0], ot[0]), 'bandwidth_in': rate(totals[1], ot[1]),
                 'bytes_out': totals[0], 'bytes_in': totals[1], 'peers': peers,
                 'receive_errors': self.udp.errors + self.server.errors if self.udp else 0}
+

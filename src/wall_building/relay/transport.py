@@ -17,13 +17,27 @@ from .codec import FrameReader, DecodeError, frame
 POLL = 0.1      # [s] socket timeout of the loops (how fast stop() is noticed)
 
 
+class _Errors:
+    """Error counter with an optional report callback (on_error(text), e.g. a throttled log)."""
+    errors = 0
+    on_error = None
+
+    def _err(self, what, exc):
+        self.errors += 1
+        if self.on_error is not None:
+            try:
+                self.on_error('%s: %s: %r' % (type(self).__name__, what, exc))
+            except Exception:   # noqa: BLE001
+                pass
+
+
 def _thread(target, name):
     t = threading.Thread(target=target, name=name, daemon=True)
     t.start()
     return t
 
 
-class UdpEndpoint:
+class UdpEndpoint(_Errors):
     """A UDP socket bound to (host, port); handler(data, addr) runs on the receive thread."""
 
     def __init__(self, host, port, handler, max_datagram=65507, rcvbuf=4 * 1024 * 1024):
@@ -51,16 +65,16 @@ class UdpEndpoint:
                 data, addr = self.sock.recvfrom(65535)
             except socket.timeout:
                 continue
-            except OSError:
+            except OSError as e:
                 if self._stop.is_set():
                     break
-                self.errors += 1
+                self._err('recvfrom', e)
                 time.sleep(POLL)
                 continue
             try:
                 self.handler(data, addr)
-            except Exception:       # noqa: BLE001 - a bad packet must never stop the receiver
-                self.errors += 1
+            except Exception as e:  # noqa: BLE001 - a bad packet must never stop the receiver
+                self._err('handler', e)
 
     def send(self, data, addr):
         try:
@@ -77,7 +91,7 @@ class UdpEndpoint:
         self.sock.close()
 
 
-class TcpServer:
+class TcpServer(_Errors):
     """Accepts peers' TCP links; handler(packet_bytes, peer_addr) -> False closes the connection.
     At most max_connections at a time; a connection that sends nothing valid for idle_timeout [s]
     is closed."""
@@ -137,23 +151,23 @@ class TcpServer:
                     break
                 try:
                     frames = reader.feed(data)
-                except DecodeError:
-                    self.errors += 1
+                except DecodeError as e:
+                    self._err('frame from %s' % (addr,), e)
                     break
                 ok = True
                 for f in frames:
                     try:
                         ok = self.handler(f, addr) is not False
-                    except Exception:   # noqa: BLE001
-                        self.errors += 1
+                    except Exception as e:  # noqa: BLE001
+                        self._err('handler', e)
                         ok = False
                     if not ok:
                         break
                     last_ok = time.monotonic()
                 if not ok:
                     break
-        except OSError:
-            self.errors += 1
+        except OSError as e:
+            self._err('connection from %s' % (addr,), e)
         finally:
             with self._lock:
                 self._conns.discard(conn)
@@ -213,7 +227,7 @@ class PriorityQueue:
             self._h.clear()
 
 
-class TcpLink:
+class TcpLink(_Errors):
     """Outgoing TCP link to one peer: connects (and reconnects with a back-off up to 2 s), sends
     queued packets as frames; on_connect() runs after every (re)connection (e.g. to queue the
     latched messages for a late joiner)."""
@@ -252,15 +266,15 @@ class TcpLink:
             if self.on_connect:
                 try:
                     self.on_connect()
-                except Exception:       # noqa: BLE001
-                    self.errors += 1
+                except Exception as e:  # noqa: BLE001
+                    self._err('on_connect', e)
             try:
                 while not self._stop.is_set():
                     pkt = self.queue.get(POLL)
                     if pkt is not None:
                         sock.sendall(frame(pkt))
-            except OSError:
-                self.errors += 1
+            except OSError as e:
+                self._err('send to %s' % self.name, e)
             finally:
                 self.connected = False
                 sock.close()

@@ -125,6 +125,8 @@ class RelayNode:
                 self.pubs[(q.name, t.name)] = rospy.Publisher(
                     '%s/%s/%s' % (p['output_prefix'], q.name, t.name), cls, queue_size=10, latch=t.latched)
         self.core = RelayCore(cfg, p['key'], self._deliver, self._md5, self.warn)
+        self._ready, self._held, self._hold_lock = set(), {}, threading.Lock()
+        self.core.start()          # before the subscriptions: their first messages find the links
         self.hb_topic = self.hb['topic'].strip('/') if self.hb['enabled'] else None
         self.state = {'diag': None, 'odom': None, 'battery': None, 'target': None, 'mission': ''}
         self.subs = [rospy.Subscriber(t.name, rospy.AnyMsg, self._on_local, callback_args=t.name,
@@ -146,9 +148,7 @@ class RelayNode:
                 self.subs.append(rospy.Subscriber(topic, rospy.AnyMsg, self._keep,
                                                   callback_args=(key, cls), queue_size=2))
         self.count = 0
-        self._ready, self._held, self._hold_lock = set(), {}, threading.Lock()
         self._stop = threading.Event()
-        self.core.start()
         self._thread = threading.Thread(target=self._loop, name='relay-node', daemon=True)
         self._thread.start()
         rospy.loginfo('relay %s: %s:%d, peers %s, %d topics%s' % (
