@@ -41,7 +41,7 @@ add_library(wall_building_render
 target_include_directories(wall_building_render PUBLIC include)
 target_include_directories(wall_building_render SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(wall_building_render ${OpenCV_LIBS})
-target_compile_options(wall_building_render PRIVATE -O3)
+target_compile_options(wall_building_render PRIVATE -O3 -fno-trapping-math -fno-math-errno)
 
 add_library(wall_building_render_nodelets
   src/nodelets/sim_camera_base.cpp src/nodelets/sim_depth_camera.cpp src/nodelets/sim_fisheye_camera.cpp

@@ -26,6 +26,8 @@
       <param name="lockstep" value="$(arg lockstep)"/>
       <remap from="sim/world_state" to="/sim/world_state"/>
       <remap from="sim/lockstep/ack" to="/sim/lockstep/ack"/>
+      <!-- The loader process only holds the bond (steady timers): spare it the 200 Hz /clock. -->
+      <remap from="/clock" to="clock_unused"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="sim_fisheye_camera" output="screen"
           args="load wall_building/SimFisheyeCamera $(arg manager)">
@@ -36,6 +38,8 @@
       <param name="lockstep" value="$(arg lockstep)"/>
       <remap from="sim/world_state" to="/sim/world_state"/>
       <remap from="sim/lockstep/ack" to="/sim/lockstep/ack"/>
+      <!-- The loader process only holds the bond (steady timers): spare it the 200 Hz /clock. -->
+      <remap from="/clock" to="clock_unused"/>
     </node>
   </group>
 </launch>

@@ -17,6 +17,12 @@ rc=$?
 if [ $rc -eq 5 ]; then echo "!! pytest collected no tests"; status=1
 elif [ $rc -ne 0 ]; then status=1; fi
 
+echo "== pytest (test/integration: multi-master relay) =="
+python3 -m pytest test/integration -q --junitxml="$res/pytest_integration.xml" -o junit_suite_name=integration
+rc=$?
+if [ $rc -eq 5 ]; then echo "!! integration pytest collected no tests"; status=1
+elif [ $rc -ne 0 ]; then status=1; fi
+
 echo "== gtest =="
 gtests=$(find "$root/build/ws/devel/lib/wall_building" -maxdepth 1 -type f -name 'test_*' -perm -u+x 2>/dev/null | sort)
 if [ -z "$gtests" ]; then echo "(no gtest executables yet)"; fi

@@ -45,23 +45,24 @@ def main():
         while not rosgraph.is_master_online() and time.monotonic() < t_end:
             time.sleep(0.2)
         rospy.init_node('bench_sim_rtf_cameras', disable_signals=True)
-        clock = {'t': 0.0}
-        rospy.Subscriber('/clock', Clock, lambda m: clock.__setitem__('t', m.clock.to_sec()), queue_size=1)
+
+        def sim_time():   # one /clock message, without a subscriber eating CPU the whole time
+            return rospy.wait_for_message('/clock', Clock, timeout=30.0).clock.to_sec()
         names = ['uav1', 'uav2', 'uav3']
         keys = ['/%s/image_sink/frames/%d' % (n, i) for n in names for i in range(len(RATES))]
 
         def frames():
             return {k: rospy.get_param(k, 0) for k in keys}
-        while time.monotonic() < t_end and not (clock['t'] > 2.0 and all(v > 0 for v in frames().values())):
+        while time.monotonic() < t_end and not (sim_time() > 2.0 and all(v > 0 for v in frames().values())):
             time.sleep(0.5)
-        f0, s0, w0 = frames(), clock['t'], time.monotonic()
+        time.sleep(1.1)   # the sinks write their counts every second
+        f0, s0, w0 = frames(), sim_time(), time.monotonic()
         if not all(v > 0 for v in f0.values()):
             print('cameras did not stream within %.0f s: %s (log: build/bench/sim_rtf_cameras.log)'
                   % (WARMUP_TIMEOUT, f0), file=sys.stderr)
             return 1
         time.sleep(MEASURE)
-        time.sleep(1.1)   # the sinks write their counts every second
-        f1, s1, w1 = frames(), clock['t'], time.monotonic() - 1.1
+        f1, s1, w1 = frames(), sim_time(), time.monotonic()
         rtf = (s1 - s0) / (w1 - w0)
         sim = s1 - s0
         for k in keys:

@@ -62,6 +62,8 @@ DepthNoise::DepthNoise(int width, int height, double fx, const DepthNoiseParams&
     col_blob_[u] = u / p_.dropout_blob_px;
   z_row_.resize(w_);
   r_row_.resize(w_);
+  noise_row_.resize(w_);
+  keep_row_.resize(w_);
 }
 
 void DepthNoise::fillGrid()
@@ -101,14 +103,16 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
     const float* __restrict iz = inv_depth.ptr<float>(v);
     uint16_t* __restrict out = out_mm.ptr<uint16_t>(v);
     // Ideal depth, range limits, left band (the match u - f B / z must lie in the right image).
+    // Written without branches so that the compiler vectorises it.
     for (int u = 0; u < w; ++u)
     {
       const float inv = iz[u];
-      const float z = inv > 0 ? 1.0f / inv : 0.0f;
+      const float z = 1.0f / std::max(inv, 1e-30f);  // no surface: 1e30, beyond any range
       const float d = fb * inv;
-      const bool ok = z >= zmin && z <= zmax && !(band && u < d);
+      const float fu = static_cast<float>(u);
+      const bool ok = (z >= zmin) & (z <= zmax) & ((!band) | (fu >= d));
       zr[u] = ok ? z : 0.0f;
-      rr[u] = inv > 0 ? u - d : BIG;
+      rr[u] = inv > 0 ? fu - d : BIG;
     }
     // Occlusion shadows: a pixel whose right-image position lies right of that of a pixel to its
     // right is hidden from the right imager by that (nearer) surface.
@@ -124,21 +128,29 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
     }
     if (p_.noise)
     {
+      // The row of the correlated field (linear within each grid cell, renormalised) and of the
+      // dropout blobs, then one branch-free pass.
       const int gy = v / s;
       const float ty = row_t_[v], ny = row_norm_[v];
       const float* __restrict g0 = &grid_[size_t(gy) * gw_];
       const float* __restrict g1 = g0 + gw_;
       for (int j = 0; j < gw_; ++j)
         rb[j] = ((1 - ty) * g0[j] + ty * g1[j]) * ny;
+      float* __restrict nrow = noise_row_.data();
+      for (int u = 0; u < w; ++u)
+      {
+        const int c = cell[u];
+        nrow[u] = ((1 - ct[u]) * rb[c] + ct[u] * rb[c + 1]) * cn[u];
+      }
       const uint8_t* __restrict drop = &drop_[size_t(v / p_.dropout_blob_px) * bw_];
+      float* __restrict keep = keep_row_.data();
+      for (int u = 0; u < w; ++u)
+        keep[u] = drop[blob[u]] ? 0.0f : 1.0f;
       for (int u = 0; u < w; ++u)
       {
         const float z = zr[u];
-        const int c = cell[u];
-        const float t = ct[u];
-        const float n = ((1 - t) * rb[c] + t * rb[c + 1]) * cn[u];
-        const float zn = z + z * z * k * n;
-        zr[u] = (z <= 0 || drop[blob[u]] || zn <= 0) ? 0.0f : zn;
+        const float zn = (z + z * z * k * nrow[u]) * keep[u];
+        zr[u] = std::max(zn, 0.0f);
       }
     }
     for (int u = 0; u < w; ++u)

@@ -67,7 +67,8 @@ FisheyeRenderer::FisheyeRenderer(const OcamModel& model, const FisheyeParams& p,
   tground_.resize(n);
   row_x_.resize(w_);
   row_y_.resize(w_);
-  row_f_.resize(w_);
+  row_fine_.resize(w_);
+  row_coarse_.resize(w_);
   for (int r = 0; r < h_; ++r)
     for (int c = 0; c < w_; ++c)
     {
@@ -178,11 +179,52 @@ void FisheyeRenderer::groundDistance(const Scene& scene, const Eigen::Isometry3d
   std::copy(tground_.begin(), tground_.end(), tbuf_.begin());
 }
 
+namespace
+{
+/// Texel of (x, y) in an n x n tile (n a power of 2) at per_m texels per metre, |x|, |y| < 1e6 m.
+inline int texel(float x, float y, float per_m, int n)
+{
+  const float sx = x * per_m, sy = y * per_m;
+  int ix = static_cast<int>(sx), iy = static_cast<int>(sy);
+  ix -= sx < static_cast<float>(ix);  // floor
+  iy -= sy < static_cast<float>(iy);
+  return (iy & (n - 1)) * n + (ix & (n - 1));
+}
+
+/// For n pixels of a row with rays (ex, ey, ez) (camera frame) and ground distance tg, camera
+/// rotation R (row-major, camera -> world) and position (ox, oy): the index of the fine texel
+/// (GroundTexture::fineAll, level by the pixel footprint) and of the coarse texel.  Branch-free
+/// so that it vectorises; garbage where there is no ground, never read there.
+void groundRow(const float* __restrict ex, const float* __restrict ey, const float* __restrict ez,
+               const float* __restrict tg, int n, const float* __restrict R, float ox, float oy, float pixel_angle,
+               float* __restrict X, float* __restrict Y, int* __restrict fine, int* __restrict coarse)
+{
+  using T = GroundTexture;
+  const float R00 = R[0], R01 = R[1], R02 = R[2], R10 = R[3], R11 = R[4], R12 = R[5], R20 = R[6], R21 = R[7],
+              R22 = R[8];
+  for (int c = 0; c < n; ++c)
+  {
+    const float t = std::min(tg[c], 1e7f);
+    const float dz = R20 * ex[c] + R21 * ey[c] + R22 * ez[c];
+    float x = ox + t * (R00 * ex[c] + R01 * ey[c] + R02 * ez[c]);
+    float y = oy + t * (R10 * ex[c] + R11 * ey[c] + R12 * ez[c]);
+    const bool far = !((std::abs(x) < 1e6f) & (std::abs(y) < 1e6f));
+    x = far ? 0.0f : x;
+    y = far ? 0.0f : y;
+    X[c] = x;
+    Y[c] = y;
+    const float footprint = t * pixel_angle / std::max(0.2f, -dz);
+    const int i0 = texel(x, y, 100.0f, T::FINE0), i1 = T::FINE1_OFFSET + texel(x, y, 25.0f, T::FINE1);
+    fine[c] = footprint < T::FOOTPRINT0 ? i0 : (footprint < T::FOOTPRINT1 ? i1 : T::FINE_MEAN);
+    coarse[c] = texel(x, y, 2.0f, T::COARSE);
+  }
+}
+}  // namespace
+
 void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d& world_T_cam, cv::Mat& bgr)
 {
   const Eigen::Matrix3f R = world_T_cam.linear().cast<float>();
-  const float R00 = R(0, 0), R01 = R(0, 1), R02 = R(0, 2), R10 = R(1, 0), R11 = R(1, 1), R12 = R(1, 2), R20 = R(2, 0),
-              R21 = R(2, 1), R22 = R(2, 2);
+  const float Rf[9] = { R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2) };
   const float ox = float(world_T_cam.translation().x()), oy = float(world_T_cam.translation().y());
   const float gain = static_cast<float>(p_.brightness);
   const uint8_t sky0 = sat(gain * p_.sky.b), sky1 = sat(gain * p_.sky.g), sky2 = sat(gain * p_.sky.r);
@@ -191,7 +233,8 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
   // Raw pointers and copies: the byte stores into the image may alias anything reached via `this`.
   const float *RX = rx_.data(), *RY = ry_.data(), *RZ = rz_.data(), *tground = tground_.data(), *tbuf = tbuf_.data();
   const uint8_t* mask = mask_.data();
-  const GroundTexture::View tex = texture_.view();
+  const uint8_t* fine_tex = texture_.fineAll();
+  const uint8_t* coarse_tex = texture_.coarseTexels();
   struct Mark
   {
     float cx, cy, ax, ay, hx, hy;
@@ -204,28 +247,14 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
   const Mark* mk = marks.data();
   const size_t nm = marks.size();
   const int w = w_;
-  float* __restrict X = row_x_.data();
-  float* __restrict Y = row_y_.data();
-  float* __restrict F = row_f_.data();
+  float* X = row_x_.data();
+  float* Y = row_y_.data();
+  int* IF = row_fine_.data();
+  int* IC = row_coarse_.data();
   for (int r = 0; r < h_; ++r)
   {
     const size_t row0 = size_t(r) * w;
-    // Ground point and pixel footprint of every pixel of the row (vectorisable, no branches;
-    // garbage where there is no ground, never read there).
-    {
-      const float* __restrict ex = RX + row0;
-      const float* __restrict ey = RY + row0;
-      const float* __restrict ez = RZ + row0;
-      const float* __restrict tg = tground + row0;
-      for (int c = 0; c < w; ++c)
-      {
-        const float t = std::min(tg[c], 1e7f);
-        const float dz = R20 * ex[c] + R21 * ey[c] + R22 * ez[c];
-        X[c] = ox + t * (R00 * ex[c] + R01 * ey[c] + R02 * ez[c]);
-        Y[c] = oy + t * (R10 * ex[c] + R11 * ey[c] + R12 * ez[c]);
-        F[c] = t * pixel_angle / std::max(0.2f, -dz);
-      }
-    }
+    groundRow(RX + row0, RY + row0, RZ + row0, tground + row0, w, Rf, ox, oy, pixel_angle, X, Y, IF, IC);
     uint8_t* px = bgr.ptr<uint8_t>(r);
     for (int c = 0; c < w; ++c, px += 3)
     {
@@ -240,11 +269,10 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
         px[2] = sky2;
         continue;
       }
-      float x = X[c], y = Y[c];
       const Mark* mark = nullptr;
       for (size_t k = 0; k < nm; ++k)
       {
-        const float mx = x - mk[k].cx, my = y - mk[k].cy;
+        const float mx = X[c] - mk[k].cx, my = Y[c] - mk[k].cy;
         if (std::abs(mx * mk[k].ax + my * mk[k].ay) <= mk[k].hx && std::abs(my * mk[k].ax - mx * mk[k].ay) <= mk[k].hy)
         {
           mark = mk + k;
@@ -258,9 +286,7 @@ void FisheyeRenderer::drawBackground(const Scene& scene, const Eigen::Isometry3d
         px[2] = mark->r;
         continue;
       }
-      if (!(std::abs(x) < 1e6f && std::abs(y) < 1e6f))  // texture lookups need |x|, |y| < 1e6 m
-        x = y = 0.0f;
-      const uint8_t* col = lut[size_t(tex.fine(x, y, F[c]) >> 2) * 16 + (tex.coarse(x, y) >> 4)].data();
+      const uint8_t* col = lut[size_t(fine_tex[IF[c]] >> 2) * 16 + (coarse_tex[IC[c]] >> 4)].data();
       px[0] = col[0];
       px[1] = col[1];
       px[2] = col[2];

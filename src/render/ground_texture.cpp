@@ -62,17 +62,16 @@ GroundTexture::GroundTexture(const GroundTextureParams& p, uint64_t seed) : p_(p
   std::vector<double> fine(size_t(FINE0) * FINE0);
   for (size_t i = 0; i < fine.size(); ++i)
     fine[i] = 0.35 * ripples[i] + 0.35 * clumps[i] + 0.3 * grain[i];
-  fine0_.resize(fine.size());
+  fine_all_.assign(FINE_MEAN + 1, 128);
   for (size_t i = 0; i < fine.size(); ++i)
-    fine0_[i] = quantise(fine[i]);
+    fine_all_[i] = quantise(fine[i]);
   std::vector<double> filtered(size_t(FINE1) * FINE1, 0.0);
   const int r = FINE0 / FINE1;
   for (int y = 0; y < FINE0; ++y)
     for (int x = 0; x < FINE0; ++x)
       filtered[size_t(y / r) * FINE1 + x / r] += fine[size_t(y) * FINE0 + x] / (r * r);
-  fine1_.resize(filtered.size());
   for (size_t i = 0; i < filtered.size(); ++i)
-    fine1_[i] = quantise(filtered[i]);
+    fine_all_[FINE1_OFFSET + i] = quantise(filtered[i]);
   const auto broad = valueNoise(COARSE, 32, rng);  // ~4 m patches
   coarse_.resize(broad.size());
   for (size_t i = 0; i < broad.size(); ++i)

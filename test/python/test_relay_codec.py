@@ -178,6 +178,9 @@ def test_config_validation():
         config_from_params('uav1', team, topics, fault_loss=1.0)
     with pytest.raises(ValueError, match='unknown relay parameter'):
         config_from_params('uav1', team, topics, max_dgram=10)
+    with pytest.raises(ValueError, match='expected a number'):
+        config_from_params('uav1', team, topics, max_age='soon')
+    assert config_from_params('uav1', team, topics, max_age='5', fault_seed=None).max_age == 5.0
 
 
 def test_shipped_config_is_valid():

@@ -182,3 +182,12 @@ def test_fault_injector_validation():
     for i in range(1000):
         f.apply(out.append, i)
     assert 400 < len(out) < 600 and f.dropped == 1000 - len(out)
+
+
+def test_offer_before_start_is_counted():
+    ports = free_ports(2)
+    members = [{'name': 'uav1', 'host': '127.0.0.1', 'port': ports[0]},
+               {'name': 'uav2', 'host': '127.0.0.1', 'port': ports[1]}]
+    core = RelayCore(config_from_params('uav1', members, TOPICS), KEY, Sink(), MD5.get)
+    core.offer('hb', b'x', 'std_msgs/String', MD5['std_msgs/String'])
+    assert core.drops == {'not_started': 1}

@@ -82,7 +82,7 @@ private:
   std::vector<float> col_t_, col_norm_, row_t_, row_norm_;
   int bw_, bh_;                   ///< dropout blob grid size
   std::vector<uint8_t> drop_;
-  std::vector<float> z_row_, r_row_;
+  std::vector<float> z_row_, r_row_, noise_row_, keep_row_;
 };
 
 }  // namespace render

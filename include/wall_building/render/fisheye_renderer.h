@@ -103,7 +103,8 @@ private:
   std::vector<std::array<uint8_t, 3>> sand_lut_;  ///< BGR of (fine texel / 4, coarse texel / 16)
   std::vector<float> tbuf_;          ///< ray length of the nearest surface [m]
   std::vector<float> tground_;       ///< ray length to the ground [m] (inf: sky)
-  std::vector<float> row_x_, row_y_, row_f_;  ///< ground point [m] and footprint [m] of a row
+  std::vector<float> row_x_, row_y_;           ///< ground point [m] of the pixels of a row
+  std::vector<int> row_fine_, row_coarse_;     ///< their texel indices
   std::vector<std::pair<double, size_t>> order_;  ///< opaque boxes by distance
   Spans spans_;
   mutable std::vector<Eigen::Vector2d> scratch_pts_;

@@ -40,9 +40,9 @@ public:
     /// Fine texel (0..255, 128 = mean) at world (x, y) [m] for a pixel footprint [m].
     inline uint8_t fine(float x, float y, float footprint) const
     {
-      if (footprint < 0.025f)
+      if (footprint < FOOTPRINT0)
         return fine0_tex[lookup(x, y, 100.0f, FINE0)];
-      if (footprint < 0.1f)
+      if (footprint < FOOTPRINT1)
         return fine1_tex[lookup(x, y, 25.0f, FINE1)];
       return 128;
     }
@@ -55,7 +55,17 @@ public:
   /// Usable for |x|, |y| < 1e6 m.
   View view() const
   {
-    return View{ fine0_.data(), fine1_.data(), coarse_.data() };
+    return View{ fine_all_.data(), fine_all_.data() + FINE1_OFFSET, coarse_.data() };
+  }
+  /// Both fine levels and a mean texel in one array: level 0 at 0 (FINE0 x FINE0, 1 cm texels),
+  /// level 1 at FINE1_OFFSET (FINE1 x FINE1, 4 cm), the mean texel (128) at FINE_MEAN.
+  const uint8_t* fineAll() const
+  {
+    return fine_all_.data();
+  }
+  const uint8_t* coarseTexels() const
+  {
+    return coarse_.data();
   }
   /// Brightness factors of texels.
   float fineFactor(uint8_t v) const
@@ -90,10 +100,14 @@ public:
   static constexpr int FINE0 = 512;   ///< texels of the fine tile (1 cm)
   static constexpr int FINE1 = 128;   ///< texels of its 4 x 4 filtered version (4 cm)
   static constexpr int COARSE = 256;  ///< texels of the coarse tile (0.5 m)
+  static constexpr int FINE1_OFFSET = FINE0 * FINE0;
+  static constexpr int FINE_MEAN = FINE1_OFFSET + FINE1 * FINE1;
+  static constexpr float FOOTPRINT0 = 0.025f;  ///< [m] pixel footprints below this use level 0
+  static constexpr float FOOTPRINT1 = 0.1f;    ///< [m] below this level 1, above the mean
 
 private:
   GroundTextureParams p_;
-  std::vector<uint8_t> fine0_, fine1_, coarse_;  ///< noise in [-1, 1] as 0..255 (128 = 0)
+  std::vector<uint8_t> fine_all_, coarse_;  ///< noise in [-1, 1] as 0..255 (128 = 0)
   float fine_lut_[256], coarse_lut_[256];         ///< texel -> brightness factor
 };
 

@@ -139,6 +139,15 @@ def config_from_params(uav_name, team, topics, **limits):
     bad = set(limits) - known
     if bad:
         raise ValueError('unknown relay parameter(s) %s (known: %s)' % (sorted(bad), sorted(known)))
+    types = {f.name: f.type for f in fields(RelayConfig)}
+    for k, v in list(limits.items()):
+        cast = int if types[k] in (int, Optional[int]) else float
+        if v is None and types[k] is Optional[int]:
+            continue
+        try:
+            limits[k] = cast(v)
+        except (TypeError, ValueError):
+            raise ValueError('relay parameter %s = %r: expected a number' % (k, v))
     cfg = RelayConfig(uav_name, me.host, me.port,
                       tuple(m for m in members if m.name != uav_name), tl, **limits)
     checks = [('max_datagram', 256 <= cfg.max_datagram <= 65507),

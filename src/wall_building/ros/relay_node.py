@@ -126,8 +126,8 @@ class RelayNode:
                     '%s/%s/%s' % (p['output_prefix'], q.name, t.name), cls, queue_size=10, latch=t.latched)
         self.core = RelayCore(cfg, p['key'], self._deliver, self._md5, self.warn)
         self._ready, self._held, self._hold_lock = set(), {}, threading.Lock()
-        self.core.start()          # before the subscriptions: their first messages find the links
         self.hb_topic = self.hb['topic'].strip('/') if self.hb['enabled'] else None
+        self.core.start()          # before the subscriptions: their first messages find the links
         self.state = {'diag': None, 'odom': None, 'battery': None, 'target': None, 'mission': ''}
         self.subs = [rospy.Subscriber(t.name, rospy.AnyMsg, self._on_local, callback_args=t.name,
                                       queue_size=20)
