@@ -1,5 +1,6 @@
 #include "wall_building/render/depth_noise.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,6 +10,41 @@ namespace wall_building
 {
 namespace render
 {
+double normalQuantile(double p)
+{
+  // P. J. Acklam's rational approximation (relative error < 1.2e-9), refined by one Halley step.
+  static const double a[] = { -3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                              1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00 };
+  static const double b[] = { -5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                              6.680131188771972e+01, -1.328068155288572e+01 };
+  static const double c[] = { -7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                              -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00 };
+  static const double d[] = { 7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                              3.754408661907416e+00 };
+  double x;
+  if (p < 0.02425)
+  {
+    const double q = std::sqrt(-2 * std::log(p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  }
+  else if (p > 1 - 0.02425)
+  {
+    const double q = std::sqrt(-2 * std::log(1 - p));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  }
+  else
+  {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  }
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
+  const double u = e * std::sqrt(2 * M_PI) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
 void DepthNoiseParams::validate() const
 {
   auto bad = [](const std::string& what) { throw std::invalid_argument("depth noise: " + what); };
@@ -60,20 +96,52 @@ DepthNoise::DepthNoise(int width, int height, double fx, const DepthNoiseParams&
   col_blob_.resize(w_);
   for (int u = 0; u < w_; ++u)
     col_blob_[u] = u / p_.dropout_blob_px;
+  gauss_table_.resize(65536);
+  for (int i = 0; i < 65536; ++i)  // normal quantile at (i + 0.5) / 65536 (Acklam's approximation)
+    gauss_table_[i] = static_cast<float>(normalQuantile((i + 0.5) / 65536.0));
   z_row_.resize(w_);
   r_row_.resize(w_);
   noise_row_.resize(w_);
   keep_row_.resize(w_);
 }
 
+namespace
+{
+/// SplitMix64: a fast, well-mixed generator for the per-frame bulk draws.
+struct SplitMix64
+{
+  uint64_t s;
+  uint64_t operator()()
+  {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+};
+}  // namespace
+
 void DepthNoise::fillGrid()
 {
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
-  for (float& g : grid_)
-    g = gauss(rng_);
-  std::bernoulli_distribution drop(p_.dropout_fraction);
-  for (uint8_t& d : drop_)
-    d = drop(rng_);
+  // N(0, 1) grid values: a 16-bit uniform index into a table of the normal quantiles (a
+  // 65536-level discretisation of the normal distribution), four per 64-bit draw.
+  SplitMix64 mix{ rng_() };
+  const float* q = gauss_table_.data();
+  size_t i = 0;
+  while (i < grid_.size())
+  {
+    uint64_t r = mix();
+    for (int k = 0; k < 4 && i < grid_.size(); ++k, r >>= 16)
+      grid_[i++] = q[r & 0xffff];
+  }
+  // Dropout blobs: their number is binomial, their places uniform.
+  std::fill(drop_.begin(), drop_.end(), 0);
+  if (p_.dropout_fraction > 0)
+  {
+    const long n = std::binomial_distribution<long>(static_cast<long>(drop_.size()), p_.dropout_fraction)(rng_);
+    for (long k = 0; k < n; ++k)
+      drop_[mix() % drop_.size()] = 1;
+  }
 }
 
 void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)

@@ -582,23 +582,59 @@ void FisheyeRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_T_wor
         _mm_add_ps(_mm_add_ps(_mm_mul_ps(m10, ex), _mm_mul_ps(m11, ey)), _mm_mul_ps(m12, ez)),
         _mm_add_ps(_mm_add_ps(_mm_mul_ps(m20, ex), _mm_mul_ps(m21, ey)), _mm_mul_ps(m22, ez))
       };
-      __m128 tn = _mm_set1_ps(-INF), tf = _mm_set1_ps(INF);
+      __m128 te[3], tx[3];
       for (int a = 0; a < 3; ++a)
       {
         const __m128 inv = _mm_div_ps(one, d[a]);
         const __m128 t1 = _mm_mul_ps(lo[a], inv), t2 = _mm_mul_ps(hi[a], inv);
-        tn = _mm_max_ps(tn, _mm_min_ps(t1, t2));
-        tf = _mm_min_ps(tf, _mm_max_ps(t1, t2));
+        te[a] = _mm_min_ps(t1, t2);
+        tx[a] = _mm_max_ps(t1, t2);
       }
-      // Candidates: the slabs overlap in front of the camera, nearer than what is drawn.  Lanes
-      // with NaN (a ray parallel to a face through the camera) fail here and go to shadePixel.
+      const __m128 tn = _mm_max_ps(_mm_max_ps(te[0], te[1]), te[2]);
+      const __m128 tf = _mm_min_ps(_mm_min_ps(tx[0], tx[1]), tx[2]);
       const __m128 front = _mm_cmpgt_ps(tn, zero);  // t = tn > 0 ? tn : tf (inside: the exit face)
       const __m128 t = _mm_or_ps(_mm_and_ps(front, tn), _mm_andnot_ps(front, tf));
-      const __m128 cand = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(tn, tf), _mm_cmpgt_ps(tf, zero)), _mm_cmplt_ps(t, tb));
-      const __m128 nan = _mm_or_ps(_mm_cmpunord_ps(tn, tn), _mm_cmpunord_ps(tf, tf));
-      const int todo = (_mm_movemask_ps(cand) | _mm_movemask_ps(nan)) & active;
+      const __m128 hitm = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(tn, tf), _mm_cmpgt_ps(tf, zero)), _mm_cmplt_ps(t, tb));
+      // Rays parallel to a face through the camera give NaN: shadePixel decides those.
+      const int nan = _mm_movemask_ps(_mm_or_ps(_mm_cmpunord_ps(tn, tn), _mm_cmpunord_ps(tf, tf))) & active;
+      const int hits = _mm_movemask_ps(hitm) & active & ~nan;
+      if (hits)
+      {
+        // Face index as in hit(): the first axis whose slab bounds t, 2 axis + 1 on its -side.
+        auto sel = [](__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); };
+        const __m128 two = _mm_set1_ps(2.0f), six = _mm_set1_ps(6.0f);
+        const __m128 pos[3] = { _mm_cmpgt_ps(d[0], zero), _mm_cmpgt_ps(d[1], zero), _mm_cmpgt_ps(d[2], zero) };
+        const __m128 neg1 = _mm_and_ps(one, pos[2]);  // entering through -z when going up
+        __m128 fe = _mm_add_ps(_mm_mul_ps(two, two), neg1);  // z: 4 + (d > 0)
+        fe = sel(_mm_cmpeq_ps(te[1], tn), _mm_add_ps(two, _mm_and_ps(one, pos[1])), fe);
+        fe = sel(_mm_cmpeq_ps(te[0], tn), _mm_and_ps(one, pos[0]), fe);
+        __m128 fx = _mm_add_ps(_mm_mul_ps(two, two), _mm_andnot_ps(pos[2], one));  // exits -z going down
+        fx = sel(_mm_cmpeq_ps(tx[1], tf), _mm_add_ps(two, _mm_andnot_ps(pos[1], one)), fx);
+        fx = sel(_mm_cmpeq_ps(tx[0], tf), _mm_andnot_ps(pos[0], one), fx);
+        const __m128 face = sel(front, fe, _mm_add_ps(six, fx));
+        alignas(16) float tt[4];
+        alignas(16) int ff[4];
+        _mm_store_ps(tt, t);
+        _mm_store_si128(reinterpret_cast<__m128i*>(ff), _mm_cvttps_epi32(face));
+        for (int l = 0; l < 4; ++l)
+          if (hits & (1 << l))
+          {
+            uint8_t* px = row + 3 * (c + l);
+            const int f = ff[l];
+            if (transparent)
+            {
+              for (int ch = 0; ch < 3; ++ch)
+                px[ch] = sat((1 - alpha) * px[ch] + alpha * b.face[f][ch]);
+              continue;
+            }
+            tbuf[i + l] = tt[l];
+            px[0] = b.face8[f][0];
+            px[1] = b.face8[f][1];
+            px[2] = b.face8[f][2];
+          }
+      }
       for (int l = 0; l < 4; ++l)
-        if (todo & (1 << l))
+        if (nan & (1 << l))
           shadePixel(row, c + l, i + l);
     }
 #endif

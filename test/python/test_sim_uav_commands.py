@@ -5,24 +5,13 @@ import os
 
 import numpy as np
 import pytest
-import yaml
 
-from wall_building.sim.uav import STATES, UavSim, load_uav_params, quiet_params, validate_uav_params
+from wall_building.sim.uav import STATES, UavSim, quiet_params, validate_uav_params
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', 'config')
 DT = 0.005
 AREA = np.array([[-20.0, -20.0], [20.0, -20.0], [20.0, 20.0], [-20.0, 20.0]])
 
-
-@pytest.fixture(scope='module')
-def params():
-    return load_uav_params(CONFIG)
-
-
-@pytest.fixture(scope='module')
-def frames():
-    with open(os.path.join(CONFIG, 'uav_frames.yaml')) as f:
-        return yaml.safe_load(f)
 
 
 class Flight:

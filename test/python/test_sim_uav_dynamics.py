@@ -4,26 +4,15 @@ import os
 
 import numpy as np
 import pytest
-import yaml
 
 from wall_building.sim.types import Interaction
-from wall_building.sim.uav import UavSim, load_uav_params, quiet_params
+from wall_building.sim.uav import UavSim, quiet_params
 from wall_building.sim.uav.dynamics import MOTORS_ACTIVE, MOTORS_IDLE, MOTORS_OFF, Airframe
 from wall_building.sim.uav.noise import GaussMarkov, NormalPool
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', 'config')
 DT = 0.005
 
-
-@pytest.fixture(scope='module')
-def params():
-    return load_uav_params(CONFIG)
-
-
-@pytest.fixture(scope='module')
-def frames():
-    with open(os.path.join(CONFIG, 'uav_frames.yaml')) as f:
-        return yaml.safe_load(f)
 
 
 def airframe(params, z=10.0, heading=0.0, seed=0):

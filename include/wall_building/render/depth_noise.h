@@ -45,6 +45,9 @@ struct DepthNoiseParams
   void validate() const;
 };
 
+/// Quantile function (inverse CDF) of the standard normal distribution, p in (0, 1).
+double normalQuantile(double p);
+
 class DepthNoise
 {
 public:
@@ -83,6 +86,7 @@ private:
   int bw_, bh_;                   ///< dropout blob grid size
   std::vector<uint8_t> drop_;
   std::vector<float> z_row_, r_row_, noise_row_, keep_row_;
+  std::vector<float> gauss_table_;  ///< normal quantiles of (i + 0.5) / 65536
 };
 
 }  // namespace render

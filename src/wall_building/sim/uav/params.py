@@ -8,7 +8,7 @@ import copy
 import math
 import os
 
-import yaml
+from ..config import load_yaml
 
 ESTIMATORS = ('GPS', 'OPTFLOW', 'BRICK')
 
@@ -144,13 +144,7 @@ def load_uav_params(config_dir):
     out = {}
     for name in ('uav_dynamics.yaml', 'control.yaml'):
         path = os.path.join(config_dir, name)
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f)
-        except (OSError, yaml.YAMLError) as err:
-            raise ValueError(f'{path}: cannot read: {err}') from err
-        if not isinstance(data, dict):
-            raise ValueError(f'{path}: expected a mapping at the top level')
+        data = load_yaml(name, config_dir)
         for k, v in data.items():
             if k in out:
                 raise ValueError(f'{path}: top-level key {k!r} also defined in another UAV file')
