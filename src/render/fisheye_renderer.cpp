@@ -572,8 +572,9 @@ void FisheyeRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_T_wor
       std::memcpy(&m4, mask + i, 4);
       if (!m4)
         continue;
+      const int lens = (m4 & 0xffu ? 1 : 0) | (m4 & 0xff00u ? 2 : 0) | (m4 & 0xff0000u ? 4 : 0) | (m4 & 0xff000000u ? 8 : 0);
       const __m128 tb = _mm_loadu_ps(tbuf + i);
-      const int active = _mm_movemask_ps(_mm_cmpgt_ps(tb, tmin));
+      const int active = _mm_movemask_ps(_mm_cmpgt_ps(tb, tmin)) & lens;  // in the lens, not behind
       if (!active)
         continue;
       const __m128 ex = _mm_loadu_ps(RX + i), ey = _mm_loadu_ps(RY + i), ez = _mm_loadu_ps(RZ + i);
