@@ -1,0 +1,1 @@
+"""The mission: SMACH state machines per UAV (issue 7)."""
