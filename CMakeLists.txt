@@ -6,9 +6,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  diagnostic_msgs geometry_msgs message_generation nav_msgs rosgraph_msgs sensor_msgs std_msgs
-  std_srvs tf2_msgs visualization_msgs
-  image_transport nodelet pluginlib roscpp)  # C++ nodelets (simulated cameras, detectors)
+  diagnostic_msgs geometry_msgs image_transport message_generation nav_msgs nodelet pluginlib roscpp
+  rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs visualization_msgs)
+# C++ (simulated cameras, issue 3; detectors): the ROS-free cores use Eigen and OpenCV.
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 catkin_python_setup()
 
@@ -23,38 +25,35 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES wall_building_render
-  CATKIN_DEPENDS diagnostic_msgs geometry_msgs message_runtime nav_msgs
-    rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs visualization_msgs
-    image_transport nodelet pluginlib roscpp
+  LIBRARIES ${PROJECT_NAME}_render
+  CATKIN_DEPENDS diagnostic_msgs geometry_msgs image_transport message_runtime nav_msgs nodelet
+    pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs visualization_msgs
   DEPENDS EIGEN3 OpenCV)
 
 # ---- C++: simulated cameras (issue 3) ------------------------------------------------------------
-# wall_building_render: ROS-free core (Eigen, OpenCV core) -- scene, OCam model, pinhole depth and
-# fish-eye renderers, depth noise.  wall_building_render_nodelets: the thin nodelets over it.
-find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_library(wall_building_render
-  src/render/scene.cpp src/render/ocam_model.cpp src/render/depth_renderer.cpp
-  src/render/depth_noise.cpp src/render/depth_camera.cpp src/render/ground_texture.cpp
-  src/render/fisheye_renderer.cpp)
-target_include_directories(wall_building_render PUBLIC include)
-target_include_directories(wall_building_render SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(wall_building_render ${OpenCV_LIBS})
-target_compile_options(wall_building_render PRIVATE -O3 -fno-trapping-math -fno-math-errno)
+# ${PROJECT_NAME}_render: ROS-free core (Eigen, OpenCV) -- scene, OCam model, pinhole depth and
+# fish-eye renderers, depth noise.  ${PROJECT_NAME}_render_nodelets: the thin nodelets over it.
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_render
+  src/render/depth_camera.cpp src/render/depth_noise.cpp src/render/depth_renderer.cpp
+  src/render/fisheye_renderer.cpp src/render/ground_texture.cpp src/render/ocam_model.cpp
+  src/render/scene.cpp)
+target_link_libraries(${PROJECT_NAME}_render ${OpenCV_LIBS})
+# Hot loops: -O3 vectorises them; nothing here relies on FP exceptions or errno.
+target_compile_options(${PROJECT_NAME}_render PRIVATE -O3 -fno-trapping-math -fno-math-errno)
 
-add_library(wall_building_render_nodelets
-  src/nodelets/sim_camera_base.cpp src/nodelets/sim_depth_camera.cpp src/nodelets/sim_fisheye_camera.cpp
-  src/nodelets/image_sink.cpp)
-target_include_directories(wall_building_render_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(wall_building_render_nodelets wall_building_render ${catkin_LIBRARIES})
-add_dependencies(wall_building_render_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+add_library(${PROJECT_NAME}_render_nodelets
+  src/nodelets/image_sink.cpp src/nodelets/sim_camera_base.cpp src/nodelets/sim_depth_camera.cpp
+  src/nodelets/sim_fisheye_camera.cpp)
+target_link_libraries(${PROJECT_NAME}_render_nodelets ${PROJECT_NAME}_render ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_render_nodelets ${PROJECT_NAME}_generate_messages_cpp)
 
 # Benchmark executable (make bench: scripts/bench/bench_render.py runs it).
 add_executable(render_bench src/render/bench/render_bench.cpp)
-target_link_libraries(render_bench wall_building_render)
+target_link_libraries(render_bench ${PROJECT_NAME}_render)
 
-install(TARGETS wall_building_render wall_building_render_nodelets render_bench
+install(TARGETS render_bench ${PROJECT_NAME}_render ${PROJECT_NAME}_render_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -63,12 +62,13 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 if(CATKIN_ENABLE_TESTING)
   # gtests of the core; executables test_render_* land in devel/lib/wall_building (run_tests.sh).
-  foreach(T ocam depth noise fisheye robustness)
+  foreach(T depth fisheye noise ocam robustness)
     catkin_add_gtest(test_render_${T} test/gtest/test_render_${T}.cpp)
-    target_link_libraries(test_render_${T} wall_building_render ${OpenCV_LIBS} gtest_main)
+    target_link_libraries(test_render_${T} ${PROJECT_NAME}_render ${OpenCV_LIBS} gtest_main)
   endforeach()
 endif()
 # ---- end C++: simulated cameras ------------------------------------------------------------------
+include(cmake/vision.cmake)
 
 # Python nodes (thin executables over src/wall_building).  scripts/ holds developer tools (install,
 # build, test, benchmarks) that are not installed:

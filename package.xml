@@ -31,13 +31,17 @@
   <depend>pluginlib</depend>
   <depend>image_transport</depend>
   <depend>libopencv-dev</depend>
+  <!-- detectors (issue 4) -->
+  <depend>cv_bridge</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rosbag</exec_depend>
-  <exec_depend>tf2_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-sklearn</exec_depend>
@@ -48,5 +52,6 @@
   <test_depend>python3-pytest</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <nodelet plugin="${prefix}/vision_nodelets.xml"/>
   </export>
 </package>

@@ -7,6 +7,7 @@
   <arg name="UAV_NAME" default="$(optenv UAV_NAME uav1)"/>
   <arg name="seed" default="0"/>
   <arg name="lockstep" default="true" doc="the world waits for every frame (results independent of machine speed)"/>
+  <arg name="lockstep_lag" default="3.0" doc="[frame periods] how far the world may run ahead while a frame renders"/>
   <arg name="manager" default="nodelet_manager"/>
   <arg name="cameras_file" default="$(find wall_building)/config/cameras.yaml"/>
   <arg name="ocam_file" default="$(find wall_building)/config/bluefox_ocam.yaml"/>
@@ -24,6 +25,7 @@
       <param name="uav_name" value="$(arg UAV_NAME)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="lockstep_lag" value="$(arg lockstep_lag)"/>
       <remap from="sim/world_state" to="/sim/world_state"/>
       <remap from="sim/lockstep/ack" to="/sim/lockstep/ack"/>
       <!-- The loader process only holds the bond (steady timers): spare it the 200 Hz /clock. -->
@@ -36,6 +38,7 @@
       <param name="uav_name" value="$(arg UAV_NAME)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="lockstep_lag" value="$(arg lockstep_lag)"/>
       <remap from="sim/world_state" to="/sim/world_state"/>
       <remap from="sim/lockstep/ack" to="/sim/lockstep/ack"/>
       <!-- The loader process only holds the bond (steady timers): spare it the 200 Hz /clock. -->

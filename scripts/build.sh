@@ -22,5 +22,7 @@ done
 cd "$ws"
 catkin_make -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON "$@" > "$root/build/catkin_make.log" 2>&1 \
   || { tail -n 60 "$root/build/catkin_make.log"; echo "[build] FAILED (full log: build/catkin_make.log)" >&2; exit 1; }
+catkin_make tests >> "$root/build/catkin_make.log" 2>&1 \
+  || { tail -n 60 "$root/build/catkin_make.log"; echo "[build] tests FAILED (full log: build/catkin_make.log)" >&2; exit 1; }  # gtest executables
 grep -E "warning:" "$root/build/catkin_make.log" | grep -v "^CMake" | head -n 20 || true
 echo "[build] ok: $ws"

@@ -122,6 +122,37 @@ void SimCameraBase::loadCommon(ros::NodeHandle& pnh)
     throw std::runtime_error("~scene/uav_model/frame_size and arm_size must be > 0");
 }
 
+void SimCameraBase::advertise(ros::NodeHandle& nh, const std::string& image_topic, const std::string& info_topic)
+{
+  {
+    // A connect callback may run on a worker thread before advertise() returns: it waits here and
+    // then sees the publisher; one explicit check afterwards catches what it could not.
+    std::lock_guard<std::recursive_mutex> lock(pub_mutex_);
+    it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    auto cb = [this](const image_transport::SingleSubscriberPublisher&) { onSubscribers(); };
+    pub_image_ = it_->advertise(image_topic, 5, cb, cb);
+    pub_info_ = nh.advertise<sensor_msgs::CameraInfo>(info_topic, 5);
+  }
+  onSubscribers();
+}
+
+void SimCameraBase::onSubscribers()
+{
+  uint32_t n = 0;
+  {
+    std::lock_guard<std::recursive_mutex> lock(pub_mutex_);
+    if (pub_image_)
+      n = pub_image_.getNumSubscribers();
+  }
+  subscribersChanged(n);
+}
+
+void SimCameraBase::publish(const sensor_msgs::ImagePtr& image, const sensor_msgs::CameraInfoPtr& info)
+{
+  pub_image_.publish(image);
+  pub_info_.publish(info);
+}
+
 void SimCameraBase::subscribersChanged(uint32_t image_subscribers)
 {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -26,8 +26,11 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 
 #include <wall_building/WorldState.h>
 
@@ -49,8 +52,11 @@ protected:
   /// Renders and publishes one frame of `scene` seen from `world_T_cam` at sim time `stamp`.
   virtual void renderFrame(const render::Scene& scene, const Eigen::Isometry3d& world_T_cam,
                            const ros::Time& stamp) = 0;
-  /// To be called from the image publisher's connect callbacks with its subscriber count.
-  void subscribersChanged(uint32_t image_subscribers);
+  /// Advertises the image (image_transport) and camera info topics; the camera renders while the
+  /// image has subscribers.  Call once from initCamera.
+  void advertise(ros::NodeHandle& nh, const std::string& image_topic, const std::string& info_topic);
+  /// Publishes a frame (never touched afterwards: nodelets in the manager get it without a copy).
+  void publish(const sensor_msgs::ImagePtr& image, const sensor_msgs::CameraInfoPtr& info);
 
   std::string uav_name_, frame_id_;
   uint64_t seed_ = 0;  ///< this camera's seed (logged)
@@ -61,6 +67,8 @@ private:
   void loadCommon(ros::NodeHandle& pnh);
   void onWorldState(const WorldStateConstPtr& msg);
   void sendAck(const ros::Time& stamp, bool active);
+  void onSubscribers();
+  void subscribersChanged(uint32_t image_subscribers);
 
   std::string section_;
   double period_ = 0;                ///< [s] sim time between frames
@@ -68,7 +76,10 @@ private:
   Eigen::Isometry3d body_T_cam_ = Eigen::Isometry3d::Identity();
   ros::NodeHandle nh_;
   ros::Subscriber sub_state_;
-  ros::Publisher pub_ack_;
+  ros::Publisher pub_ack_, pub_info_;
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  image_transport::Publisher pub_image_;
+  std::recursive_mutex pub_mutex_;   ///< guards pub_image_ (connect callbacks run on other threads)
   std::mutex mutex_;                 ///< guards sub_state_ and the subscribed flag
   bool subscribed_ = false;
   double next_frame_ = -1;           ///< [s] sim time of the next frame (< 0: not yet known)

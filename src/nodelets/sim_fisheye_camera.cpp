@@ -18,7 +18,6 @@
 #include <memory>
 #include <random>
 
-#include <image_transport/image_transport.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
@@ -85,12 +84,7 @@ private:
     info_->R = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
     info_->P = { f, 0, op.yc, 0, 0, f, op.xc, 0, 0, 0, 1, 0 };
 
-    it_ = std::make_unique<image_transport::ImageTransport>(nh);
-    auto cb = [this](const image_transport::SingleSubscriberPublisher&) {
-      subscribersChanged(pub_image_.getNumSubscribers());
-    };
-    pub_image_ = it_->advertise("bluefox/image_raw", 5, cb, cb);
-    pub_info_ = nh.advertise<sensor_msgs::CameraInfo>("bluefox/camera_info", 5);
+    advertise(nh, "bluefox/image_raw", "bluefox/camera_info");
   }
 
   void renderFrame(const render::Scene& scene, const Eigen::Isometry3d& world_T_cam, const ros::Time& stamp) override
@@ -108,14 +102,10 @@ private:
     renderer_->render(scene, world_T_cam, out);
     auto info = boost::make_shared<sensor_msgs::CameraInfo>(*info_);
     info->header.stamp = stamp;
-    pub_image_.publish(img);
-    pub_info_.publish(info);
+    publish(img, info);
   }
 
   std::unique_ptr<render::FisheyeRenderer> renderer_;
-  std::unique_ptr<image_transport::ImageTransport> it_;
-  image_transport::Publisher pub_image_;
-  ros::Publisher pub_info_;
   sensor_msgs::CameraInfoPtr info_;
 };
 

@@ -37,6 +37,8 @@ void PinholeDepthRenderer::render(const Scene& scene, const Eigen::Isometry3d& w
 {
   inv_depth.create(k_.height, k_.width, CV_32FC1);
   inv_depth.setTo(0.0f);
+  if (!world_T_cam.matrix().allFinite())
+    return;  // nothing is seen from nowhere
   const Eigen::Isometry3d cam_T_world = world_T_cam.inverse();
   if (scene.ground && world_T_cam.translation().z() > 0)
     drawGround(cam_T_world, world_T_cam.translation().z(), inv_depth);
@@ -67,6 +69,8 @@ void PinholeDepthRenderer::drawGround(const Eigen::Isometry3d& cam_T_world, doub
 
 void PinholeDepthRenderer::drawBox(const Box& box, const Eigen::Isometry3d& cam_T_world, cv::Mat& buf) const
 {
+  if (!box.centre.allFinite() || !box.rotation.allFinite() || !box.half.allFinite())
+    return;
   const Eigen::Vector3d c = cam_T_world * box.centre;
   const double radius = box.half.norm();
   if (c.z() + radius < near_ || c.z() - radius > far_)

@@ -113,6 +113,11 @@ void FisheyeRenderer::render(const Scene& scene, const Eigen::Isometry3d& world_
 {
   if (bgr.type() != CV_8UC3 || bgr.rows != h_ || bgr.cols != w_)
     throw std::invalid_argument("fisheye: output must be CV_8UC3 of the model's image size");
+  if (!world_T_cam.matrix().allFinite())
+  {
+    bgr.setTo(cv::Scalar(0, 0, 0));  // nothing is seen from nowhere
+    return;
+  }
   // 1. ray length to the ground; 2. the own UAV's parts and the opaque boxes, nearest first (so
   // that farther ones mostly fail the cheap bounding-sphere test); 3. ground and sky colour where
   // nothing nearer was drawn; 4. transparent boxes blended over; 5. exposure and noise.
@@ -319,6 +324,8 @@ void FisheyeRenderer::Spans::full(int w, int h)
 
 bool FisheyeRenderer::boxSpans(const Box& box, const Eigen::Isometry3d& cam_T_world, Spans& sp) const
 {
+  if (!box.centre.allFinite() || !box.rotation.allFinite() || !box.half.allFinite())
+    return false;
   if (exhaustive_)
   {
     sp.full(w_, h_);
@@ -667,9 +674,10 @@ void FisheyeRenderer::drawSelf(const Scene& scene, const Eigen::Isometry3d& cam_
     same = std::abs(key[k] - self_key_[k]) < 1e-6;
   if (!same)
   {
+    ++self_builds_;
     self_key_ = key;
-    self_t_.assign(size_t(w_) * h_, INF);
-    self_code_.assign(size_t(w_) * h_, 0);
+    std::vector<float> t_all(size_t(w_) * h_, INF);
+    std::vector<uint16_t> code_all(size_t(w_) * h_, 0);
     for (size_t p = 0; p < parts.size(); ++p)
     {
       Spans sp;
@@ -682,30 +690,33 @@ void FisheyeRenderer::drawSelf(const Scene& scene, const Eigen::Isometry3d& cam_
           const size_t i = size_t(r) * w_ + c;
           float t;
           int f;
-          if (mask_[i] && hit(b, rx_[i], ry_[i], rz_[i], t, f) && t < self_t_[i])
+          if (mask_[i] && hit(b, rx_[i], ry_[i], rz_[i], t, f) && t < t_all[i])
           {
-            self_t_[i] = t;
-            self_code_[i] = static_cast<uint16_t>(1 + 12 * p + f);
+            t_all[i] = t;
+            code_all[i] = static_cast<uint16_t>(12 * p + f);
           }
         }
     }
+    // Kept as a list of the covered pixels: the per-frame pass touches only those.
+    self_px_.clear();
+    for (size_t i = 0; i < t_all.size(); ++i)
+      if (t_all[i] < INF)
+        self_px_.push_back({ static_cast<uint32_t>(i), t_all[i], code_all[i] });
   }
   std::vector<BoxRay> rays;
   rays.reserve(parts.size());
   for (const Box* b : parts)
     rays.push_back(boxRay(*b, cam_T_world, false));  // shading follows the sun
-  const uint16_t* codes = self_code_.data();
-  const float* self_t = self_t_.data();
   float* tbuf = tbuf_.data();
-  const size_t n = self_code_.size();
-  for (size_t i = 0; i < n; ++i)
+  uint8_t* img = bgr.ptr<uint8_t>(0);
+  const size_t step = bgr.step[0];
+  for (const SelfPixel& sp : self_px_)
   {
-    const uint16_t code = codes[i];
-    if (!code || self_t[i] >= tbuf[i])
+    if (sp.t >= tbuf[sp.index])
       continue;
-    tbuf[i] = self_t[i];
-    const uint8_t* col = rays[(code - 1) / 12].face8[(code - 1) % 12];
-    uint8_t* px = bgr.ptr<uint8_t>(int(i / w_)) + 3 * (i % w_);
+    tbuf[sp.index] = sp.t;
+    const uint8_t* col = rays[sp.code / 12].face8[sp.code % 12];
+    uint8_t* px = img + (sp.index / w_) * step + 3 * (sp.index % w_);
     px[0] = col[0];
     px[1] = col[1];
     px[2] = col[2];

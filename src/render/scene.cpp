@@ -88,7 +88,14 @@ void addUavModel(const Eigen::Isometry3d& world_T_body, const SceneConfig& cfg, 
   const size_t first = out.size();
   const size_t n = std::min(cfg.leg_tops.size(), cfg.feet.size());
   for (size_t i = 0; i < n; ++i)
-    out.push_back(segmentBox(world_T_body * cfg.leg_tops[i], world_T_body * cfg.feet[i], cfg.leg_width, cfg.uav_leg));
+  {
+    // Built in the body frame, then moved: a leg's roll about its own axis must not depend on
+    // the UAV's attitude (the cameras' view of it is fixed).
+    Box leg = segmentBox(cfg.leg_tops[i], cfg.feet[i], cfg.leg_width, cfg.uav_leg);
+    leg.centre = world_T_body * leg.centre;
+    leg.rotation = world_T_body.linear() * leg.rotation;
+    out.push_back(leg);
+  }
   if (cfg.gripper)
   {
     const Eigen::Vector3d& f = cfg.gripper_face;
@@ -120,7 +127,8 @@ Scene buildScene(const std::vector<Body>& bodies, const std::string& self_name, 
   scene.boxes.reserve(2 * bodies.size() + 16);
   for (const Body& body : bodies)
   {
-    if (!(body.size.array() > 0).all() || !body.position.allFinite())
+    if (!(body.size.array() > 0).all() || !body.size.allFinite() || !body.position.allFinite() ||
+        !body.orientation.coeffs().allFinite())
       continue;
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = body.orientation.normalized().toRotationMatrix();

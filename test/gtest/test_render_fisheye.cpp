@@ -121,6 +121,7 @@ TEST(FisheyeRenderer, RectanglesNeverCutABox)
     T.linear() = self.orientation.toRotationMatrix();
     T.translation() = self.position;
     T = T * mount;
+    const int builds = fast.selfCacheBuilds();
     for (int frame = 0; frame < 2; ++frame)  // the second frame reuses the cached self image
     {
       fast.render(s, T, a);
@@ -129,6 +130,70 @@ TEST(FisheyeRenderer, RectanglesNeverCutABox)
       cv::absdiff(a, b, diff);
       EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "trial " << trial << " frame " << frame;
     }
+    EXPECT_LE(fast.selfCacheBuilds(), builds + 1);
+  }
+  EXPECT_EQ(fast.selfCacheBuilds(), 1);  // the mount never changed: built once for all poses
+}
+
+TEST(FisheyeRenderer, MatchesRayCaster)
+{
+  // Unshaded boxes in unique colours (b > 230: never sand): every pixel's colour tells which box
+  // its ray hits first; compare with ray casting the model's pixel rays against every box.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const OcamModel model(bluefox());
+  FisheyeParams fp = quiet();
+  fp.ambient = 1.0;
+  FisheyeRenderer r(model, fp, 5);
+  cv::Mat img(480, 752, CV_8UC3);
+  for (int trial = 0; trial < 4; ++trial)
+  {
+    Scene s;
+    for (int i = 0; i < 30; ++i)
+    {
+      Box b;
+      b.centre = Eigen::Vector3d((i < 8 ? 0.8 : 5.0) * U(rng), (i < 8 ? 0.8 : 5.0) * U(rng), 0.3 + 0.5 * std::abs(U(rng)));
+      b.rotation = Eigen::AngleAxisd(M_PI * U(rng), Eigen::Vector3d(U(rng), U(rng), 1).normalized()).toRotationMatrix();
+      b.half = Eigen::Vector3d(0.05 + 0.5 * std::abs(U(rng)), 0.05 + 0.3 * std::abs(U(rng)), 0.05 + 0.3 * std::abs(U(rng)));
+      b.colour = Colour{ float(231 + i % 20), float(7 * i % 200), float(50 + 6 * i) };
+      s.boxes.push_back(b);
+    }
+    Eigen::Isometry3d T = downCamera(Eigen::Vector3d(0.3 * U(rng), 0.3 * U(rng), 1.3 + 0.3 * U(rng)), M_PI * U(rng));
+    T.linear() = T.linear() * Eigen::AngleAxisd(0.4 * U(rng), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    if (trial == 3)  // grasping: the camera 0.2 m above a blue brick (top at 0.2 m), off its centre
+    {
+      s.boxes.resize(1);
+      s.boxes[0].centre = Eigen::Vector3d(0.05, 0.03, 0.1);
+      s.boxes[0].rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      s.boxes[0].half = Eigen::Vector3d(0.6, 0.1, 0.1);
+      T = downCamera(Eigen::Vector3d(0, 0, 0.4), 0.2);
+    }
+    r.render(s, T, img);
+    int bad = 0, n = 0;
+    for (int row = 0; row < 480; row += 2)
+      for (int col = 0; col < 752; col += 2)
+      {
+        if (!r.inLens(row, col))
+          continue;
+        const Eigen::Vector3d d = T.linear() * model.pixelToRay(row, col);
+        double best = d.z() < 0 ? -T.translation().z() / d.z() : INFINITY;
+        int hit = -1;
+        for (size_t k = 0; k < s.boxes.size(); ++k)
+        {
+          const double t = slab(s.boxes[k], T.translation(), d);
+          if (t < best)
+          {
+            best = t;
+            hit = int(k);
+          }
+        }
+        const cv::Vec3b p = img.at<cv::Vec3b>(row, col);
+        const bool ok = hit < 0 ? p[0] <= 230 || !std::isfinite(best)
+                                : p == cv::Vec3b(uint8_t(231 + hit % 20), uint8_t(7 * hit % 200), uint8_t(50 + 6 * hit));
+        bad += !ok;
+        ++n;
+      }
+    EXPECT_LT(double(bad) / n, 2e-3) << "trial " << trial << ": " << bad << " of " << n;
   }
 }
 

@@ -178,3 +178,11 @@ TEST(DepthNoise, RejectsBadParameters)
   p.correlation_px = 0;
   EXPECT_THROW(DepthNoise(848, 480, 424, p, 1), std::invalid_argument);
 }
+
+TEST(DepthNoise, NormalQuantile)
+{
+  EXPECT_NEAR(normalQuantile(0.5), 0.0, 1e-12);
+  EXPECT_NEAR(normalQuantile(0.975), 1.959963984540054, 1e-9);
+  EXPECT_NEAR(normalQuantile(0.001), -3.090232306167813, 1e-9);
+  EXPECT_NEAR(normalQuantile(1e-6), -4.753424308822899, 1e-8);
+}

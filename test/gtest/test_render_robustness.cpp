@@ -64,6 +64,17 @@ TEST(Robustness, PointingAtTheSkyAndUnderTheGround)
   fish.render(s, downCamera(Eigen::Vector3d(0, -5, 0.0)), bgr);
   depth.render(s, downCamera(Eigen::Vector3d(1e7, -1e7, 2.0)), mm);
   fish.render(s, downCamera(Eigen::Vector3d(1e7, -1e7, 2.0)), bgr);
+  const Eigen::Isometry3d nan = downCamera(Eigen::Vector3d(NAN, 0, 2.0));
+  depth.render(s, nan, mm);
+  fish.render(s, nan, bgr);
+  EXPECT_EQ(cv::countNonZero(mm), 0);
+  EXPECT_EQ(cv::countNonZero(bgr.reshape(1)), 0);
+  // A body with a NaN pose is skipped, not drawn.
+  std::vector<Body> b = { brick(BodyType::BRICK_RED, Eigen::Vector3d(NAN, 0, 0.1)) };
+  const Scene bad = buildScene(b, "", SceneConfig());
+  EXPECT_TRUE(bad.boxes.empty());
+  depth.render(bad, downCamera(Eigen::Vector3d(0, 0, 2)), mm);
+  fish.render(bad, downCamera(Eigen::Vector3d(0, 0, 2)), bgr);
 }
 
 TEST(SceneBuilder, PlatesSelfModelAndDegenerateBodies)

@@ -37,6 +37,7 @@ struct FisheyeParams
   void validate() const;
 };
 
+/// Not thread-safe: one renderer per thread (it keeps per-frame buffers).
 class FisheyeRenderer
 {
 public:
@@ -62,6 +63,11 @@ public:
   void setExhaustive(bool on)
   {
     exhaustive_ = on;
+  }
+  /// How often the cached image of the own UAV's parts was built (testing aid).
+  int selfCacheBuilds() const
+  {
+    return self_builds_;
   }
   bool inLens(int row, int col) const
   {
@@ -110,8 +116,14 @@ private:
   mutable std::vector<Eigen::Vector2d> scratch_pts_;
   mutable std::vector<int> scratch_ends_;
   std::vector<double> self_key_;     ///< camera-frame poses of the cached own-UAV parts
-  std::vector<float> self_t_;        ///< their ray length per pixel [m]
-  std::vector<uint16_t> self_code_;  ///< 1 + 12 part + face per pixel, 0 = none
+  struct SelfPixel
+  {
+    uint32_t index;  ///< pixel row * width + col
+    float t;         ///< ray length [m]
+    uint16_t code;   ///< 12 part + face
+  };
+  std::vector<SelfPixel> self_px_;   ///< the pixels the own UAV's parts cover
+  int self_builds_ = 0;
   std::vector<int8_t> noise_;        ///< pre-drawn sensor noise
   GroundTexture texture_;
   std::mt19937_64 rng_;

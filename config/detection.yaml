@@ -1,0 +1,45 @@
+# Detector thresholds (src/nodelets/detector_nodelet.cpp; loaded into its private namespace by
+# launch/detectors.launch).  Field-tuned ones are also dynamic_reconfigure parameters
+# (cfg/Detection.cfg), seeded from these values.  Units in brackets; sources in comments.
+world_frame: world           # tf frame of the detections
+ground_z: 0.0                # [m] world z of the arena ground (colour plane heights)
+hsv:                         # paper Table 1 (OpenCV 8-bit HSV), [h_min, h_max, s_min, s_max, v_min, v_max]
+  white: [0, 180, 0, 60, 180, 255]
+  red1: [0, 8, 70, 255, 80, 255]
+  red2: [160, 180, 70, 255, 80, 255]
+  green: [44, 80, 60, 255, 60, 255]
+  blue: [80, 130, 60, 255, 60, 255]
+  orange: [9, 25, 150, 255, 80, 255]   # project choice: no Table 1 row (sim orange H 14, sand H 19 S 102)
+ground:
+  min_pixels: 1000           # [px] Sec. 5.2: "more than 1000 px have a larger or equal measurement"
+  altimeter_above: 3.5       # [m] Sec. 5.2: above 3.5 m combine with the Garmin altimeter
+  altimeter_weight: 0.5      # [-] project choice
+wall:
+  above_ground: 1.0          # [m] Sec. 5.2: "higher than 1 m above the ground"
+  min_width: 0.25            # [m] Sec. 5.2: wall width 0.25-0.40 m
+  max_width: 0.40            # [m]
+  length_ratio: 0.8          # [-] Sec. 5.2 / Fig. 8: rectangle length < 0.8 x sum of both lines
+  max_angle: 0.15            # [rad] thr_1 of Alg. 1 (project choice)
+  min_height: 1.0            # [m] Sec. 5.4: wall segments outside [1.0, 2.3] m are excluded
+  max_height: 2.3            # [m]
+  min_line: 0.4              # [m] project choice
+depth_brick:
+  above_ground: 0.15         # [m] Sec. 6.1: "threshold value of 0.15 m"
+  size_tol: 0.06             # [m] project choice
+plate:
+  plate_height: 0.206        # [m] Sec. 5.3: brick height 0.2 m (+ 6 mm plate, MBZIRC rules)
+  min_length: 0.12           # [m] minimal rectangle of a whole plate (plates 0.19-0.30 x 0.15 m)
+  max_length: 0.38           # [m]
+  min_width: 0.09            # [m]
+  max_width: 0.21            # [m]
+  u_max_height: 1.5          # [m] Alg. 2: U shapes "only for detection from distance less than 1.5 m"
+fusion:
+  match_distance: 0.25       # [m] project choice
+track_gate: 0.5              # [m] the tracked brick may move this much between frames
+place:
+  close_px: 5                # [px] Sec. 7.1: closing against the tiled top
+  erode_px: 3                # [px] Sec. 7.1: erosion removes the acrylic wings
+  wall_height: 1.7           # [m] channel floor (arena constants)
+  end_gap: 0.05              # [m] arena slot layout: gap at the channel end and between bricks
+  mask_range: 0.8            # [m] Sec. 7.1 automatic mask: depth nearer than this after the grasp
+  mask_frames: 5             # [-]

@@ -1,0 +1,94 @@
+/**
+ * @file depth.h
+ * @brief Depth pre-processing of paper Sec. 5.2: 8 x 8 minimum-valid reduction, altitude of every
+ *        reduced pixel with eq. (5), ground (UAV altitude) from the altitude histogram.
+ */
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+namespace wall_building
+{
+namespace vision
+{
+/// Pinhole intrinsics of the depth image [px] (full resolution).
+struct DepthIntrinsics
+{
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  /// False when a value is unusable (K = 0, non-finite, size <= 0).
+  bool valid() const;
+};
+
+/// Minimum valid (> 0) value of every block x block sub-image (paper: 848 x 480 -> 106 x 60).
+/// `depth` is CV_16UC1 [mm] or CV_32FC1 [m] (NaN and <= 0 invalid); `out` CV_32FC1 [m], 0 = no
+/// valid value in the block.  The size must be a multiple of `block`.
+void reduceMinValid(const cv::Mat& depth, int block, cv::Mat& out);
+
+/// Ray geometry of the reduced image: one ray (x/z, y/z, 1) per reduced pixel through the centre
+/// of its block.
+class ReducedGeometry
+{
+public:
+  ReducedGeometry() = default;
+  ReducedGeometry(const DepthIntrinsics& k, int block);
+
+  int cols() const
+  {
+    return cols_;
+  }
+  int rows() const
+  {
+    return rows_;
+  }
+  int block() const
+  {
+    return block_;
+  }
+
+  /// Eq. (5): world altitude p_z = d * R_z . [x', y', 1] + r of every reduced pixel [m] with only
+  /// the z row `Rz` of R = R(B->W) R(S->B) and r the camera's world z; NaN where d = 0.
+  void altitudes(const cv::Mat& reduced, const Eigen::Vector3d& Rz, double r, cv::Mat& z_world) const;
+
+  /// Ray (x', y', 1) (optical frame, z = 1) of sub-pixel position (col, row) of the reduced image.
+  Eigen::Vector3d ray(double col, double row) const;
+
+  /// Intersection (world x, y) of the ray of reduced (col, row) with the plane z = plane_z; false
+  /// when the ray does not reach it.
+  bool onPlane(double col, double row, const Eigen::Isometry3d& world_T_cam, double plane_z, Eigen::Vector2d& xy) const;
+
+private:
+  DepthIntrinsics k_;
+  int block_ = 8, cols_ = 0, rows_ = 0;
+  std::vector<float> rx_, ry_;  ///< per reduced column / row
+};
+
+struct GroundParams
+{
+  int min_pixels = 1000;        ///< paper: "more than 1000 px have a larger or equal measurement"
+  double bin = 0.02;            ///< [m] histogram bin
+  double max_range = 12.0;      ///< [m] histogram extent
+  double altimeter_above = 3.5; ///< [m] above this the altimeter is combined (paper Sec. 5.2)
+  double altimeter_weight = 0.5;///< [-] its weight in the combination
+};
+
+struct GroundEstimate
+{
+  bool valid = false;
+  double camera_height = NAN;  ///< [m] camera above ground
+  double ground_z = NAN;       ///< [m] world z of the ground
+  int valid_pixels = 0;
+};
+
+/// UAV (camera) altitude from the histogram of `cam_z - z_world`: the value for which more than
+/// min_pixels pixels measure larger or equal; above altimeter_above combined with
+/// `altimeter_height` [m] (NaN: none).
+GroundEstimate estimateGround(const cv::Mat& z_world, double cam_z, const GroundParams& p,
+                              double altimeter_height = NAN);
+
+}  // namespace vision
+}  // namespace wall_building

@@ -1,0 +1,113 @@
+/**
+ * @file pipeline.h
+ * @brief The detectors of one UAV by mode (ROS-free): what the nodelet runs on each image.
+ *
+ * Modes (switched at run time): SCAN (walls from depth, bricks of every colour from colour),
+ * GRASP (one colour: colour + depth bricks fused, the tracked brick), PLACE (channel layer, carried
+ * brick type: the place spot), OFF.
+ */
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "wall_building/render/ocam_model.h"
+#include "wall_building/vision/brick_relative_pose.h"
+#include "wall_building/vision/depth_detectors.h"
+#include "wall_building/vision/fusion.h"
+#include "wall_building/vision/place_detector.h"
+#include "wall_building/vision/plate_detector.h"
+
+namespace wall_building
+{
+namespace vision
+{
+enum class Mode : uint8_t
+{
+  OFF = 0,
+  SCAN = 1,
+  GRASP = 2,
+  PLACE = 3,
+};
+
+struct ModeRequest
+{
+  Mode mode = Mode::OFF;
+  uint8_t colour = TYPE_UNKNOWN;   ///< GRASP: the brick type to grasp
+  int channel = 0;                 ///< PLACE: channel index (reported back)
+  int layer = 1;                   ///< PLACE: 1 or 2
+  uint8_t carried = TYPE_UNKNOWN;  ///< PLACE: the carried brick type
+};
+
+struct PipelineParams
+{
+  GroundParams ground;
+  WallParams wall;
+  DepthBrickParams depth_brick;
+  PlateParams plate;
+  FusionParams fusion;
+  PlaceParams place;
+  double ground_z = 0.0;        ///< [m] world z of the arena ground for the colour camera
+  double track_gate = 0.5;      ///< [m] the tracked brick may move this much between frames
+  double depth_max_age = 0.2;   ///< [s] depth bricks older than this are not fused
+};
+
+struct DepthResult
+{
+  bool ground = false;
+  GroundEstimate ground_estimate;
+  std::vector<Detection> walls, bricks;
+  PlaceResult place;
+  bool place_valid = false;
+};
+
+struct ColourResult
+{
+  std::vector<Detection> bricks;  ///< fused with the latest depth bricks in GRASP
+  int tracked = -1;               ///< GRASP: index in `bricks` of the tracked brick
+  double tracked_heading = 0;     ///< eq. (6) heading of the tracked brick [rad]
+};
+
+class Pipeline
+{
+public:
+  Pipeline(const DepthIntrinsics& depth_k, const render::OcamModel& ocam, const PipelineParams& p);
+
+  /// Thresholds changed at run time (dynamic_reconfigure).
+  void setParams(const PipelineParams& p);
+  void setMode(const ModeRequest& m);
+  const ModeRequest& mode() const
+  {
+    return mode_;
+  }
+
+  /// One depth image (CV_16UC1 [mm] or CV_32FC1 [m], the intrinsics' size) at time t [s].
+  DepthResult processDepth(const cv::Mat& depth, const Eigen::Isometry3d& world_T_cam, double t,
+                           double altimeter = NAN, cv::Mat* debug = nullptr);
+  /// One colour image (CV_8UC3 BGR, the OCam size) at time t [s].
+  ColourResult processColour(const cv::Mat& bgr, const Eigen::Isometry3d& world_T_cam, double t, cv::Mat* debug = nullptr);
+
+  const DepthIntrinsics& depthIntrinsics() const
+  {
+    return depth_k_;
+  }
+  const render::OcamModel& ocam() const
+  {
+    return plates_.model();
+  }
+
+private:
+  DepthIntrinsics depth_k_;
+  ReducedGeometry geo_;
+  PlateDetector plates_;
+  PipelineParams p_;
+  ModeRequest mode_;
+  PlaceMask mask_;
+  BrickRelativePose tracker_;
+  DepthFrame frame_;
+  std::vector<Detection> last_depth_bricks_;
+  double last_depth_t_ = -1e9;
+};
+
+}  // namespace vision
+}  // namespace wall_building

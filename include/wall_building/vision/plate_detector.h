@@ -1,0 +1,105 @@
+/**
+ * @file plate_detector.h
+ * @brief Colour brick detection (paper Alg. 2, Sec. 5.3): white plates segmented with Table 1,
+ *        closing, contours (simple chain), every contour point undistorted with the OCam model and
+ *        rotated to the world in one step, intersected with the plate plane, convex hull; a whole
+ *        plate is accepted by its minimal rectangle, a plate cut by the image border (below
+ *        u_max_height) by a U of the right size.  Brick type from the colour around the plate;
+ *        ORANGE (no Table 1 row) from its three-plate layout.
+ */
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "wall_building/render/ocam_model.h"
+#include "wall_building/vision/brick_colour.h"
+#include "wall_building/vision/types.h"
+
+namespace wall_building
+{
+namespace vision
+{
+struct PlateParams
+{
+  ColourTable colours;
+  int close_px = 3;              ///< [px] closing kernel
+  double plate_height = 0.206;   ///< [m] above ground: brick 0.2 (paper) + 6 mm plate
+  double plate_width = 0.15;     ///< [m] across the brick (all types)
+  double min_length = 0.12;      ///< [m] accepted minimal-rectangle length (plates 0.19-0.30 m)
+  double max_length = 0.38;      ///< [m]
+  double min_width = 0.09;       ///< [m]
+  double max_width = 0.21;       ///< [m]
+  double u_tol = 0.04;           ///< [m] U-shape size tolerance
+  double u_max_height = 1.5;     ///< [m] U shapes only closer than this (Alg. 2)
+  double perp_tol = 0.2;         ///< [rad]
+  int border_px = 2;             ///< [px] contour points this close to the image edge are "at border"
+  int min_area_px = 12;          ///< [px] smaller white blobs are noise
+  double colour_step = 0.04;     ///< [m] grid step of the colour samples around a plate
+  double colour_radius = 0.20;   ///< [m] half size of the sampled window
+  int min_colour_samples = 3;    ///< fewest samples of one colour to type a brick
+  double orange_spacing = 0.805; ///< [m] between ORANGE plates (arena constants)
+};
+
+/// A white plate before typing.
+struct Plate
+{
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< [m] world
+  double heading = 0;  ///< [rad]
+  double length = 0, width = 0;  ///< [m] minimal rectangle (0 for U shapes)
+  Outline outline = Outline::WHOLE;
+  uint8_t colour = TYPE_UNKNOWN;
+};
+
+class PlateDetector
+{
+public:
+  PlateDetector(const render::OcamModel& model, const PlateParams& p);
+
+  void setParams(const PlateParams& p)
+  {
+    p_ = p;
+  }
+  const PlateParams& params() const
+  {
+    return p_;
+  }
+  const render::OcamModel& model() const
+  {
+    return model_;
+  }
+
+  /// Bricks in `bgr` (CV_8UC3 of the model size) seen from `world_T_cam` with the ground at
+  /// ground_z.  `wanted` = one type (grasping) or TYPE_UNKNOWN (all types, scanning).  Positions
+  /// are brick centres (z = ground_z + 0.1).  `plates` (optional) receives every accepted plate.
+  void detect(const cv::Mat& bgr, const Eigen::Isometry3d& world_T_cam, double ground_z, uint8_t wanted,
+              std::vector<Detection>& out, std::vector<Plate>* plates = nullptr);
+
+  /// Closed white mask of the last frame (debug image).
+  const cv::Mat& mask() const
+  {
+    return mask_;
+  }
+
+private:
+  bool findPlate(const std::vector<cv::Point>& contour, const Eigen::Isometry3d& T, double plane_z, bool low,
+                 Plate& out);
+  /// Colour counts per type of samples on the brick top around `c` (window axes along heading);
+  /// far[t][k]: samples of type t beyond the brick's half width along axis k (0 heading, 1 across).
+  void colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector2d& c, double heading,
+                    double z, int counts[5], int far[5][2]);
+  uint8_t sampleType(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p);
+  void orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates,
+                    double ground_z, std::vector<Detection>& out);
+
+  render::OcamModel model_;
+  PlateParams p_;
+  cv::Mat mask_, kernel_;
+  std::vector<uint8_t> in_lens_;  ///< 1 where a pixel is well inside the lens circle
+  double plate_len_ = 0;          ///< [m] plate length of the wanted type (U shapes), 0 unknown
+};
+
+}  // namespace vision
+}  // namespace wall_building

@@ -1,0 +1,263 @@
+#!/usr/bin/env python3
+"""Latency and accuracy of the detectors (issue 4) on rendered images with ground truth.
+
+Builds the default arena (config/arenas/default.yaml) with the camera models (the scene file of
+bench_render.py), adds views of uav1 and runs the C++ `vision_bench`
+(src/vision/bench/vision_bench.cpp): depth (RealSense) and colour (fish-eye) images rendered with
+noise, the detector pipeline of the nodelet in the view's mode, CPU time per call on one core.
+
+Views: scanning at 4.5 m over the UAV stack, the UGV pillars, the take-off area and the wall (all
+bricks + walls); grasp approach at 2.0 m and 0.8 m above bricks of every colour (one colour); the
+wall at 4.5 m along each channel; placing above each channel's left end with a carried brick,
+empty and with bricks already in layer 1.
+Figures: detect_scan_ms, detect_brick_ms, detect_place_ms (medians over >= 200 frames) and an
+accuracy table (recall, false positives per frame, position / heading errors) next to the targets.
+Usage: bench_detect.py [--quick]
+"""
+import argparse
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results import record  # noqa: E402
+from bench_render import CONFIG, ROOT, body_line, load, static_lines  # noqa: E402
+
+from wall_building.arena import load_arena  # noqa: E402
+from wall_building.arena import constants as K  # noqa: E402
+
+EXE = os.environ.get('VISION_BENCH', os.path.join(ROOT, 'build', 'ws', 'devel', 'lib', 'wall_building', 'vision_bench'))
+TYPE = {'RED': 1, 'GREEN': 2, 'BLUE': 3, 'ORANGE': 4}
+MATCH = 0.3          # [m] a detection within this of a brick of its type is a true positive
+SWATH = 4.5          # [m] scanning recall counts bricks this close (horizontally) to the UAV: the
+                     # swath of the scanning path at 4.5 m with the RealSense's ~90 deg FOV (Sec. 5.1)
+
+
+def rpy_matrix(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    return rz @ ry @ rx
+
+
+def depth_x_yaw():
+    """Yaw [rad] of the depth camera's image x axis in the body frame."""
+    m = load('uav_frames.yaml')['frames'][load('cameras.yaml')['depth']['mount']]
+    x = rpy_matrix(*m['rpy'])[:, 0]
+    return math.atan2(x[1], x[0])
+
+
+def uav(x, y, z, yaw):
+    return body_line('UAV', 'uav1', (x, y, z), yaw, (0.65, 0.65, 0.45))
+
+
+def views(arena, quick):
+    """[(label, mode, colour, layer, carried, repeats, [extra body lines], uav line, extra gt)]"""
+    rep = 2 if quick else 6
+    out = []
+    # Scanning at 4.5 m: a lawn-mower grid over the stacks, the take-off area and the wall.
+    st, ugv = arena.uav_stack.center, arena.ugv_stack.center
+    spots = [(st[0] + dx, st[1] + dy) for dx in (-4.5, -1.5, 1.5, 4.5) for dy in (-2.0, 0.0, 2.0)]
+    spots += [(ugv[0] + dx, ugv[1] + dy) for dx in (-1.5, 1.5) for dy in (-2.0, 0.0, 2.0)]
+    spots += [(arena.takeoff_area.center[0] + dx, arena.takeoff_area.center[1]) for dx in (-6.0, 0.0, 6.0)]
+    spots += [(c.center[0], c.center[1]) for c in arena.channels]
+    for i, (x, y) in enumerate(spots):
+        out.append(('scan%02d' % i, 'scan', 0, 1, 0, rep, [], uav(x, y, 4.5, 0.3 * (i % 4)), None))
+    # Walls at 4.5 m: the image's wide axis along each channel.
+    off = depth_x_yaw()
+    for c in arena.channels:
+        for k, d in enumerate((-0.4, 0.0, 0.4)):
+            xy = c.center + d * c.direction
+            out.append(('wall%d_%d' % (c.index, k), 'scan', 0, 1, 0, rep, [], uav(xy[0], xy[1], 4.5, c.heading - off), None))
+    # Grasp approach: the UAV body above a brick, heading along it (gripper over the plate).
+    bricks = arena.uav_bricks()
+    chosen = [b for b in bricks if b.colour == 'RED'][3:6] + [b for b in bricks if b.colour == 'GREEN'][2:4] + \
+        [b for b in bricks if b.colour == 'BLUE'][2:4] + [b for b in bricks if b.colour == 'ORANGE'][1:2]
+    for alt in (2.0, 0.8):
+        for i, b in enumerate(chosen):
+            dx, dy = (0.15 * math.cos(i), 0.15 * math.sin(i))   # not exactly centred
+            out.append(('grasp%.1f_%d' % (alt, i), 'grasp', TYPE[b.colour], 1, 0, 2 * rep + 1, [],
+                        uav(b.center[0] + dx, b.center[1] + dy, alt, b.heading + 0.05 * (i - 3)), None))
+    # Placing: camera ~1.3 m above the channel floor, its left end in view, a RED brick carried.
+    for c in arena.channels[:3]:
+        for filled in (0, 2):
+            carried = 'RED'
+            L = K.BRICK_TYPES[carried].length
+            slots = c.slots(1)
+            extra, s = [], 0.05
+            for k in range(filled):
+                sl = slots[k]
+                extra.append(body_line(sl.colour, 'placed%d' % k, tuple(sl.center), sl.heading,
+                                       (K.BRICK_TYPES[sl.colour].length, 0.2, 0.2)))
+                s = sl.along + 0.5 * sl.length + 0.05
+            gt = c.start + (s + 0.5 * L) * c.direction
+            xy = c.start + 1.0 * c.direction
+            yaw = c.heading - off
+            z = c.floor_z + 1.6
+            extra.append(body_line(carried, 'carried', (xy[0], xy[1], z - 0.32 - 0.1), yaw, (L, 0.2, 0.2)))
+            out.append(('place%d_%d' % (c.index, filled), 'place', 0, 1, TYPE[carried], 6 * rep - 2, extra,
+                        uav(xy[0], xy[1], z, yaw), (gt, c.heading)))
+    return out
+
+
+def parse(text):
+    frames, dets, gts, places = [], {}, {}, {}
+    for ln in text.splitlines():
+        f = ln.split()
+        if not f:
+            continue
+        if f[0] == 'frame':
+            frames.append((f[1], int(f[2]), float(f[3]), float(f[4])))
+        elif f[0] == 'det':
+            dets.setdefault((f[1], int(f[2])), []).append((int(f[3]),) + tuple(map(float, f[4:10])) + (int(f[10]),))
+        elif f[0] == 'gt':
+            gts.setdefault(f[1], []).append((f[2], int(f[3])) + tuple(map(float, f[4:8])) + (int(f[8]),))
+        elif f[0] == 'place':
+            places[(f[1], int(f[2]))] = tuple(map(float, f[3:]))
+    return frames, dets, gts, places
+
+
+def hdiff(a, b):
+    d = (a - b) % math.pi
+    return min(d, math.pi - d)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--quick', action='store_true', help='fewer frames (not for the recorded figures)')
+    args = ap.parse_args()
+    if not os.path.exists(EXE):
+        print('vision_bench not built: run make build', file=sys.stderr)
+        return 1
+    arena = load_arena(os.path.join(CONFIG, 'arenas', 'default.yaml'))
+    static = static_lines(arena)
+    vs = views(arena, args.quick)
+    out_text = []
+    for label, mode, colour, layer, carried, rep, extra, uav_line, _ in vs:
+        with tempfile.NamedTemporaryFile('w', suffix='.scene', delete=False) as f:
+            f.write('\n'.join(static + extra + [uav_line, 'view %s uav1 %s %d %d %d %d' % (
+                label, mode, colour, layer, carried, rep)]) + '\n')
+            path = f.name
+        res = subprocess.run(['taskset', '-c', '0', EXE, path], capture_output=True, text=True)
+        os.unlink(path)
+        if res.returncode != 0:
+            print(res.stdout[-2000:] + res.stderr, file=sys.stderr)
+            return 1
+        out_text.append(res.stdout)
+    frames, dets, gts, places = parse('\n'.join(out_text))
+    info = {v[0]: v for v in vs}
+
+    # ---- latency ----
+    def med(prefixes, col):
+        xs = [fr[2] + fr[3] if col == 'both' else fr[2] for fr in frames if fr[0].startswith(prefixes)]
+        return statistics.median(xs), len(xs)
+    scan_ms, n_scan = med(('scan', 'wall'), 'both')
+    brick_ms, n_brick = med(('grasp',), 'both')
+    place_ms, n_place = med(('place',), 'depth')
+
+    # ---- accuracy ----
+    rows = []
+    # scanning: recall of bricks whose plates are fully in view, false positives per frame
+    tp = fn = fp = nfr = 0
+    perr = []
+    for (label, r), _ in [((fr[0], fr[1]), None) for fr in frames if fr[0].startswith('scan')]:
+        nfr += 1
+        ds = [d for d in dets.get((label, r), []) if d[0] != 10]
+        gt = [g for g in gts.get(label, []) if g[1] in (1, 2, 3, 4)]
+        used = set()
+        for g in gt:
+            best, bd = None, MATCH
+            for i, d in enumerate(ds):
+                e = math.hypot(d[1] - g[2], d[2] - g[3])
+                if d[0] == g[1] and e < bd and i not in used:
+                    best, bd = i, e
+            ux, uy = map(float, info[label][7].split()[3:5])
+            if g[6] and math.hypot(g[2] - ux, g[3] - uy) <= SWATH:
+                if best is None:
+                    fn += 1
+                else:
+                    tp += 1
+                    perr.append(bd)
+            if best is not None:
+                used.add(best)
+        for i, d in enumerate(ds):
+            if i not in used:
+                near = any(math.hypot(d[1] - g[2], d[2] - g[3]) < MATCH for g in gt)
+                fp += 0 if near else 1
+    recall = tp / max(1, tp + fn)
+    rows.append(('scan 4.5 m: recall (plate fully in view)', '%.1f %% (%d/%d)' % (100 * recall, tp, tp + fn), '>= 90 %'))
+    rows.append(('scan 4.5 m: false positives / frame', '%.1f %% (%d in %d frames)' % (100 * fp / max(1, nfr), fp, nfr), '<= 2 %'))
+    rows.append(('scan 4.5 m: median position error', '%.3f m' % (statistics.median(perr) if perr else float('nan')), '<= 0.10 m'))
+    # grasp approach
+    for alt in ('2.0', '0.8'):
+        pe, he, found, total = [], [], 0, 0
+        for fr in frames:
+            if not fr[0].startswith('grasp%s_' % alt):
+                continue
+            total += 1
+            colour = info[fr[0]][2]
+            ux, uy = map(float, info[fr[0]][7].split()[3:5])
+            g = min((g for g in gts[fr[0]] if g[1] == colour), key=lambda g: math.hypot(g[2] - ux, g[3] - uy))
+            ds = [d for d in dets.get((fr[0], fr[1]), []) if d[0] == colour]
+            if not ds:
+                continue
+            d = min(ds, key=lambda d: math.hypot(d[1] - g[2], d[2] - g[3]))
+            found += 1
+            pe.append(math.hypot(d[1] - g[2], d[2] - g[3]))
+            he.append(hdiff(d[4], g[5]))
+        rows.append(('grasp %s m: detected' % alt, '%d/%d frames' % (found, total), ''))
+        rows.append(('grasp %s m: median position error' % alt, '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.03 m'))
+        rows.append(('grasp %s m: median heading error' % alt, '%.3f rad' % (statistics.median(he) if he else float('nan')), '<= 0.05 rad'))
+    # walls at 4.5 m: every fully visible block found
+    wfound = wtotal = 0
+    ce, hw = [], []
+    for fr in frames:
+        if not fr[0].startswith('wall'):
+            continue
+        for g in gts[fr[0]]:
+            if g[1] != 10 or not g[6]:
+                continue
+            wtotal += 1
+            ds = [d for d in dets.get((fr[0], fr[1]), []) if d[0] == 10 and hdiff(d[4], g[5]) < 0.3 and
+                  math.hypot(d[1] - g[2], d[2] - g[3]) < 1.0]
+            if ds:
+                wfound += 1
+                d = min(ds, key=lambda d: math.hypot(d[1] - g[2], d[2] - g[3]))
+                ce.append(math.hypot(d[1] - g[2], d[2] - g[3]))
+                hw.append(hdiff(d[4], g[5]))
+    rows.append(('walls 4.5 m: fully visible channels found', '%d/%d' % (wfound, wtotal), 'all'))
+    rows.append(('walls 4.5 m: max centre error', '%.3f m' % (max(ce) if ce else float('nan')), '<= 0.3 m'))
+    rows.append(('walls 4.5 m: max heading error', '%.3f rad' % (max(hw) if hw else float('nan')), '<= 0.05 rad'))
+    # place spot along the channel
+    pe, nspot, ntot = [], 0, 0
+    for (label, r), p in places.items():
+        ntot += 1
+        gt, heading = info[label][8]
+        if p[1] < 0.5:
+            continue
+        nspot += 1
+        u = np.array([math.cos(heading), math.sin(heading)])
+        pe.append(abs(float(np.dot(np.array([p[3], p[4]]) - gt, u))))
+    rows.append(('place: spot found', '%d/%d frames' % (nspot, ntot), ''))
+    rows.append(('place: median spot error along the channel', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
+    print('\n%-48s %-28s %s' % ('accuracy (rendered, ground truth)', 'measured', 'target'))
+    for r in rows:
+        print('%-48s %-28s %s' % r)
+    print()
+    record('detect_scan_ms', scan_ms, 'ms/frame (depth walls + colour all bricks, median of %d)' % n_scan,
+           'target <= 3 ms; paper 15 ms on i7-8559U')
+    record('detect_brick_ms', brick_ms, 'ms/frame (one colour + depth bricks + fusion, median of %d)' % n_brick,
+           'target <= 1.5 ms; paper 5 ms')
+    record('detect_place_ms', place_ms, 'ms/frame (place detection, median of %d)' % n_place,
+           'target <= 2 ms; paper 10 ms')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,102 @@
+#include "wall_building/vision/pipeline.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace wall_building
+{
+namespace vision
+{
+Pipeline::Pipeline(const DepthIntrinsics& k, const render::OcamModel& ocam, const PipelineParams& p)
+  : depth_k_(k), geo_(k, 8), plates_(ocam, p.plate), p_(p)
+{
+}
+
+void Pipeline::setParams(const PipelineParams& p)
+{
+  p_ = p;
+  plates_.setParams(p.plate);
+}
+
+void Pipeline::setMode(const ModeRequest& m)
+{
+  const bool changed = m.mode != mode_.mode || m.colour != mode_.colour || m.carried != mode_.carried;
+  mode_ = m;
+  if (changed)
+  {
+    tracker_.reset();
+    mask_.reset();
+    last_depth_bricks_.clear();
+  }
+}
+
+DepthResult Pipeline::processDepth(const cv::Mat& depth, const Eigen::Isometry3d& T, double t, double altimeter,
+                                   cv::Mat* debug)
+{
+  DepthResult r;
+  if (mode_.mode == Mode::OFF)
+    return r;
+  const cv::Mat* mask = nullptr;
+  if (mode_.mode == Mode::PLACE)
+  {
+    // The automatic mask: what is near the camera right after the grasp (brick, leg).
+    if (!mask_.ready(p_.place.mask_frames))
+    {
+      cv::Mat reduced;
+      reduceMinValid(depth, geo_.block(), reduced);
+      mask_.update(reduced, p_.place.mask_range, p_.place.mask_frames);
+    }
+    mask = &mask_.mask();
+  }
+  r.ground = prepareDepth(geo_, p_.ground, depth, T, altimeter, mask, frame_);
+  r.ground_estimate = frame_.ground;
+  if (!r.ground)
+    return r;
+  cv::Mat bin;
+  cv::Mat* bin_out = debug ? &bin : nullptr;
+  switch (mode_.mode)
+  {
+    case Mode::SCAN:
+      detectWalls(geo_, frame_, p_.wall, r.walls, bin_out);
+      break;
+    case Mode::GRASP:
+      detectDepthBricks(geo_, frame_, p_.depth_brick, mode_.colour, r.bricks, bin_out);
+      last_depth_bricks_ = r.bricks;
+      last_depth_t_ = t;
+      break;
+    case Mode::PLACE:
+      r.place = detectPlace(geo_, frame_, p_.place, mode_.layer, brickLength(mode_.carried), bin_out);
+      r.place_valid = r.place.spot;
+      break;
+    default:
+      break;
+  }
+  if (debug && !bin.empty())
+    cv::resize(bin, *debug, cv::Size(), geo_.block(), geo_.block(), cv::INTER_NEAREST);
+  return r;
+}
+
+ColourResult Pipeline::processColour(const cv::Mat& bgr, const Eigen::Isometry3d& T, double t, cv::Mat* debug)
+{
+  ColourResult r;
+  if (mode_.mode != Mode::SCAN && mode_.mode != Mode::GRASP)
+    return r;
+  const uint8_t wanted = mode_.mode == Mode::GRASP ? mode_.colour : uint8_t(TYPE_UNKNOWN);
+  std::vector<Detection> colour;
+  plates_.detect(bgr, T, p_.ground_z, wanted, colour);
+  if (debug)
+    *debug = plates_.mask();
+  if (mode_.mode == Mode::SCAN)
+  {
+    r.bricks = std::move(colour);
+    return r;
+  }
+  const bool fresh = std::abs(t - last_depth_t_) <= p_.depth_max_age;
+  r.bricks = fuseBricks(colour, fresh ? last_depth_bricks_ : std::vector<Detection>(), p_.fusion);
+  r.tracked = tracker_.track(r.bricks, wanted, T.translation().head<2>(), p_.track_gate);
+  if (r.tracked >= 0)
+    r.tracked_heading = tracker_.selectHeading(r.bricks[r.tracked].heading);
+  return r;
+}
+
+}  // namespace vision
+}  // namespace wall_building

@@ -1,0 +1,270 @@
+#include "wall_building/vision/plate_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "wall_building/vision/shapes.h"
+
+namespace wall_building
+{
+namespace vision
+{
+namespace
+{
+double plateLength(uint8_t type)
+{
+  return type == TYPE_RED ? 0.20 : type == TYPE_ORANGE ? 0.19 : type == TYPE_UNKNOWN ? 0.0 : 0.30;
+}
+}  // namespace
+
+PlateDetector::PlateDetector(const render::OcamModel& model, const PlateParams& p) : model_(model), p_(p)
+{
+  const int W = model_.params().width, H = model_.params().height;
+  in_lens_.assign(size_t(W) * H, 0);
+  const double lim = model_.maxAngle() - 0.03;
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c)
+      in_lens_[size_t(r) * W + c] = model_.offAxisAngle(r, c) < lim;
+}
+
+uint8_t PlateDetector::sampleType(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p)
+{
+  double row, col;
+  if (!model_.rayToPixel(cam_T_world * p, row, col))
+    return TYPE_UNKNOWN;
+  const int r = int(std::lround(row)), c = int(std::lround(col));
+  if (r < 0 || c < 0 || r >= bgr.rows || c >= bgr.cols)
+    return TYPE_UNKNOWN;
+  return classifyPixel(p_.colours, bgr.ptr<uint8_t>(r) + 3 * c);
+}
+
+void PlateDetector::colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector2d& c,
+                                 double heading, double z, int counts[5], int far[5][2])
+{
+  std::fill(counts, counts + 5, 0);
+  for (int t = 0; t < 5; ++t)
+    far[t][0] = far[t][1] = 0;
+  const Eigen::Vector2d u(std::cos(heading), std::sin(heading)), v(-u.y(), u.x());
+  const int n = std::max(1, int(std::floor(p_.colour_radius / p_.colour_step)));
+  const double half_w = 0.5 * BRICK_WIDTH;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+    {
+      const double a = i * p_.colour_step, b = j * p_.colour_step;
+      const Eigen::Vector2d off = a * u + b * v;
+      const uint8_t t = sampleType(bgr, cam_T_world, Eigen::Vector3d(c.x() + off.x(), c.y() + off.y(), z));
+      if (t < TYPE_RED || t > TYPE_ORANGE)
+        continue;
+      ++counts[t];
+      // Beyond half the brick width along one axis and within it along the other: only the
+      // brick's long axis has colour there.
+      if (std::abs(a) > half_w + 0.01 && std::abs(b) < half_w)
+        ++far[t][0];
+      if (std::abs(b) > half_w + 0.01 && std::abs(a) < half_w)
+        ++far[t][1];
+    }
+}
+
+bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen::Isometry3d& T, double plane_z,
+                              bool low, Plate& out)
+{
+  const int W = model_.params().width, H = model_.params().height, b = p_.border_px;
+  std::vector<uint8_t> border(contour.size(), 0);
+  std::vector<cv::Point2f> world(contour.size());
+  const Eigen::Matrix3d& R = T.linear();
+  const double cz = T.translation().z();
+  bool any_border = false;
+  for (size_t i = 0; i < contour.size(); ++i)
+  {
+    const cv::Point q = contour[i];
+    bool at = q.x <= b || q.y <= b || q.x >= W - 1 - b || q.y >= H - 1 - b || !in_lens_[size_t(q.y) * W + q.x];
+    // One step: undistort (OCam cam2world) and rotate to the world, then meet the plate plane.
+    const Eigen::Vector3d w = R * model_.pixelToRay(q.y, q.x);
+    if (w.z() > -1e-3)
+      at = true;
+    else
+    {
+      const double t = (plane_z - cz) / w.z();
+      world[i] = cv::Point2f(float(T.translation().x() + t * w.x()), float(T.translation().y() + t * w.y()));
+    }
+    border[i] = at;
+    any_border |= at;
+  }
+  if (!any_border)
+  {
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(world, hull);
+    if (hull.size() < 3)
+      return false;
+    const cv::RotatedRect r = cv::minAreaRect(hull);
+    double len = r.size.width, wid = r.size.height, ang = r.angle * M_PI / 180.0;
+    if (wid > len)
+    {
+      std::swap(len, wid);
+      ang += M_PI / 2;
+    }
+    if (len < p_.min_length || len > p_.max_length || wid < p_.min_width || wid > p_.max_width)
+      return false;
+    out.centre = Eigen::Vector2d(r.center.x, r.center.y);
+    out.heading = wrapHalf(ang);
+    out.length = len;
+    out.width = wid;
+    out.outline = Outline::WHOLE;
+    return true;
+  }
+  if (!low || plate_len_ <= 0)
+    return false;
+  bool closed = false;
+  std::vector<Segment> segs;
+  for (const auto& idx : interiorRuns(border, closed))
+  {
+    std::vector<cv::Point2f> pts;
+    for (int i : idx)
+      pts.push_back(world[i]);
+    polySegments(pts, false, 0.012, 0.03, segs);
+  }
+  Outline kind;
+  if (!partialOutline(segs, plate_len_, p_.plate_width, p_.u_tol, p_.perp_tol, false, out.centre, out.heading, kind))
+    return false;
+  out.outline = kind;
+  out.length = out.width = 0;
+  return true;
+}
+
+void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, double ground_z, uint8_t wanted,
+                           std::vector<Detection>& out, std::vector<Plate>* plates_out)
+{
+  whiteMask(bgr, p_.colours.white, mask_);
+  if (p_.close_px > 1)
+  {
+    if (kernel_.rows != p_.close_px)
+      kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p_.close_px, p_.close_px));
+    cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, kernel_);
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const double plane_z = ground_z + p_.plate_height, top_z = ground_z + BRICK_HEIGHT;
+  const double h = T.translation().z() - plane_z;
+  if (!(h > 0.05))
+    return;
+  const bool low = h < p_.u_max_height;
+  plate_len_ = plateLength(wanted);
+  const Eigen::Isometry3d cam_T_world = T.inverse();
+  std::vector<Plate> plates;
+  for (const auto& c : contours)
+  {
+    const cv::Rect bb = cv::boundingRect(c);
+    if (bb.area() < p_.min_area_px)
+      continue;
+    Plate pl;
+    if (!findPlate(c, T, plane_z, low, pl))
+      continue;
+    int counts[5], far[5][2];
+    colourAround(bgr, cam_T_world, pl.centre, pl.heading, top_z, counts, far);
+    int best = 0;
+    for (int t = 1; t <= 4; ++t)
+      if (counts[t] > counts[best])
+        best = t;
+    if (best == 0 || counts[best] < p_.min_colour_samples)
+      continue;
+    pl.colour = uint8_t(best);
+    // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
+    if (pl.outline == Outline::WHOLE && pl.length < 1.6 * pl.width && far[best][1] > far[best][0])
+      pl.heading = wrapHalf(pl.heading + M_PI / 2);
+    plates.push_back(pl);
+  }
+  for (const Plate& pl : plates)
+  {
+    if (pl.colour == TYPE_ORANGE || (wanted != TYPE_UNKNOWN && pl.colour != wanted))
+      continue;
+    Detection d;
+    d.type = pl.colour;
+    d.position = Eigen::Vector3d(pl.centre.x(), pl.centre.y(), ground_z + 0.5 * BRICK_HEIGHT);
+    d.heading = pl.heading;
+    d.length = brickLength(pl.colour);
+    d.weight = outlineWeight(pl.outline);
+    d.source = SOURCE_COLOUR;
+    out.push_back(d);
+  }
+  if (wanted == TYPE_UNKNOWN || wanted == TYPE_ORANGE)
+    orangeBricks(bgr, cam_T_world, plates, ground_z, out);
+  if (plates_out)
+    *plates_out = std::move(plates);
+}
+
+void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates,
+                                 double ground_z, std::vector<Detection>& out)
+{
+  // ORANGE layout: plates at -s, 0, +s along the brick.  A middle plate has orange brick on both
+  // sides along one axis, an end plate on one side: its brick centre is s further that way.
+  const double s = p_.orange_spacing, top_z = ground_z + BRICK_HEIGHT;
+  std::vector<Detection> found;
+  for (const Plate& pl : plates)
+  {
+    if (pl.colour != TYPE_ORANGE)
+      continue;
+    // Orange brick along a direction: continuous from just beyond the plate (0.13 m from its
+    // centre: the plate is 0.19 m long) -- the next brick of a stack is 0.2 m away.
+    bool dir_ok[4];
+    int ndir = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      const double a = pl.heading + k * M_PI / 2;
+      const Eigen::Vector2d u(std::cos(a), std::sin(a));
+      int hits = 0;
+      bool near_ok = true;
+      for (double r : { 0.13, 0.2, 0.3, 0.4, 0.5 })
+      {
+        const Eigen::Vector2d q = pl.centre + r * u;
+        const bool o = sampleType(bgr, cam_T_world, Eigen::Vector3d(q.x(), q.y(), top_z)) == TYPE_ORANGE;
+        hits += o;
+        if (r < 0.25 && !o)
+          near_ok = false;
+      }
+      dir_ok[k] = near_ok && hits >= 4;
+      ndir += dir_ok[k];
+    }
+    Detection d;
+    d.type = TYPE_ORANGE;
+    d.length = brickLength(TYPE_ORANGE);
+    d.source = SOURCE_COLOUR;
+    d.weight = outlineWeight(pl.outline);
+    bool ok = false;
+    for (int k = 0; k < 2 && !ok; ++k)
+      if (ndir == 2 && dir_ok[k] && dir_ok[k + 2])
+      {
+        d.position.head<2>() = pl.centre;
+        d.heading = wrapHalf(pl.heading + k * M_PI / 2);
+        ok = true;
+      }
+    for (int k = 0; k < 4 && !ok; ++k)
+      if (ndir == 1 && dir_ok[k])
+      {
+        const double a = pl.heading + k * M_PI / 2;
+        d.position.head<2>() = pl.centre + s * Eigen::Vector2d(std::cos(a), std::sin(a));
+        d.heading = wrapHalf(a);
+        ok = true;
+      }
+    if (!ok)
+      continue;
+    d.position.z() = ground_z + 0.5 * BRICK_HEIGHT;
+    // Plates of one brick give one detection (weights add up to at most 1).
+    bool merged = false;
+    for (Detection& f : found)
+      if ((f.position - d.position).head<2>().norm() < 0.3)
+      {
+        const double w = f.weight + d.weight;
+        f.position = (f.weight * f.position + d.weight * d.position) / w;
+        f.weight = std::min(1.0, w);
+        merged = true;
+      }
+    if (!merged)
+      found.push_back(d);
+  }
+  out.insert(out.end(), found.begin(), found.end());
+}
+
+}  // namespace vision
+}  // namespace wall_building

@@ -1,0 +1,115 @@
+// Detectors on images rendered by the camera simulation (wall_building_render) with ground truth:
+// plates and brick types from the fish-eye at 2.0 and 0.8 m, a wall block from depth, the place
+// spot at the left end of an empty channel.
+#include <gtest/gtest.h>
+
+#include "render_test_util.h"
+#include "wall_building/render/depth_camera.h"
+#include "wall_building/render/fisheye_renderer.h"
+#include "wall_building/vision/pipeline.h"
+
+using namespace wall_building;
+using namespace wall_building::render::test;
+namespace rd = wall_building::render;
+namespace vn = wall_building::vision;
+
+namespace
+{
+vn::DepthIntrinsics depthK()
+{
+  const rd::PinholeIntrinsics k = d435();
+  vn::DepthIntrinsics v;
+  v.width = k.width;
+  v.height = k.height;
+  v.fx = k.fx;
+  v.fy = k.fy;
+  v.cx = k.cx;
+  v.cy = k.cy;
+  return v;
+}
+
+/// A down camera with image x = world x rotated by yaw.
+Eigen::Isometry3d cam(const Eigen::Vector3d& p, double yaw)
+{
+  return downCamera(p, yaw);
+}
+}  // namespace
+
+TEST(RenderedPlates, BrickPositionTypeAndHeading)
+{
+  const rd::OcamModel model(bluefox());
+  rd::FisheyeParams fp;
+  fp.noise_sigma = 2.0;
+  rd::FisheyeRenderer r(model, fp, 7);
+  vn::PlateDetector det(model, vn::PlateParams());
+  cv::Mat img(480, 752, CV_8UC3);
+  struct Case
+  {
+    rd::BodyType type;
+    uint8_t want;
+    Eigen::Vector3d pos;
+    double yaw, height;
+  };
+  const Case cases[] = { { rd::BodyType::BRICK_RED, vn::TYPE_RED, { 0.1, 0.2, 0.1 }, 0.3, 2.0 },
+                         { rd::BodyType::BRICK_GREEN, vn::TYPE_GREEN, { -0.2, 0.1, 0.1 }, 1.2, 2.0 },
+                         { rd::BodyType::BRICK_BLUE, vn::TYPE_BLUE, { 0.1, -0.1, 0.1 }, -0.4, 0.8 },
+                         { rd::BodyType::BRICK_RED, vn::TYPE_RED, { 0.05, 0.15, 0.1 }, 2.0, 0.8 },
+                         { rd::BodyType::BRICK_ORANGE, vn::TYPE_ORANGE, { 0.3, 0.0, 0.1 }, 0.1, 2.5 } };
+  for (const Case& c : cases)
+  {
+    const rd::Scene s = rd::buildScene({ brick(c.type, c.pos, c.yaw) }, "", rd::SceneConfig());
+    const Eigen::Isometry3d T = cam(Eigen::Vector3d(0, 0, c.height), 0.2);
+    r.render(s, T, img);
+    std::vector<vn::Detection> out;
+    det.detect(img, T, 0.0, vn::TYPE_UNKNOWN, out);
+    ASSERT_EQ(out.size(), 1u) << "type " << int(c.want) << " at " << c.height << " m";
+    EXPECT_EQ(out[0].type, c.want);
+    EXPECT_LT((out[0].position.head<2>() - c.pos.head<2>()).norm(), 0.03);
+    EXPECT_LT(vn::halfAngleDiff(out[0].heading, c.yaw), 0.05) << "type " << int(c.want) << " at " << c.height << " m";
+    // Grasping one colour: the others are not reported.
+    out.clear();
+    det.detect(img, T, 0.0, c.want == vn::TYPE_RED ? vn::TYPE_GREEN : vn::TYPE_RED, out);
+    EXPECT_TRUE(out.empty());
+  }
+}
+
+TEST(RenderedDepth, WallBlockAndPlaceSpot)
+{
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  rd::DepthCameraSim sim(d435(), np, 0.0, 1);
+  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+  const double yaw = 0.4;
+  const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));
+  const rd::Body wall = body(uint8_t(rd::BodyType::UAV_WALL), "wall", { 0.0, 0.0, 0.85 }, { 4.0, 0.3, 1.7 }, yaw);
+  const rd::Scene s = rd::buildScene({ wall }, "", rd::SceneConfig());
+  cv::Mat mm(480, 848, CV_16UC1);
+  vn::ModeRequest m;
+  m.mode = vn::Mode::SCAN;
+  pipe.setMode(m);
+  const Eigen::Isometry3d T = cam(Eigen::Vector3d(0.1, -0.1, 4.5), yaw);
+  sim.render(s, T, mm);
+  const vn::DepthResult r = pipe.processDepth(mm, T, 0.0);
+  ASSERT_TRUE(r.ground);
+  EXPECT_NEAR(r.ground_estimate.ground_z, 0.0, 0.05);
+  ASSERT_GE(r.walls.size(), 1u);
+  EXPECT_LT(r.walls[0].position.head<2>().norm(), 0.3);
+  EXPECT_LT(vn::halfAngleDiff(r.walls[0].heading, yaw), 0.05);
+  EXPECT_NEAR(r.walls[0].position.z(), 1.7, 0.1);
+  // Placing a RED brick: the left end (world -dir, image left) in view 1.3 m above the wall.
+  m.mode = vn::Mode::PLACE;
+  m.layer = 1;
+  m.carried = vn::TYPE_RED;
+  pipe.setMode(m);
+  const Eigen::Vector2d above = -1.2 * dir;
+  const Eigen::Isometry3d P = cam(Eigen::Vector3d(above.x(), above.y(), 3.0), yaw);
+  sim.render(s, P, mm);
+  vn::DepthResult pr;
+  for (int i = 0; i < 6; ++i)  // the mask is built over the first frames
+    pr = pipe.processDepth(mm, P, 0.1 * i);
+  ASSERT_TRUE(pr.place.wall);
+  EXPECT_TRUE(pr.place.left_end_visible);
+  ASSERT_TRUE(pr.place.spot);
+  const Eigen::Vector2d gt = -2.0 * dir + (0.05 + 0.15) * dir;
+  EXPECT_LT(std::abs(dir.dot(pr.place.position.head<2>() - gt)), 0.05);
+}
