@@ -6,8 +6,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  diagnostic_msgs geometry_msgs image_transport message_generation nav_msgs nodelet pluginlib roscpp
-  rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs visualization_msgs)
+  cv_bridge diagnostic_msgs dynamic_reconfigure geometry_msgs image_transport message_generation
+  nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_eigen tf2_msgs
+  tf2_ros visualization_msgs)
 # C++ (simulated cameras, issue 3; detectors): the ROS-free cores use Eigen and OpenCV.
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -20,14 +21,17 @@ add_message_files(FILES
   PlanProgress.msg Reference.msg ReferenceStamped.msg RelayStatistics.msg RelayTopicStatistics.msg
   SimEvent.msg TrajectoryReference.msg WorldState.msg)
 add_service_files(FILES
-  GetArenaMap.srv GetClosestBrick.srv SetReference.srv SetString.srv SetTrajectory.srv)
+  GetArenaMap.srv GetClosestBrick.srv SetDetectorMode.srv SetReference.srv SetString.srv
+  SetTrajectory.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+generate_dynamic_reconfigure_options(cfg/Detection.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_render
-  CATKIN_DEPENDS diagnostic_msgs geometry_msgs image_transport message_runtime nav_msgs nodelet
-    pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs visualization_msgs
+  CATKIN_DEPENDS cv_bridge diagnostic_msgs dynamic_reconfigure geometry_msgs image_transport
+    message_runtime nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
+    tf2_eigen tf2_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 OpenCV)
 
 # ---- C++: simulated cameras (issue 3) ------------------------------------------------------------
@@ -37,8 +41,8 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_render
   src/render/depth_camera.cpp src/render/depth_noise.cpp src/render/depth_renderer.cpp
-  src/render/fisheye_renderer.cpp src/render/ground_texture.cpp src/render/ocam_model.cpp
-  src/render/scene.cpp)
+  src/render/fisheye_boxes.cpp src/render/fisheye_renderer.cpp src/render/ground_texture.cpp
+  src/render/ocam_model.cpp src/render/scene.cpp)
 target_link_libraries(${PROJECT_NAME}_render ${OpenCV_LIBS})
 # Hot loops: -O3 vectorises them; nothing here relies on FP exceptions or errno.
 target_compile_options(${PROJECT_NAME}_render PRIVATE -O3 -fno-trapping-math -fno-math-errno)

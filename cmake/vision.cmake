@@ -19,35 +19,8 @@ target_link_libraries(vision_bench wall_building_vision wall_building_render)
 target_compile_options(vision_bench PRIVATE -O2)
 
 # --- ROS layer: mode service, dynamic_reconfigure, the nodelet --------------------------------------
-# TODO(lead): both generators below must normally run before generate_messages()/catkin_package().
-# The proper fix is two lines in CMakeLists.txt: add SetDetectorMode.srv to add_service_files(),
-# and call generate_dynamic_reconfigure_options(cfg/Detection.cfg) before catkin_package() (with
-# dynamic_reconfigure in find_package(catkin COMPONENTS ...)); then delete this block up to the
-# nodelet.  Until then: the srv's C++ header is generated with gencpp's own macro (no Python
-# class: `rosservice call` needs the proper fix), and the .cfg with the guard against a call
-# after catkin_package() lifted (its only effect: the gencfg target is not exported).
-find_package(dynamic_reconfigure REQUIRED)
-find_package(cv_bridge REQUIRED)
-find_package(tf2_ros REQUIRED)
-find_package(tf2_eigen REQUIRED)
-list(FIND ${PROJECT_NAME}_SERVICE_FILES "${PROJECT_SOURCE_DIR}/srv/SetDetectorMode.srv" _wb_srv_listed)
-if(_wb_srv_listed EQUAL -1)
-  set(_wb_gen_before ${ALL_GEN_OUTPUT_FILES_cpp})
-  set(ALL_GEN_OUTPUT_FILES_cpp "")
-  _generate_srv_cpp(${PROJECT_NAME} ${PROJECT_SOURCE_DIR}/srv/SetDetectorMode.srv
-    "-I${PROJECT_NAME}:${PROJECT_SOURCE_DIR}/msg" "" ${CATKIN_DEVEL_PREFIX}/include/${PROJECT_NAME})
-  add_custom_target(${PROJECT_NAME}_vision_srv_cpp DEPENDS ${ALL_GEN_OUTPUT_FILES_cpp})
-  set(ALL_GEN_OUTPUT_FILES_cpp ${_wb_gen_before})
-else()
-  add_custom_target(${PROJECT_NAME}_vision_srv_cpp DEPENDS ${PROJECT_NAME}_generate_messages_cpp)
-endif()
-if(NOT TARGET ${PROJECT_NAME}_gencfg)
-  set(_wb_catkin_package ${${PROJECT_NAME}_CATKIN_PACKAGE})
-  unset(${PROJECT_NAME}_CATKIN_PACKAGE)
-  generate_dynamic_reconfigure_options(cfg/Detection.cfg)
-  set(${PROJECT_NAME}_CATKIN_PACKAGE ${_wb_catkin_package})
-endif()
-
+# The mode service (srv/SetDetectorMode.srv) and cfg/Detection.cfg are generated in CMakeLists.txt
+# (before catkin_package, as catkin requires).
 add_library(wall_building_vision_nodelets
   src/nodelets/detector_core.cpp src/nodelets/detector_params.cpp src/nodelets/detector_nodelet.cpp)
 target_include_directories(wall_building_vision_nodelets PRIVATE src/nodelets)
@@ -55,8 +28,7 @@ target_include_directories(wall_building_vision_nodelets SYSTEM PRIVATE ${CATKIN
   ${dynamic_reconfigure_INCLUDE_DIRS} ${cv_bridge_INCLUDE_DIRS} ${tf2_ros_INCLUDE_DIRS} ${tf2_eigen_INCLUDE_DIRS})
 target_link_libraries(wall_building_vision_nodelets wall_building_vision ${catkin_LIBRARIES}
   ${dynamic_reconfigure_LIBRARIES} ${cv_bridge_LIBRARIES} ${tf2_ros_LIBRARIES})
-add_dependencies(wall_building_vision_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_vision_srv_cpp
-  ${PROJECT_NAME}_gencfg)
+add_dependencies(wall_building_vision_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 install(TARGETS wall_building_vision wall_building_vision_nodelets vision_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

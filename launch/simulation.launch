@@ -8,6 +8,7 @@
   <arg name="sim_config" default="$(find wall_building)/config/sim.yaml"/>
   <arg name="lockstep_wait_for" default="" doc="space-separated node names the world waits for at t=0"/>
   <arg name="cameras" default="true" doc="simulated depth and fish-eye cameras per UAV (sim_cameras.launch)"/>
+  <arg name="detectors" default="$(arg cameras)" doc="detector nodelets per UAV (they load into the cameras' manager)"/>
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="wall_building" type="sim_world" name="sim_world" output="screen" required="true">
@@ -21,12 +22,15 @@
 
   <include file="$(find wall_building)/launch/uav.launch">
     <arg name="UAV_NAME" value="uav1"/>
+    <arg name="detectors" value="$(arg detectors)"/>
   </include>
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 2)">
     <arg name="UAV_NAME" value="uav2"/>
+    <arg name="detectors" value="$(arg detectors)"/>
   </include>
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 3)">
     <arg name="UAV_NAME" value="uav3"/>
+    <arg name="detectors" value="$(arg detectors)"/>
   </include>
 
   <!-- Simulated cameras (issue 3): one nodelet manager per UAV, rendering only while subscribed. -->

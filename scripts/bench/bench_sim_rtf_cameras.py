@@ -49,15 +49,15 @@ def main():
         def sim_time():   # one /clock message, without a subscriber eating CPU the whole time
             return rospy.wait_for_message('/clock', Clock, timeout=30.0).clock.to_sec()
         names = ['uav1', 'uav2', 'uav3']
-        keys = ['/%s/image_sink/frames/%d' % (n, i) for n in names for i in range(len(RATES))]
+        keys = ['/%s/image_sink/%%s/%d' % (n, i) for n in names for i in range(len(RATES))]
 
-        def frames():
-            return {k: rospy.get_param(k, 0) for k in keys}
-        while time.monotonic() < t_end and not (sim_time() > 2.0 and all(v > 0 for v in frames().values())):
+        def frames():   # {key: (frames, stamp of the last [s])}
+            return {k: (rospy.get_param(k % 'frames', 0), rospy.get_param(k % 'stamps', 0.0)) for k in keys}
+        while time.monotonic() < t_end and not (sim_time() > 2.0 and all(v[0] > 0 for v in frames().values())):
             time.sleep(0.5)
         time.sleep(1.1)   # the sinks write their counts every second
         f0, s0, w0 = frames(), sim_time(), time.monotonic()
-        if not all(v > 0 for v in f0.values()):
+        if not all(v[0] > 0 for v in f0.values()):
             print('cameras did not stream within %.0f s: %s (log: build/bench/sim_rtf_cameras.log)'
                   % (WARMUP_TIMEOUT, f0), file=sys.stderr)
             return 1
@@ -67,8 +67,9 @@ def main():
         sim = s1 - s0
         for k in keys:
             topic = list(RATES)[int(k[-1])]
+            (n0, t0), (n1, t1) = f0[k], f1[k]
             print('%s: %.1f frames per sim second (configured %.0f Hz)' % (k.split('/')[1] + '/' + topic,
-                                                                           (f1[k] - f0[k]) / sim, RATES[topic]))
+                                                                           (n1 - n0) / max(t1 - t0, 1e-9), RATES[topic]))
         print('%.1f s sim in %.1f s wall' % (sim, w1 - w0))
         record('sim_rtf_cameras', rtf, 'x real time (3 UAVs, 6 cameras streaming, 2 cores)',
                'target >= 2x, never below 1x')

@@ -4,10 +4,11 @@
  *        counts them; a stand-in consumer for benchmarks and tests of the simulated cameras.
  *
  * Parameters: ~topics (list of image topics, relative to the namespace, required).
- * Sets ~frames/<n> (int, frames received on topic n, 0-based) every ~1 s of wall time.
+ * Sets ~frames/<n> (int, frames received on topic n, 0-based) and ~stamps/<n> (double, header
+ * stamp [s] of the last of them) every ~1 s of wall time.
  */
-#include <atomic>
-#include <memory>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 #include <nodelet/nodelet.h>
@@ -34,22 +35,30 @@ class ImageSink : public nodelet::Nodelet
       NODELET_FATAL("%s: %s", getName().c_str(), e.what());
       throw;
     }
-    counts_ = std::make_unique<std::atomic<long>[]>(topics.size());
+    counts_.assign(topics.size(), { 0, 0.0 });
     for (size_t i = 0; i < topics.size(); ++i)
-    {
-      counts_[i] = 0;
-      subs_.push_back(nh.subscribe<sensor_msgs::Image>(topics[i], 5, [this, i](const sensor_msgs::ImageConstPtr&) {
-        ++counts_[i];
+      subs_.push_back(nh.subscribe<sensor_msgs::Image>(topics[i], 5, [this, i](const sensor_msgs::ImageConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counts_[i].first;
+        counts_[i].second = m->header.stamp.toSec();
       }));
-    }
     timer_ = pnh.createWallTimer(ros::WallDuration(1.0), [this, pnh](const ros::WallTimerEvent&) {
-      for (size_t i = 0; i < subs_.size(); ++i)
-        pnh.setParam("frames/" + std::to_string(i), static_cast<int>(counts_[i]));
+      std::vector<std::pair<long, double>> c;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        c = counts_;
+      }
+      for (size_t i = 0; i < c.size(); ++i)
+      {
+        pnh.setParam("frames/" + std::to_string(i), static_cast<int>(c[i].first));
+        pnh.setParam("stamps/" + std::to_string(i), c[i].second);
+      }
     });
   }
 
   std::vector<ros::Subscriber> subs_;
-  std::unique_ptr<std::atomic<long>[]> counts_;
+  std::mutex mutex_;
+  std::vector<std::pair<long, double>> counts_;  ///< per topic: frames, stamp of the last [s]
   ros::WallTimer timer_;
 };
 

@@ -12,6 +12,7 @@ import threading
 import time
 import unittest
 
+import rosgraph
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -122,6 +123,12 @@ class TestSimCameras(unittest.TestCase):
         # ... and idle (unregistered, no frames) once nobody subscribes.
         for s in c.subs:
             s.unregister()
+        me = rospy.get_name()
+        time.sleep(1.0)
+        _, subs, _ = rosgraph.Master(me).getSystemState()
+        others = {t: [n for n in nodes if n != me] for t, nodes in subs if t.lstrip('/') in CAMERAS}
+        # sim_cameras.test starts no detectors, so nobody else may subscribe
+        self.assertFalse(any(others.values()), f'the images have other subscribers: {others}')
         self.assertTrue(wait_for(lambda: 'camera' not in c.consumers, 20.0), c.consumers)
 
 

@@ -59,7 +59,9 @@ class WorldNode:
         self.every = {k: (max(1, int(round(1.0 / (r * dt)))) if r > 0 else 0)
                       for k, r in self.p['rates'].items()}
         self.pub_clock = rospy.Publisher('/clock', Clock, queue_size=10)
-        self.pub_state = rospy.Publisher('sim/world_state', WorldState, queue_size=5)
+        # a large queue: under load rospy drops the oldest queued messages, and a renderer that
+        # misses a world state renders its frame from the next one (no longer repeatable)
+        self.pub_state = rospy.Publisher('sim/world_state', WorldState, queue_size=200)
         self.pub_events = rospy.Publisher('sim/events', SimEvent, queue_size=100)
         self.pub_tf = rospy.Publisher('/tf', TFMessage, queue_size=10)
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
