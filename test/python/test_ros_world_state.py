@@ -65,3 +65,10 @@ def test_quaternion_of_a_rotation_matrix(rpy):
 def test_markers_one_cube_per_body():
     m = world_markers(bodies(), rospy.Time(1))
     assert len(m.markers) == 2 and m.markers[0].ns == 'brick_red' and m.markers[0].color.r > 0.5
+
+
+def test_assembled_blobs_keep_all_bodies_in_order():
+    cache = WorldStateCache()
+    a, b = bodies()
+    out = roundtrip(cache.assemble(rospy.Time(3), [cache.blob([a]), cache.blob([b])]))
+    assert [x.name for x in out.bodies] == ['b1', 'uav1']

@@ -67,7 +67,8 @@ class WorldNode:
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
         self.pub_markers = rospy.Publisher('sim/markers', MarkerArray, queue_size=2)
         self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
-        self.state_cache = WorldStateCache()
+        self.state_cache, self.uav_cache = WorldStateCache(), WorldStateCache()
+        self.env_version, self.env_blob = None, (b'', 0)
         self.warned = {}
         self.markings = [{'name': b.name, 'type': 'TAKEOFF_AREA', 'state': 'STATIC', 'center': b.center,
                           'rotation': quaternion_from_yaw(b.heading), 'size': b.size, 'attached_to': ''}
@@ -154,7 +155,7 @@ class WorldNode:
             if self._due('tf', force):
                 self.pub_tf.publish(TFMessage([t for u in self.uavs for t in u.tf_transforms(st)]))
             if self._due('world_state', force) and self.pub_state.get_num_connections() > 0:
-                self.pub_state.publish(self.state_cache.message(st, self._bodies()))
+                self.pub_state.publish(self._world_state(st))
         if self.step_count % max(1, int(round(0.1 / self.world.dt))) == 0:
             self._log_uav_warnings()
         if self.step_count % max(1, int(round(0.2 / self.world.dt))) == 0 and \
@@ -164,15 +165,26 @@ class WorldNode:
         if self.step_count % max(1, int(round(1.0 / self.world.dt))) == 0:
             self._publish_diagnostics(st)
 
-    def _bodies(self):
-        out = list(self.world.env.bodies())
-        out.extend(self.markings)
+    def _uav_bodies(self):
+        out = []
         for name, uav in self.world.uavs.items():
             crashed = uav.diagnostics()['state'] == 'CRASHED'
             out.append({'name': name, 'type': 'UAV', 'state': 'CRASHED' if crashed else 'FLYING',
                         'center': uav.truth.position, 'rotation': quaternion_from_matrix(uav.truth.rotation),
                         'size': UAV_BOX, 'attached_to': ''})
         return out
+
+    def _bodies(self):
+        return list(self.world.env.bodies()) + self.markings + self._uav_bodies()
+
+    def _world_state(self, st):
+        """/sim/world_state: the environment's bodies are serialised again only when one of them
+        moved (Environment.version); the UAVs every time."""
+        env = self.world.env
+        if env.version != self.env_version:
+            self.env_blob = self.state_cache.blob(list(env.bodies()) + self.markings)
+            self.env_version = env.version
+        return self.state_cache.assemble(st, [self.env_blob, self.uav_cache.blob(self._uav_bodies())])
 
     def _log_uav_warnings(self):
         """Log each new warning of a UAV's control system once (e.g. a BRICK estimator fallback)."""

@@ -45,7 +45,8 @@ class WorldStateCache:
     def __init__(self):
         self._cache = {}
 
-    def message(self, stamp, bodies):
+    def blob(self, bodies):
+        """(bytes, count) of the serialised ``bodies``; unchanged bodies come from the cache."""
         parts = []
         for b in bodies:
             key = (b['state'], tuple(round(float(c), 6) for c in b['center']),
@@ -57,7 +58,16 @@ class WorldStateCache:
                 hit = (key, buf.getvalue())
                 self._cache[b['name']] = hit
             parts.append(hit[1])
+        return b''.join(parts), len(parts)
+
+    @staticmethod
+    def assemble(stamp, blobs):
+        """A CachedWorldState stamped ``stamp`` whose bodies are the concatenated ``blobs``."""
         m = CachedWorldState()
         m.header.stamp, m.header.frame_id = stamp, 'world'
-        m._blob, m._count = b''.join(parts), len(parts)
+        m._blob = b''.join(b for b, _ in blobs)
+        m._count = sum(n for _, n in blobs)
         return m
+
+    def message(self, stamp, bodies):
+        return self.assemble(stamp, [self.blob(bodies)])
