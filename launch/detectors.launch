@@ -7,7 +7,7 @@
   <arg name="UAV_NAME" default="$(optenv UAV_NAME uav1)"/>
   <arg name="manager" default="nodelet_manager"/>
   <arg name="initial_mode" default="scan" doc="scan or off"/>
-  <arg name="odom_to_tf" default="true" doc="use estimation_manager/odom_main as world -> body transform"/>
+  <arg name="odom_to_tf" default="false" doc="true: take world -> body from estimation_manager/odom_main instead of tf (for a UAV without that tf; wrong while the BRICK estimator flies)"/>
   <arg name="detection_file" default="$(find wall_building)/config/detection.yaml"/>
   <arg name="ocam_file" default="$(find wall_building)/config/bluefox_ocam.yaml"/>
   <arg name="override_file" default="" doc="optional YAML with threshold overrides"/>
