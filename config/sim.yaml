@@ -9,7 +9,8 @@ rates:
   world_state: 200.0         # /sim/world_state: the physics rate (cached serialisation keeps it cheap)
   odom: 100.0                # estimation_manager/odom_main (MRS UAV System: 100 Hz)
   ground_truth: 100.0        # /sim/<uav>/ground_truth
-  tf: 100.0                  # world -> <uav>/fcu (estimate) and -> <uav>/fcu_truth
+  tf: 200.0                  # world -> <uav>/fcu (estimate) and -> <uav>/fcu_truth: the physics
+                             # rate, so a camera frame (stamped on a physics step) always has its tf
   imu: 100.0                 # imu (Pixhawk 4 streams attitude/IMU to the NUC at ~100 Hz)
   garmin: 100.0              # garmin/range (LIDAR-Lite v3 up to ~500 Hz; 100 Hz used)
   diagnostics: 10.0          # control_manager/diagnostics, mass_estimate, control_error
