@@ -107,9 +107,14 @@ class DetectorNodelet : public nodelet::Nodelet
     subscribed_ = want;
   }
 
-  /// world_T_frame at `stamp`, false (throttled warning) when unavailable.
+  /// world_T_frame at `stamp`, false (throttled warning) when unavailable.  An image can arrive a
+  /// moment before the transform of its own stamp (separate connections): wait for it up to
+  /// kTfWaitMs of wall time (not sim time, which may be held by the lockstep).
   bool lookup(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& T)
   {
+    static constexpr int kTfWaitMs = 20;
+    for (int i = 0; i < kTfWaitMs && !tf_->canTransform(world_, frame, stamp); ++i)
+      ros::WallDuration(0.001).sleep();
     try
     {
       T = tf2::transformToEigen(tf_->lookupTransform(world_, frame, stamp));
