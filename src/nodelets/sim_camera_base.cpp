@@ -147,10 +147,29 @@ void SimCameraBase::onSubscribers()
   subscribersChanged(n);
 }
 
-void SimCameraBase::publish(const sensor_msgs::ImagePtr& image, const sensor_msgs::CameraInfoPtr& info)
+sensor_msgs::ImagePtr SimCameraBase::newImage(const sensor_msgs::CameraInfo& info, const ros::Time& stamp,
+                                              const std::string& encoding, int cv_type,
+                                              size_t bytes_per_pixel, cv::Mat& view) const
 {
+  auto img = boost::make_shared<sensor_msgs::Image>();
+  img->header.stamp = stamp;
+  img->header.frame_id = frame_id_;
+  img->height = info.height;
+  img->width = info.width;
+  img->encoding = encoding;
+  img->is_bigendian = 0;
+  img->step = static_cast<uint32_t>(img->width * bytes_per_pixel);
+  img->data.resize(size_t(img->step) * img->height);
+  view = cv::Mat(img->height, img->width, cv_type, img->data.data(), img->step);
+  return img;
+}
+
+void SimCameraBase::publish(const sensor_msgs::ImagePtr& image, const sensor_msgs::CameraInfo& info)
+{
+  auto stamped = boost::make_shared<sensor_msgs::CameraInfo>(info);
+  stamped->header.stamp = image->header.stamp;
   pub_image_.publish(image);
-  pub_info_.publish(info);
+  pub_info_.publish(stamped);
 }
 
 void SimCameraBase::subscribersChanged(uint32_t image_subscribers)

@@ -26,6 +26,7 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 #include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -55,8 +56,14 @@ protected:
   /// Advertises the image (image_transport) and camera info topics; the camera renders while the
   /// image has subscribers.  Call once from initCamera.
   void advertise(ros::NodeHandle& nh, const std::string& image_topic, const std::string& info_topic);
-  /// Publishes a frame (never touched afterwards: nodelets in the manager get it without a copy).
-  void publish(const sensor_msgs::ImagePtr& image, const sensor_msgs::CameraInfoPtr& info);
+  /// A new image message of `info`'s size stamped `stamp` in this camera's frame, and `view`, a
+  /// cv::Mat of type `cv_type` over its data to render into.
+  sensor_msgs::ImagePtr newImage(const sensor_msgs::CameraInfo& info, const ros::Time& stamp,
+                                 const std::string& encoding, int cv_type, size_t bytes_per_pixel,
+                                 cv::Mat& view) const;
+  /// Publishes a frame with a copy of `info` stamped like it (the image is never touched
+  /// afterwards: nodelets in the manager get it without a copy).
+  void publish(const sensor_msgs::ImagePtr& image, const sensor_msgs::CameraInfo& info);
 
   std::string uav_name_, frame_id_;
   uint64_t seed_ = 0;  ///< this camera's seed (logged)

@@ -69,20 +69,10 @@ private:
 
   void renderFrame(const render::Scene& scene, const Eigen::Isometry3d& world_T_cam, const ros::Time& stamp) override
   {
-    auto img = boost::make_shared<sensor_msgs::Image>();
-    img->header.stamp = stamp;
-    img->header.frame_id = frame_id_;
-    img->height = info_->height;
-    img->width = info_->width;
-    img->encoding = "16UC1";
-    img->is_bigendian = 0;
-    img->step = img->width * 2;
-    img->data.resize(size_t(img->step) * img->height);
-    cv::Mat out(img->height, img->width, CV_16UC1, img->data.data(), img->step);
+    cv::Mat out;
+    auto img = newImage(*info_, stamp, "16UC1", CV_16UC1, 2, out);
     camera_->render(scene, world_T_cam, out);
-    auto info = boost::make_shared<sensor_msgs::CameraInfo>(*info_);
-    info->header.stamp = stamp;
-    publish(img, info);
+    publish(img, *info_);
   }
 
   std::unique_ptr<render::DepthCameraSim> camera_;

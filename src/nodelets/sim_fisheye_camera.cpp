@@ -89,20 +89,10 @@ private:
 
   void renderFrame(const render::Scene& scene, const Eigen::Isometry3d& world_T_cam, const ros::Time& stamp) override
   {
-    auto img = boost::make_shared<sensor_msgs::Image>();
-    img->header.stamp = stamp;
-    img->header.frame_id = frame_id_;
-    img->height = info_->height;
-    img->width = info_->width;
-    img->encoding = "bgr8";
-    img->is_bigendian = 0;
-    img->step = img->width * 3;
-    img->data.resize(size_t(img->step) * img->height);
-    cv::Mat out(img->height, img->width, CV_8UC3, img->data.data(), img->step);
+    cv::Mat out;
+    auto img = newImage(*info_, stamp, "bgr8", CV_8UC3, 3, out);
     renderer_->render(scene, world_T_cam, out);
-    auto info = boost::make_shared<sensor_msgs::CameraInfo>(*info_);
-    info->header.stamp = stamp;
-    publish(img, info);
+    publish(img, *info_);
   }
 
   std::unique_ptr<render::FisheyeRenderer> renderer_;
