@@ -96,19 +96,14 @@ bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen
   {
     std::vector<cv::Point2f> hull;
     cv::convexHull(world, hull);
-    if (hull.size() < 3)
+    Eigen::Vector2d c;
+    double len = 0, wid = 0, heading = 0;
+    if (!orientedRectangle(hull, c, len, wid, heading))
       return false;
-    const cv::RotatedRect r = cv::minAreaRect(hull);
-    double len = r.size.width, wid = r.size.height, ang = r.angle * M_PI / 180.0;
-    if (wid > len)
-    {
-      std::swap(len, wid);
-      ang += M_PI / 2;
-    }
     if (len < p_.min_length || len > p_.max_length || wid < p_.min_width || wid > p_.max_width)
       return false;
-    out.centre = Eigen::Vector2d(r.center.x, r.center.y);
-    out.heading = wrapHalf(ang);
+    out.centre = c;
+    out.heading = heading;
     out.length = len;
     out.width = wid;
     out.outline = Outline::WHOLE;

@@ -143,8 +143,8 @@ bool parallelPair(const Segment& l1, const Segment& l2, const PairParams& p, Par
   return true;
 }
 
-bool rectangleOutline(const std::vector<cv::Point2f>& hull, double L, double W, double tol, Eigen::Vector2d& centre,
-                      double& heading, cv::Size2f* size)
+bool orientedRectangle(const std::vector<cv::Point2f>& hull, Eigen::Vector2d& centre, double& length,
+                       double& width, double& heading)
 {
   if (hull.size() < 3)
     return false;
@@ -155,12 +155,26 @@ bool rectangleOutline(const std::vector<cv::Point2f>& hull, double L, double W, 
     std::swap(len, wid);
     ang += M_PI / 2;
   }
+  centre = Eigen::Vector2d(r.center.x, r.center.y);
+  length = len;
+  width = wid;
+  heading = wrapHalf(ang);
+  return true;
+}
+
+bool rectangleOutline(const std::vector<cv::Point2f>& hull, double L, double W, double tol, Eigen::Vector2d& centre,
+                      double& heading, cv::Size2f* size)
+{
+  Eigen::Vector2d c;
+  double len = 0, wid = 0, h = 0;
+  if (!orientedRectangle(hull, c, len, wid, h))
+    return false;
   if (size)
     *size = cv::Size2f(float(len), float(wid));
   if (std::abs(len - L) > tol || std::abs(wid - W) > tol)
     return false;
-  centre = Eigen::Vector2d(r.center.x, r.center.y);
-  heading = wrapHalf(ang);
+  centre = c;
+  heading = h;
   return true;
 }
 

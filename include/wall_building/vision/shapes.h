@@ -45,6 +45,11 @@ struct ParallelPair
 /// length_ratio (|l1| + |l2|) and as wide as the wall.
 bool parallelPair(const Segment& l1, const Segment& l2, const PairParams& p, ParallelPair& out);
 
+/// Minimal rectangle of a hull (>= 3 points) as centre, length >= width [m] and the heading of the
+/// long side [rad, mod pi]; false for fewer than 3 points.
+bool orientedRectangle(const std::vector<cv::Point2f>& hull, Eigen::Vector2d& centre, double& length,
+                       double& width, double& heading);
+
 /// Brick of length L and width W from a whole convex hull (minimal rectangle within `tol` [m]).
 bool rectangleOutline(const std::vector<cv::Point2f>& hull, double L, double W, double tol, Eigen::Vector2d& centre,
                       double& heading, cv::Size2f* size = nullptr);
