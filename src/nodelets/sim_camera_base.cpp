@@ -213,6 +213,18 @@ void SimCameraBase::sendAck(const ros::Time& stamp, bool active)
 void SimCameraBase::onWorldState(const WorldStateConstPtr& msg)
 {
   const double t = msg->header.stamp.toSec();
+  if (!frameDue(t))
+    return;
+  renderState(*msg);
+}
+
+bool SimCameraBase::frameDue(double t)
+{
+  // Under the same lock as subscribersChanged(): a (re)subscription resets the frame timing from
+  // the connection thread while a callback of the previous subscription may still be running.
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!subscribed_)
+    return false;
   if (last_stamp_ >= 0)
   {
     const double dt = t - last_stamp_;
@@ -233,9 +245,14 @@ void SimCameraBase::onWorldState(const WorldStateConstPtr& msg)
   if (next_frame_ < 0)  // first state after (re)subscribing: frames only on multiples of the period
     next_frame_ = std::ceil(t / period_ - 1e-6) * period_;
   if (t + 1e-9 < next_frame_)
-    return;
+    return false;
   next_frame_ = (std::floor(t / period_ + 1e-6) + 1.0) * period_;
+  return true;
+}
 
+void SimCameraBase::renderState(const WorldState& state)
+{
+  const WorldState* msg = &state;
   const wall_building::Body* self = nullptr;
   std::vector<render::Body> bodies;
   bodies.reserve(msg->bodies.size());

@@ -73,6 +73,9 @@ private:
   void onInit() final;
   void loadCommon(ros::NodeHandle& pnh);
   void onWorldState(const WorldStateConstPtr& msg);
+  /// Frame timing: true when the world state at sim time `t` [s] is the one to render.
+  bool frameDue(double t);
+  void renderState(const WorldState& state);
   void sendAck(const ros::Time& stamp, bool active);
   void onSubscribers();
   void subscribersChanged(uint32_t image_subscribers);
