@@ -1,0 +1,175 @@
+"""mapping.evaluation: the errors of a map against its arena, on maps built here from the truth
+with known perturbations (shift, rotation, mirrored W, reversed channel, wrong stack, missing
+colour, malformed map), the failure record, the summary over runs and its acceptance check."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from mapping_synth import map_scan
+from wall_building.arena import generate_arena, load_arena
+from wall_building.mapping import ArenaMap, BrickLine, MapChannel, StackMap
+from wall_building.mapping.evaluation import (ACCEPTANCE, evaluate_map, failed_evaluation,
+                                              format_evaluation, format_table, summarize, truth_lines)
+
+
+@pytest.fixture(scope='module')
+def arena():
+    return load_arena(generate_arena(7))
+
+
+def perfect_map(arena):
+    chans = [MapChannel(c.index, c.center.copy(), c.heading, c.length, 1.7, 30.0) for c in arena.channels]
+    st = arena.uav_stack
+    lines = [BrickLine(colour, xy.copy(), st.heading, 6.0, 6) for colour, xy in truth_lines(arena).items()]
+    return ArenaMap(chans, lines, StackMap(st.center.copy(), st.heading, np.array([8.0, 4.0])), 'uav1')
+
+
+def test_perfect_map_has_zero_errors(arena):
+    e = evaluate_map(perfect_map(arena), arena)
+    assert e.map_ok and e.failure == ''
+    assert e.w_order_correct and e.uav_stack_correct
+    assert e.nearest_truth_channel == [0, 1, 2, 3]
+    assert e.channel_center_error_m == pytest.approx([0.0] * 4, abs=1e-12)
+    assert e.channel_heading_error_rad == pytest.approx([0.0] * 4, abs=1e-12)
+    assert sorted(e.brick_line_error_m) == ['BLUE', 'GREEN', 'ORANGE', 'RED']
+    assert max(e.brick_line_error_m.values()) < 1e-12 and e.missing_lines == []
+
+
+def test_truth_lines_are_the_colour_rows(arena):
+    st, lines = arena.uav_stack, truth_lines(arena)
+    across = {c: float((xy - st.center) @ [-math.sin(st.heading), math.cos(st.heading)])
+              for c, xy in lines.items()}
+    # rows from the -lateral side: RED RED GREEN GREEN BLUE ORANGE (docs/arena_format.md)
+    assert across['RED'] < across['GREEN'] < across['BLUE'] < across['ORANGE']
+    assert across['RED'] == pytest.approx(-4.0 / 6 * 2, abs=1e-9)       # mean of rows 0 and 1
+
+
+def test_shift_and_heading_errors_are_measured(arena):
+    amap = perfect_map(arena)
+    amap.channels[2].center = amap.channels[2].center + [0.3, -0.4]
+    amap.channels[1].heading += 0.05
+    v = np.array([-math.sin(arena.uav_stack.heading), math.cos(arena.uav_stack.heading)])
+    amap.lines[0].center = amap.lines[0].center + 0.2 * v
+    e = evaluate_map(amap, arena)
+    assert e.channel_center_error_m[2] == pytest.approx(0.5)
+    assert e.channel_heading_error_rad[1] == pytest.approx(0.05)
+    assert e.channel_center_error_m[0] == pytest.approx(0.0, abs=1e-12)
+    c = amap.lines[0].colour
+    assert e.brick_line_error_m[c] == pytest.approx(0.2) and e.brick_line_along_error_m[c] == pytest.approx(0.0, abs=1e-9)
+    u = np.array([math.cos(arena.uav_stack.heading), math.sin(arena.uav_stack.heading)])
+    amap.lines[1].center = amap.lines[1].center + 1.0 * u      # a missed brick: along the row only
+    e = evaluate_map(amap, arena)
+    c1 = amap.lines[1].colour
+    assert e.brick_line_error_m[c1] == pytest.approx(0.0, abs=1e-9)
+    assert e.brick_line_along_error_m[c1] == pytest.approx(1.0) and e.brick_line_center_error_m[c1] == pytest.approx(1.0)
+    assert e.w_order_correct                      # small errors keep the order
+
+
+def test_mirrored_w_is_wrong_order(arena):
+    """The W numbered from the wrong end (the paper's open chain direction): channel i sits on
+    channel 3 - i and runs backwards."""
+    amap = perfect_map(arena)
+    amap.channels = [MapChannel(i, c.center.copy(), c.heading + math.pi, c.length)
+                     for i, c in enumerate(reversed(amap.channels))]
+    e = evaluate_map(amap, arena)
+    assert not e.w_order_correct
+    assert e.nearest_truth_channel == [3, 2, 1, 0]
+    assert min(e.channel_center_error_m) > 1.0
+
+
+def test_reversed_channel_direction_is_wrong_order(arena):
+    amap = perfect_map(arena)
+    amap.channels[0].heading += math.pi
+    e = evaluate_map(amap, arena)
+    assert e.nearest_truth_channel == [0, 1, 2, 3]
+    assert not e.w_order_correct
+    assert e.channel_heading_error_rad[0] == pytest.approx(math.pi)
+
+
+def test_ugv_stack_chosen_is_wrong_stack(arena):
+    amap = perfect_map(arena)
+    amap.uav_stack = StackMap(arena.ugv_stack.center.copy(), arena.ugv_stack.heading, np.array([5.0, 1.5]))
+    e = evaluate_map(amap, arena)
+    assert not e.uav_stack_correct and e.uav_stack_center_error_m > 4.0
+    assert e.w_order_correct                      # the walls are still right
+
+
+def test_stack_rows_across_is_wrong_stack(arena):
+    amap = perfect_map(arena)
+    amap.uav_stack = StackMap(arena.uav_stack.center.copy(), arena.uav_stack.heading + math.pi / 2,
+                              np.array([8.0, 4.0]))
+    e = evaluate_map(amap, arena)
+    assert not e.uav_stack_correct
+    assert e.uav_stack_axis_error_rad == pytest.approx(math.pi / 2)
+    amap.uav_stack.heading = arena.uav_stack.heading + math.pi      # reversed rows: same axis
+    assert evaluate_map(amap, arena).uav_stack_correct
+
+
+def test_missing_colour_is_listed_and_nan(arena):
+    amap = perfect_map(arena)
+    amap.lines = [ln for ln in amap.lines if ln.colour != 'BLUE']
+    e = evaluate_map(amap, arena)
+    assert e.missing_lines == ['BLUE'] and math.isnan(e.brick_line_error_m['BLUE'])
+    d = json.loads(e.to_json())
+    assert d['brick_line_error_m']['BLUE'] is None
+    s = summarize([e])
+    assert not s['passed']['brick_line_max_m']     # an incomplete map cannot pass the line criterion
+
+
+@pytest.mark.parametrize('spoil,reason', [
+    (lambda m: m.channels.pop(), 'map has 3 channels'),
+    (lambda m: setattr(m.channels[1], 'heading', float('nan')), 'channel 1 is not finite'),
+    (lambda m: setattr(m.uav_stack, 'center', np.array([float('inf'), 0.0])), 'UAV stack is not finite'),
+])
+def test_malformed_map_is_a_failure_not_a_crash(arena, spoil, reason):
+    amap = perfect_map(arena)
+    spoil(amap)
+    e = evaluate_map(amap, arena)
+    assert not e.map_ok and reason in e.failure
+    assert not e.w_order_correct and not e.uav_stack_correct
+
+
+def test_failed_run_record_and_json(arena):
+    e = failed_evaluation(arena, 'walls: only 3 wall clusters found')
+    d = json.loads(e.to_json(seed=7))
+    assert d['seed'] == 7 and d['map_ok'] is False
+    assert d['failure'] == 'walls: only 3 wall clusters found'
+    assert d['w_order_correct'] is False and d['uav_stack_correct'] is False
+    assert d['channel_center_error_m'] == [None] * 4 and len(d['channel_heading_error_rad']) == 4
+    assert set(d['brick_line_error_m']) == {'RED', 'GREEN', 'BLUE', 'ORANGE'}
+    assert 'NO MAP: walls: only 3' in '\n'.join(format_evaluation(e))
+
+
+def test_summary_and_acceptance(arena):
+    good = evaluate_map(perfect_map(arena), arena)
+    amap = perfect_map(arena)
+    amap.channels[0].center = amap.channels[0].center + [0.5, 0.0]      # beyond the 0.40 m max
+    off = evaluate_map(amap, arena)
+    s = summarize([good, good])
+    assert s['all_passed'] and s['values']['w_order_rate'] == 1.0
+    s = summarize([good, off])
+    assert s['values']['channel_center_max_m'] == pytest.approx(0.5)
+    assert s['values']['channel_center_median_m'] == pytest.approx(0.0, abs=1e-12)
+    assert not s['passed']['channel_center_max_m'] and s['passed']['channel_center_median_m']
+    assert not s['all_passed']
+    s = summarize([good, failed_evaluation(arena, 'no detection map')])
+    assert s['runs'] == 2 and s['maps'] == 1 and s['failures'] == ['no detection map']
+    assert s['values']['w_order_rate'] == 0.5 and not s['passed']['w_order_rate']
+    rows = format_table(['seed 1', 'seed 2'], [good, failed_evaluation(arena, 'no map')], s)
+    assert len(rows) == 3 + 1 + len(ACCEPTANCE)
+    assert 'w_order_rate' in rows[-len(ACCEPTANCE)] and 'FAIL' in rows[-len(ACCEPTANCE)]
+    with pytest.raises(ValueError):
+        summarize([])
+
+
+def test_synthetic_scan_map_meets_the_acceptance():
+    """End to end on the ROS-free synthetic scan (mapping_synth): the clean scan of two arenas
+    passes every criterion of issue 5 (the simulator's figures come from evaluate_mapping)."""
+    evals = []
+    for seed in (0, 1):
+        truth, amap = map_scan(seed)
+        evals.append(evaluate_map(amap, truth))
+    s = summarize(evals)
+    assert s['all_passed'], s
