@@ -9,6 +9,12 @@
   <arg name="lockstep_wait_for" default="" doc="space-separated node names the world waits for at t=0"/>
   <arg name="cameras" default="true" doc="simulated depth and fish-eye cameras per UAV (sim_cameras.launch)"/>
   <arg name="detectors" default="$(arg cameras)" doc="detector nodelets per UAV (they load into the cameras' manager)"/>
+  <arg name="mapping" default="false" doc="detection map + topological mapper per UAV (they subscribe to the detectors, so the cameras render all the time: on for the mission, evaluate_mapping and the mapping tests)"/>
+  <arg name="relay" default="true" doc="one relay per UAV: the UAVs talk only through it, over loopback"/>
+  <arg name="relay_key_file" default="$(optenv ROS_HOME /tmp)/wall_building_sim_team.key" doc="created with a random key when missing (simulation only)"/>
+  <arg name="relay_port_base" default="$(eval 20000 + 3 * (hash(anon('relay_ports')) % 2900))"
+       doc="loopback port of uav1's relay (uav2: +1, uav3: +2); default a random block in [20000, 28700) per launch, so simulations running side by side (parallel rostests) never share one"/>
+  <arg name="team" value="$(eval ' '.join(['uav1', 'uav2', 'uav3'][:int(num_uavs)]))"/>
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="wall_building" type="sim_world" name="sim_world" output="screen" required="true">
@@ -23,14 +29,35 @@
   <include file="$(find wall_building)/launch/uav.launch">
     <arg name="UAV_NAME" value="uav1"/>
     <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="mapping" value="$(arg mapping)"/>
+    <arg name="relay" value="$(arg relay)"/>
+    <arg name="relay_key_file" value="$(arg relay_key_file)"/>
+    <arg name="relay_create_key" value="true"/>
+    <arg name="relay_port_base" value="$(arg relay_port_base)"/>
   </include>
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 2)">
     <arg name="UAV_NAME" value="uav2"/>
     <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="mapping" value="$(arg mapping)"/>
+    <arg name="relay" value="$(arg relay)"/>
+    <arg name="relay_key_file" value="$(arg relay_key_file)"/>
+    <arg name="relay_create_key" value="true"/>
+    <arg name="relay_port_base" value="$(arg relay_port_base)"/>
   </include>
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 3)">
     <arg name="UAV_NAME" value="uav3"/>
     <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="mapping" value="$(arg mapping)"/>
+    <arg name="relay" value="$(arg relay)"/>
+    <arg name="relay_key_file" value="$(arg relay_key_file)"/>
+    <arg name="relay_create_key" value="true"/>
+    <arg name="relay_port_base" value="$(arg relay_port_base)"/>
   </include>
 
   <!-- Simulated cameras (issue 3): one nodelet manager per UAV, rendering only while subscribed. -->

@@ -1,11 +1,19 @@
 <!-- What runs on one UAV (real or simulated).  A real UAV runs this file with its drivers and the
-     MRS UAV System; in simulation, simulation.launch includes it once per UAV.  Later issues add
-     the detectors, the detection map, the mission and the relay here. -->
+     MRS UAV System; in simulation, simulation.launch includes it once per UAV.  Every part sits
+     behind an arg; the UAVs talk to each other only through the relay (relay/<peer>/...). -->
 <launch>
   <arg name="UAV_NAME" default="$(optenv UAV_NAME uav1)"/>
+  <arg name="team" default="uav1 uav2 uav3" doc="space-separated names of the team's UAVs"/>
+  <arg name="arena" default="$(find wall_building)/config/arenas/default.yaml" doc="arena file (border, take-off area)"/>
   <arg name="frames_file" default="$(find wall_building)/config/uav_frames.yaml"/>
   <arg name="detectors" default="true" doc="brick, wall and place detectors (detectors.launch, issue 4)"/>
   <arg name="manager" default="nodelet_manager" doc="the UAV's nodelet manager (cameras) the detectors load into"/>
+  <arg name="mapping" default="true" doc="detection map and topological mapper (mapping.launch, issue 5)"/>
+  <arg name="map_file" default="" doc="where the topological mapper writes (and at start reloads) the arena map; '' = nowhere"/>
+  <arg name="relay" default="true" doc="the inter-UAV relay (relay.launch, issue 6)"/>
+  <arg name="relay_key_file" default="" doc="team key file of the relay (required with relay)"/>
+  <arg name="relay_create_key" default="false" doc="create relay_key_file when missing (simulation only)"/>
+  <arg name="relay_port_base" default="" doc="'' = the team addresses of config/relay.yaml; else loopback ports (simulation)"/>
   <group ns="$(arg UAV_NAME)">
     <node pkg="wall_building" type="static_frames" name="static_frames" output="log">
       <param name="uav_name" value="$(arg UAV_NAME)"/>
@@ -16,5 +24,20 @@
   <include file="$(find wall_building)/launch/detectors.launch" if="$(arg detectors)">
     <arg name="UAV_NAME" value="$(arg UAV_NAME)"/>
     <arg name="manager" value="$(arg manager)"/>
+  </include>
+  <!-- Mapping (issue 5): detection map and topological mapper. -->
+  <include file="$(find wall_building)/launch/mapping.launch" if="$(arg mapping)">
+    <arg name="UAV_NAME" value="$(arg UAV_NAME)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="map_file" value="$(arg map_file)"/>
+  </include>
+  <!-- Relay (issue 6): the only link between the UAVs. -->
+  <include file="$(find wall_building)/launch/relay.launch" if="$(arg relay)">
+    <arg name="UAV_NAME" value="$(arg UAV_NAME)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="key_file" value="$(arg relay_key_file)"/>
+    <arg name="create_key" value="$(arg relay_create_key)"/>
+    <arg name="port_base" value="$(arg relay_port_base)"/>
   </include>
 </launch>
