@@ -78,7 +78,7 @@ include(cmake/vision.cmake)
 # build, test, benchmarks) that are not installed:
 #catkin_lint: ignore uninstalled_script
 catkin_install_python(PROGRAMS
-  nodes/arena_tool nodes/detection_map nodes/plan_scan nodes/relay nodes/sim_world
+  nodes/arena_tool nodes/detection_map nodes/evaluate_mapping nodes/plan_scan nodes/relay nodes/sim_world
   nodes/static_frames nodes/topological_mapper nodes/trial_flight
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -67,6 +67,24 @@ def test_shift_and_heading_errors_are_measured(arena):
     assert e.w_order_correct                      # small errors keep the order
 
 
+def test_offset_removes_a_common_shift(arena):
+    """A map shifted as a whole (GPS drift of the scanning UAV) is exact once the UAV's mean
+    position error is given as the offset; without it every error is the shift."""
+    amap = perfect_map(arena)
+    shift = np.array([0.6, -0.8])
+    for c in amap.channels:
+        c.center = c.center + shift
+    for ln in amap.lines:
+        ln.center = ln.center + shift
+    amap.uav_stack.center = amap.uav_stack.center + shift
+    raw = evaluate_map(amap, arena)
+    assert raw.channel_center_error_m == pytest.approx([1.0] * 4)
+    fixed = evaluate_map(amap, arena, offset=shift)
+    assert max(fixed.channel_center_error_m) < 1e-9 and max(fixed.brick_line_error_m.values()) < 1e-9
+    assert fixed.uav_stack_center_error_m < 1e-9
+    assert not evaluate_map(amap, arena, offset=[float('nan'), 0.0]).map_ok
+
+
 def test_mirrored_w_is_wrong_order(arena):
     """The W numbered from the wrong end (the paper's open chain direction): channel i sits on
     channel 3 - i and runs backwards."""

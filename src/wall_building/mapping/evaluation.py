@@ -66,7 +66,7 @@ class MapEvaluation:
 
     def to_dict(self):
         """JSON-ready dict; NaN becomes None (JSON has no NaN)."""
-        return _nan_to_none(asdict(self))
+        return jsonable(asdict(self))
 
     def to_json(self, **extra):
         d = dict(extra)
@@ -74,13 +74,14 @@ class MapEvaluation:
         return json.dumps(d, sort_keys=False, allow_nan=False)
 
 
-def _nan_to_none(x):
+def jsonable(x):
+    """x with every non-finite float (nested in dicts, lists) replaced by None, for JSON."""
     if isinstance(x, float):
         return x if math.isfinite(x) else None
     if isinstance(x, dict):
-        return {k: _nan_to_none(v) for k, v in x.items()}
+        return {k: jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_nan_to_none(v) for v in x]
+        return [jsonable(v) for v in x]
     return x
 
 
@@ -111,9 +112,17 @@ def _finite(*v):
     return bool(np.all(np.isfinite(flat)))
 
 
-def evaluate_map(amap, arena):
+def evaluate_map(amap, arena, offset=None):
     """MapEvaluation of ``amap`` (mapping.ArenaMap) against ``arena`` (arena.Arena).  A map that
-    is malformed (not 4 channels, non-finite numbers) is evaluated as a failure, not an error."""
+    is malformed (not 4 channels, non-finite numbers) is evaluated as a failure, not an error.
+
+    :param offset: (2,) [m] subtracted from every mapped position before the comparison: the
+        scanning UAV's mean position error (estimate - truth) during the scan.  The map lives in
+        the UAV's drifting GPS frame, the frame every UAV flies in; without it the errors contain
+        that drift (0.7 m per axis in the simulator, config/control.yaml)."""
+    off = np.zeros(2) if offset is None else np.asarray(offset, dtype=float)[:2]
+    if not _finite(off):
+        return failed_evaluation(arena, 'offset %r is not finite' % (offset,))
     chans = list(getattr(amap, 'channels', None) or [])
     if len(chans) != len(arena.channels):
         return failed_evaluation(arena, 'map has %d channels, expected %d' % (len(chans), len(arena.channels)))
@@ -126,7 +135,7 @@ def evaluate_map(amap, arena):
     truth_c = np.array([t.center[:2] for t in arena.channels])
     ev = MapEvaluation(map_ok=True, warnings=list(getattr(amap, 'warnings', []) or []))
     for i, (m, t) in enumerate(zip(chans, arena.channels)):
-        c = np.asarray(m.center, dtype=float)[:2]
+        c = np.asarray(m.center, dtype=float)[:2] - off
         ev.channel_center_error_m[i] = float(np.hypot(*(c - t.center[:2])))
         ev.channel_heading_error_rad[i] = abs(wrap_angle(m.heading - t.heading))
         ev.channel_length_error_m[i] = abs(float(m.length) - float(t.length))
@@ -134,7 +143,7 @@ def evaluate_map(amap, arena):
     ev.w_order_correct = (ev.nearest_truth_channel == list(range(len(chans))) and
                           all(h < ORDER_HEADING_TOLERANCE for h in ev.channel_heading_error_rad))
     ts = arena.uav_stack
-    centre = np.asarray(st.center, dtype=float)[:2]
+    centre = np.asarray(st.center, dtype=float)[:2] - off
     ev.uav_stack_center_error_m = float(np.hypot(*(centre - ts.center[:2])))
     ev.uav_stack_axis_error_rad = float(line_angle_diff(st.heading, ts.heading))
     ev.uav_stack_correct = bool(ts.contains(centre)) and ev.uav_stack_axis_error_rad < STACK_AXIS_TOLERANCE
@@ -147,7 +156,7 @@ def evaluate_map(amap, arena):
                 errs[colour] = NAN
             ev.missing_lines.append(colour)
             continue
-        d = np.asarray(ln.center, dtype=float)[:2] - tc
+        d = np.asarray(ln.center, dtype=float)[:2] - off - tc
         ev.brick_line_error_m[colour] = abs(float(d @ v))
         ev.brick_line_along_error_m[colour] = abs(float(d @ u))
         ev.brick_line_center_error_m[colour] = float(np.hypot(*d))
