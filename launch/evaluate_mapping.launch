@@ -15,10 +15,15 @@
     <arg name="num_uavs" value="3"/>
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="cameras" value="true"/>
-    <arg name="detectors" value="true"/>
+    <!-- only uav1's detector: sim_world subscribes every UAV's brick measurement output, which
+         would keep the waiting UAVs' detectors and cameras busy -->
+    <arg name="detectors" value="false"/>
     <arg name="mapping" value="false"/>
     <arg name="relay" value="false"/>
     <arg name="lockstep_wait_for" value="/evaluate_mapping_flight"/>
+  </include>
+  <include file="$(find wall_building)/launch/detectors.launch">
+    <arg name="UAV_NAME" value="uav1"/>
   </include>
   <include file="$(find wall_building)/launch/mapping.launch">
     <arg name="UAV_NAME" value="uav1"/>
