@@ -11,7 +11,8 @@ from mapping_synth import map_scan
 from wall_building.arena import generate_arena, load_arena
 from wall_building.mapping import ArenaMap, BrickLine, MapChannel, StackMap
 from wall_building.mapping.evaluation import (ACCEPTANCE, evaluate_map, failed_evaluation,
-                                              format_evaluation, format_table, summarize, truth_lines)
+                                              format_evaluation, format_table, hypothesis_stats,
+                                              summarize, truth_lines)
 
 
 @pytest.fixture(scope='module')
@@ -191,3 +192,51 @@ def test_synthetic_scan_map_meets_the_acceptance():
         evals.append(evaluate_map(amap, truth))
     s = summarize(evals)
     assert s['all_passed'], s
+
+
+def test_hypothesis_stats_count_true_and_false_objects(arena):
+    ch = arena.channels[1]
+    brick = arena.uav_bricks()[5]
+    hyps = [(10, ch.start + 0.3 * (ch.end - ch.start), 12),          # on channel 1: true
+            (10, ch.center + 0.5 * ch.lateral, 3),                      # 0.5 m beside it: true
+            (10, arena.takeoff_area.center, 4),                         # a wall where there is none
+            (10, ch.center, 0),                                         # never corrected: not counted
+            (1, brick.center[:2] + [0.1, 0.0], 9),                      # a real brick
+            (2, arena.takeoff_area.center, 7),                          # a false brick
+            (3, brick.center[:2], 2)]                                   # too few corrections
+    s = hypothesis_stats(hyps, arena)
+    assert s == {'walls': 3, 'walls_true': 2, 'wall_max_corrections_true': 12, 'bricks': 2, 'bricks_true': 1}
+    shifted = [(t, np.asarray(xy) + [2.0, 0.0], c) for t, xy, c in hyps]
+    assert hypothesis_stats(shifted, arena, offset=[2.0, 0.0]) == s
+    assert hypothesis_stats([], arena)['walls'] == 0
+
+
+# --- evaluate_mapping's result-file handling (ros/mapping_evaluation_cli, no rospy in it) -------
+def result_of(amap, offset=(0.0, 0.0)):
+    return {'ok': True, 'gps_offset': list(offset), 'map': {
+        'source_uav': 'uav1', 'stamp': 1.0,
+        'channels': [{'index': c.index, 'center': [*c.center[:2], 1.7], 'heading': c.heading,
+                      'length': c.length} for c in amap.channels],
+        'lines': [{'colour': ln.colour, 'center': list(ln.center), 'heading': ln.heading,
+                   'length': ln.length, 'count': ln.count} for ln in amap.lines],
+        'uav_stack': {'center': list(amap.uav_stack.center), 'heading': amap.uav_stack.heading,
+                      'polygon': amap.uav_stack.polygon().tolist()}}}
+
+
+def test_cli_evaluates_result_files_and_survives_bad_ones(arena):
+    from wall_building.ros.mapping_evaluation_cli import evaluate_result, map_from_result
+    amap = perfect_map(arena)
+    back = map_from_result(result_of(amap)['map'])
+    assert np.allclose(back.uav_stack.size, [8.0, 4.0])
+    ev, raw = evaluate_result(result_of(amap, offset=(0.0, 0.0)), arena)
+    assert ev.map_ok and ev.w_order_correct and max(ev.channel_center_error_m) < 1e-9
+    ev, raw = evaluate_result(result_of(amap, offset=(1.0, 0.0)), arena)   # a UAV 1 m east of its estimate
+    assert ev.channel_center_error_m == pytest.approx([1.0] * 4) and max(raw.channel_center_error_m) < 1e-9
+    ev, _ = evaluate_result({'ok': False, 'failure': 'no map: walls: only 1 wall clusters found'}, arena)
+    assert not ev.map_ok and 'only 1 wall clusters' in ev.failure
+    broken = result_of(amap)
+    del broken['map']['channels'][2]['heading']
+    ev, _ = evaluate_result(broken, arena)
+    assert not ev.map_ok and 'malformed map' in ev.failure
+    ev, _ = evaluate_result({}, arena)
+    assert not ev.map_ok and ev.failure == 'no map'

@@ -163,6 +163,42 @@ def evaluate_map(amap, arena, offset=None):
     return ev
 
 
+# --- the detection map behind a map ------------------------------------------------------------
+def _segment_distance(p, a, b):
+    v = b - a
+    t = np.clip(((p - a) @ v) / max(float(v @ v), 1e-12), 0.0, 1.0)
+    return np.hypot(*(p - (a + np.outer(t, v))).T)
+
+
+def hypothesis_stats(hypotheses, arena, wall_distance=1.0, brick_distance=0.3, brick_corrections=6,
+                     offset=None):
+    """How much of a detection map is real: ``hypotheses`` = [(type, (x, y), corrections)] (type
+    as in msg/Detection.msg, 10 = wall).  Walls with >= 1 correction (the wall mapper's input)
+    within ``wall_distance`` [m] of a UAV channel segment are true, the others false (UGV walls
+    count as false: the mapper must drop them); bricks with >= ``brick_corrections`` (the brick
+    mapper's input) within ``brick_distance`` [m] of a true brick centre are true.  Also the most
+    corrections of any true channel hypothesis.  ``offset`` as in evaluate_map."""
+    off = np.zeros(2) if offset is None else np.asarray(offset, dtype=float)[:2]
+    walls = np.array([[*xy] for t, xy, c in hypotheses if t == 10 and c >= 1], float).reshape(-1, 2) - off
+    wall_c = np.array([c for t, _, c in hypotheses if t == 10 and c >= 1], int)
+    bricks = np.array([[*xy] for t, xy, c in hypotheses if t != 10 and c >= brick_corrections],
+                      float).reshape(-1, 2) - off
+    if len(walls):
+        d = np.min([_segment_distance(walls, c.start, c.end) for c in arena.channels], axis=0)
+        true_walls = d <= wall_distance
+    else:
+        true_walls = np.zeros(0, bool)
+    truth = np.array([b.center[:2] for b in arena.bricks()])
+    if len(bricks):
+        true_bricks = np.min(np.hypot(bricks[:, None, 0] - truth[None, :, 0],
+                                      bricks[:, None, 1] - truth[None, :, 1]), axis=1) <= brick_distance
+    else:
+        true_bricks = np.zeros(0, bool)
+    return {'walls': int(len(walls)), 'walls_true': int(true_walls.sum()),
+            'wall_max_corrections_true': int(wall_c[true_walls].max()) if true_walls.any() else 0,
+            'bricks': int(len(bricks)), 'bricks_true': int(true_bricks.sum())}
+
+
 # --- several runs -------------------------------------------------------------------------------
 def _stats(values):
     v = np.array([x for x in values if math.isfinite(x)], dtype=float)

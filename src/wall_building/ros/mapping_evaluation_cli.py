@@ -26,12 +26,13 @@ import sys
 import time
 
 import numpy as np
+import yaml
 
 from wall_building.arena import generate_arena, load_arena
 from wall_building.arena.loader import dump_arena_yaml
 from wall_building.mapping import ArenaMap, BrickLine, MapChannel, StackMap
 from wall_building.mapping.evaluation import (evaluate_map, failed_evaluation, format_evaluation,
-                                              format_table, jsonable, summarize)
+                                              format_table, hypothesis_stats, jsonable, summarize)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..', '..'))
 
@@ -121,6 +122,17 @@ def evaluate_result(res, arena):
     return evaluate_map(amap, arena, offset=offset), evaluate_map(amap, arena)
 
 
+def detection_map_stats(path, arena, offset):
+    """hypothesis_stats of the run's detection_map.yaml, or None when it is missing or bad."""
+    try:
+        with open(path) as f:
+            rows = yaml.safe_load(f)['hypotheses']
+        hyps = [(int(r['type']), r['position'][:2], int(r['corrections'])) for r in rows]
+    except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError):
+        return None
+    return hypothesis_stats(hyps, arena, offset=offset)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog='evaluate_mapping', description=__doc__.split('\n')[0])
     src = ap.add_mutually_exclusive_group(required=False)
@@ -157,12 +169,14 @@ def main(argv=None):
     for label, path, seed in runs:
         print('evaluate_mapping: %s (arena %s, sim seed %d) ...' % (label, path, seed), file=sys.stderr, flush=True)
         arena = load_arena(path)
-        res = run_once(path, seed, os.path.join(a.out, label.replace(' ', '_')), a.rtf, a.timeout, a.json)
+        run_dir = os.path.join(a.out, label.replace(' ', '_'))
+        res = run_once(path, seed, run_dir, a.rtf, a.timeout, a.json)
         ev, raw = evaluate_result(res, arena)
+        stats = detection_map_stats(os.path.join(run_dir, 'detection_map.yaml'), arena, res.get('gps_offset'))
         labels.append(label)
         evals.append(ev)
         extra = {'arena': path, 'seed': seed, 'gps_offset_m': res.get('gps_offset'),
-                 'hypotheses': res.get('hypotheses'), 'scan': res.get('scan'),
+                 'hypotheses': res.get('hypotheses'), 'detection_map_truth': stats, 'scan': res.get('scan'),
                  'wall_time_s': round(res['wall_time'], 1)}
         if a.json:
             d = json.loads(ev.to_json(**extra))
@@ -177,7 +191,8 @@ def main(argv=None):
                       'W order %s, stack %s' % (np.round(res.get('gps_offset', [0, 0]), 3).tolist(),
                                                 max(raw.channel_center_error_m), raw.w_order_correct,
                                                 raw.uav_stack_correct))
-            print('  hypotheses %s, scan %s' % (res.get('hypotheses'), res.get('scan')), flush=True)
+            print('  detection map: hypotheses %s; against the truth %s' % (res.get('hypotheses'), stats))
+            print('  scan %s' % res.get('scan'), flush=True)
     s = summarize(evals)
     if a.json:
         print(json.dumps(jsonable({'summary': True, **s}), allow_nan=False))

@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""rostest (mapping_replay.test): record a short scan, replay it, get the same map.
+
+uav1 takes off and flies at the scanning altitude (4.5 m) along the W, from 3 m before channel 0
+to 1.5 m past channel 3 at 3 m/s, and hovers there 2 s (about 12 s sim, 0.5 GB of images); `rosbag record` takes its images, camera infos and tf
+(plus the live detections) from the start of that pass.  The bag is then replayed with
+launch/replay.launch on a second ROS master (rosbag play --clock, the detector nodelet, the
+detection map) at half rate, recording the replay's detections and detection map.
+Checked: the replayed detector gives the live detections (same image stamps, positions within
+0.1 m) for at least 90 % of the live frames; every wall hypothesis (>= 2 corrections) of the live
+detection map has one in the replayed map within 0.1 m, and the other way round.
+"""
+import math
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import numpy as np
+import rosbag
+import rospy
+import rostest
+from std_srvs.srv import Trigger
+
+from wall_building.arena import load_arena
+from wall_building.msg import Detection, DetectionArray
+from wall_building.ros.lockstep_client import LockstepClient
+from wall_building.srv import SetString, SetStringRequest
+from wall_building.trial.flight import UavClient
+
+UAV = 'uav1'
+ALT = 4.5
+TOL = 0.1                 # [m] replay vs live
+RECORD = ['/tf', '/tf_static', '/uav1/rgbd/depth/image_rect_raw', '/uav1/rgbd/depth/camera_info',
+          '/uav1/bluefox/image_raw', '/uav1/bluefox/camera_info', '/uav1/detections']
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(('127.0.0.1', 0))
+    p = s.getsockname()[1]
+    s.close()
+    return p
+
+
+def stop(proc, sig=signal.SIGINT, wait=30.0):
+    if proc.poll() is None:
+        os.killpg(proc.pid, sig)
+        try:
+            proc.wait(timeout=wait)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+
+
+def walls(dmap, min_corrections=2):
+    return np.array([[d.position.x, d.position.y] for d in dmap.detections
+                     if d.type == Detection.WALL and d.corrections >= min_corrections]).reshape(-1, 2)
+
+
+def by_stamp(msgs):
+    return {round(m.header.stamp.to_sec(), 4): m for m in msgs if m.detections}
+
+
+class TestMappingReplay(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix='wb_replay_')
+        self.logs = os.path.join(os.environ.get('ROS_HOME', self.tmp), 'log')
+        os.makedirs(self.logs, exist_ok=True)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def fly_and_record(self, bag):
+        arena = load_arena(rospy.get_param('~arena'))
+        c = np.array([ch.center for ch in arena.channels])
+        u = (c[3] - c[0]) / np.linalg.norm(c[3] - c[0])
+        a, b = c[0] - 1.5 * u, c[3] + 1.5 * u
+        heading = math.atan2(u[1], u[0])
+        client = UavClient(UAV)
+        client.wait_ready(timeout=120.0)
+        clear = rospy.ServiceProxy('/uav1/detection_map/clear', Trigger)
+        fast = rospy.ServiceProxy('/uav1/constraint_manager/set_constraints', SetString)
+        clear.wait_for_service(timeout=60.0)
+        live = {'dmap': None}
+        rospy.Subscriber('/uav1/detection_map', DetectionArray, lambda m: live.__setitem__('dmap', m), queue_size=1)
+        lock = LockstepClient(0.1)
+        k, rec, phase, t_phase = int(round(lock.register() / 0.1)), None, 'takeoff', 0.0
+        try:
+            while not rospy.is_shutdown():
+                t = k * 0.1
+                deadline = time.monotonic() + 60.0
+                while not client.has_data_at(t):
+                    self.assertLess(time.monotonic(), deadline, 'no UAV data at %.1f s' % t)
+                    time.sleep(0.001)
+                p = client.odom.pose.pose.position
+                err = lambda q: math.hypot(p.x - q[0], p.y - q[1]) + abs(p.z - ALT)   # noqa: E731
+                settled = not client.diag.has_goal and math.hypot(client.odom.twist.twist.linear.x,
+                                                                  client.odom.twist.twist.linear.y) < 0.2
+                if phase == 'takeoff' and t > 1.0:
+                    client.call('uav_manager/takeoff')
+                    phase = 'climb'
+                elif phase == 'climb' and client.diag.state == 'FLYING' and not client.diag.has_goal:
+                    client.goto((a[0], a[1], ALT), heading)
+                    phase = 'to_start'
+                elif phase == 'to_start' and err(a) < 0.3 and settled:
+                    rec_log = open(os.path.join(self.logs, 'mapping_replay_record.log'), 'w')
+                    rec = subprocess.Popen(['rosbag', 'record', '-O', bag] + RECORD,
+                                           stdout=rec_log, stderr=subprocess.STDOUT,
+                                           start_new_session=True)
+                    time.sleep(3.0)               # the recorder subscribes (the world waits)
+                    clear()
+                    fast(SetStringRequest(value='fast'))      # 3 m/s: the scanning speed (Sec. 5.1)
+                    client.goto((b[0], b[1], ALT), heading)
+                    phase, t_phase = 'pass', t
+                elif phase == 'pass' and err(b) < 0.3 and settled:
+                    phase, t_phase = 'hover', t
+                elif phase == 'hover' and t - t_phase > 2.0:
+                    break
+                self.assertLess(t, 240.0, 'flight stuck in phase %s' % phase)
+                lock.ack(t)
+                k += 1
+            dmap = live['dmap']
+        finally:
+            lock.close()
+            if rec is not None:
+                stop(rec, wait=120.0)          # the recorder writes out its queue
+        self.assertTrue(os.path.exists(bag), 'no bag written: %s' % os.listdir(self.tmp))
+        return dmap
+
+    def replay(self, bag, out):
+        port = free_port()
+        env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
+        log = open(os.path.join(self.logs, 'mapping_replay_replay.log'), 'w')
+        proc = subprocess.Popen(['roslaunch', '-p', str(port), 'wall_building', 'replay.launch',
+                                 'bag:=%s' % bag, 'out_bag:=%s' % out, 'rate:=0.5', 'required:=true',
+                                 'arena:=%s' % rospy.get_param('~arena')],
+                                stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        try:
+            proc.wait(timeout=180.0)
+        except subprocess.TimeoutExpired:
+            pass
+        stop(proc)
+        log.close()
+        self.assertTrue(os.path.exists(out), 'replay wrote no bag; log: %s' % open(log.name).read()[-3000:])
+
+    def test_record_and_replay(self):
+        bag, out = os.path.join(self.tmp, 'scan.bag'), os.path.join(self.tmp, 'replay.bag')
+        live_dmap = self.fly_and_record(bag)
+        self.assertIsNotNone(live_dmap)
+        with rosbag.Bag(bag) as b:
+            live = by_stamp([m for _, m, _ in b.read_messages(topics=['/uav1/detections'])])
+            t_end = b.get_end_time()
+        self.replay(bag, out)
+        with rosbag.Bag(out) as b:
+            again = by_stamp([m for _, m, _ in b.read_messages(topics=['/uav1/detections'])])
+            maps = [m for _, m, _ in b.read_messages(topics=['/uav1/detection_map'])]
+        # --- the detector on the replayed images: the live detections ---
+        self.assertGreater(len(live), 20, 'live detections recorded: %d frames' % len(live))
+        common = sorted(set(live) & set(again))
+        self.assertGreaterEqual(len(common), 0.9 * len(live), (len(common), len(live), len(again)))
+        for s in common:
+            x, y = live[s].detections, again[s].detections
+            self.assertEqual([d.type for d in x], [d.type for d in y], s)
+            for d, e in zip(x, y):
+                self.assertLess(math.hypot(d.position.x - e.position.x, d.position.y - e.position.y), TOL, s)
+        # --- the detection map: the same wall hypotheses within 0.1 m ---
+        self.assertTrue(maps, 'no replayed detection map')
+        last = maps[-1]
+        self.assertGreater(last.header.stamp.to_sec(), t_end - 3.0)
+        w_live, w_again = walls(live_dmap), walls(last)
+        self.assertGreaterEqual(len(w_live), 3, 'live wall hypotheses: %s' % w_live)
+        self.assertGreaterEqual(len(w_again), 1, 'no replayed wall hypotheses')
+        for p in w_live:
+            self.assertLess(np.min(np.hypot(*(w_again - p).T)), TOL, ('live hypothesis not replayed', p, w_again))
+        for p in w_again:
+            self.assertLess(np.min(np.hypot(*(w_live - p).T)), TOL, ('replayed hypothesis not live', p, w_live))
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_mapping_replay')
+    rostest.rosrun('wall_building', 'mapping_replay', TestMappingReplay, sys.argv)
