@@ -1,4 +1,4 @@
-<!-- Detection and mapping of one UAV on a recorded flight (issue 5): `rosbag play --clock` of the
+<!-- Detection and mapping of one UAV on a recorded flight (issue 5): `rosbag play` (with the bag clock) of the
      camera images, camera infos and tf of the bag, the UAV's detector in its own nodelet manager
      and mapping.launch, on sim time.  The bag needs (UAV = UAV_NAME): /tf, /tf_static,
      /UAV/rgbd/depth/image_rect_raw, /UAV/rgbd/depth/camera_info, /UAV/bluefox/image_raw (the
