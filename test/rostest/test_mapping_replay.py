@@ -7,8 +7,10 @@ to 1.5 m past channel 3 at 3 m/s, and hovers there 2 s (about 12 s sim, 0.5 GB o
 launch/replay.launch on a second ROS master (rosbag play --clock, the detector nodelet, the
 detection map) at half rate, recording the replay's detections and detection map.
 Checked: the replayed detector gives the live detections (same image stamps, positions within
-0.1 m) for at least 90 % of the live frames; every wall hypothesis (>= 2 corrections) of the live
-detection map has one in the replayed map within 0.1 m, and the other way round.
+0.1 m) for at least 90 % of the live frames; every hypothesis (>= 2 corrections) of the live
+detection map has one of its type in the replayed map within 0.1 m, and the other way round.
+(An arena map needs the whole scan: evaluate_mapping covers that; with the detectors of
+2026-12-13 the pass gives few true walls, so walls are not singled out.)
 """
 import math
 import os
@@ -58,9 +60,14 @@ def stop(proc, sig=signal.SIGINT, wait=30.0):
             proc.wait()
 
 
-def walls(dmap, min_corrections=2):
-    return np.array([[d.position.x, d.position.y] for d in dmap.detections
-                     if d.type == Detection.WALL and d.corrections >= min_corrections]).reshape(-1, 2)
+def hypotheses(dmap, min_corrections=2):
+    """[(type, x, y)] of the hypotheses of a detection map with >= min_corrections."""
+    return [(d.type, d.position.x, d.position.y) for d in dmap.detections if d.corrections >= min_corrections]
+
+
+def unmatched(a, b, tol):
+    """Entries of a without an entry of the same type within tol [m] in b."""
+    return [p for p in a if not any(q[0] == p[0] and math.hypot(p[1] - q[1], p[2] - q[2]) < tol for q in b)]
 
 
 def by_stamp(msgs):
@@ -169,17 +176,14 @@ class TestMappingReplay(unittest.TestCase):
             self.assertEqual([d.type for d in x], [d.type for d in y], s)
             for d, e in zip(x, y):
                 self.assertLess(math.hypot(d.position.x - e.position.x, d.position.y - e.position.y), TOL, s)
-        # --- the detection map: the same wall hypotheses within 0.1 m ---
+        # --- the detection map: the same hypotheses (type, position within 0.1 m) ---
         self.assertTrue(maps, 'no replayed detection map')
         last = maps[-1]
         self.assertGreater(last.header.stamp.to_sec(), t_end - 3.0)
-        w_live, w_again = walls(live_dmap), walls(last)
-        self.assertGreaterEqual(len(w_live), 3, 'live wall hypotheses: %s' % w_live)
-        self.assertGreaterEqual(len(w_again), 1, 'no replayed wall hypotheses')
-        for p in w_live:
-            self.assertLess(np.min(np.hypot(*(w_again - p).T)), TOL, ('live hypothesis not replayed', p, w_again))
-        for p in w_again:
-            self.assertLess(np.min(np.hypot(*(w_live - p).T)), TOL, ('replayed hypothesis not live', p, w_live))
+        h_live, h_again = hypotheses(live_dmap), hypotheses(last)
+        self.assertGreaterEqual(len(h_live), 1, 'no live hypothesis with 2 corrections')
+        self.assertEqual(unmatched(h_live, h_again, TOL), [], ('live hypotheses not replayed', h_again))
+        self.assertEqual(unmatched(h_again, h_live, TOL), [], ('replayed hypotheses not live', h_live))
 
 
 if __name__ == '__main__':
