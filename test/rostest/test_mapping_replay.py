@@ -30,7 +30,7 @@ import rostest
 from std_srvs.srv import Trigger
 
 from wall_building.arena import load_arena
-from wall_building.msg import Detection, DetectionArray
+from wall_building.msg import DetectionArray
 from wall_building.ros.lockstep_client import LockstepClient
 from wall_building.srv import SetString, SetStringRequest
 from wall_building.trial.flight import UavClient

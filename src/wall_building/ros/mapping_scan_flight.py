@@ -20,6 +20,7 @@ Result JSON: {ok, failure, map (the GetArenaMap message), gps_offset [dx, dy] (m
 import json
 import math
 import os
+import sys
 import time
 
 import numpy as np
@@ -28,7 +29,7 @@ import yaml
 from geometry_msgs.msg import Point
 from std_srvs.srv import Trigger
 
-from wall_building.arena import load_arena
+from wall_building.arena import ArenaError, load_arena
 from wall_building.mapping.detection_map import BRICK_TYPE_IDS
 from wall_building.msg import DetectionArray, Reference, TrajectoryReference
 from wall_building.planning import load_planning_config
@@ -71,11 +72,17 @@ class ScanFlight:
         self.result_file = g('~result_file')
         self.dmap_file = g('~detection_map_file', '')
         self.uav = g('~uav', 'uav1')
+        names = ['uav%d' % (i + 1) for i in range(len(self.arena.uav_start))]
+        if self.uav not in names:
+            raise ValueError('~uav: %r is not one of %s' % (self.uav, names))
         self.period = float(g('~period', 0.1))
         self.settle = float(g('~settle', 4.0))
+        if not 0.005 <= self.period <= 1.0 or not 0.0 <= self.settle <= 60.0:
+            raise ValueError('~period %r s must be in [0.005, 1], ~settle %r s in [0, 60]'
+                             % (self.period, self.settle))
         scan_params, _, _ = load_planning_config(g('~planning_config', '') or None)
         self.plan = plan_scan(self.arena.border, scan_params,
-                              start=self.arena.uav_start[int(self.uav[-1]) - 1][:2])
+                              start=self.arena.uav_start[names.index(self.uav)][:2])
         self.timeout = float(g('~timeout', self.plan.duration + 120.0))
         ns = self.uav + '/'
         self.client = UavClient(self.uav)
@@ -214,4 +221,9 @@ class ScanFlight:
 
 def main():
     rospy.init_node('evaluate_mapping_flight')
-    ScanFlight().run()
+    try:
+        flight = ScanFlight()
+    except (ValueError, OSError, ArenaError) as e:
+        rospy.logfatal('evaluate_mapping: %s', e)
+        sys.exit(2)
+    flight.run()
