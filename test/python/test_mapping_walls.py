@@ -117,6 +117,22 @@ def test_one_channel_without_detections_fails_clearly():
             map_walls(w_objects(truth, rng, skip=(skip,)), P)
 
 
+def test_three_channels_and_isolated_clusters_fail_clearly():
+    """A channel missing plus two strong isolated false walls: five clusters, three intersecting
+    (seen in the simulator with noisy wall detections) -> a clear failure, not an IndexError."""
+    rng = np.random.default_rng(8)
+    truth = random_w(rng)
+    objs = w_objects(truth, rng, skip=(3,))
+    mid = np.mean([s.center for s in truth], axis=0)
+    ax = (truth[3].center - truth[0].center) / np.linalg.norm(truth[3].center - truth[0].center)
+    for off in (7.5, -7.5):
+        c = mid + off * np.array([-ax[1], ax[0]])
+        objs += [MapObject(0, WALL, np.array([c[0], c[1], 1.7]), math.atan2(ax[1], ax[0]), 3.0, 20)
+                 for _ in range(3)]
+    with pytest.raises(MappingError, match='only 3 of 5 wall clusters intersect another one'):
+        map_walls(objs, P)
+
+
 def test_uncorrected_hypotheses_and_far_outliers_are_ignored():
     rng = np.random.default_rng(5)
     truth = random_w(rng)

@@ -290,6 +290,9 @@ def map_walls(objects, params, diag=None):
             raise _fail('W chain ambiguous: %d wall clusters of similar support intersect '
                         '(supports %s)' % (len(clusters), [round(c.support) for c in clusters]))
         keep = [k for k in range(len(clusters)) if deg[k] > 0]
+        if len(keep) < N_CHANNELS:
+            raise _fail('only %d of %d wall clusters intersect another one (%d channels needed)'
+                        % (len(keep), len(clusters), N_CHANNELS))
         diag.warnings.append('ignored %d isolated wall cluster(s)' % (len(clusters) - len(keep)))
         remap = {k: n for n, k in enumerate(keep)}
         clusters = [clusters[k] for k in keep]

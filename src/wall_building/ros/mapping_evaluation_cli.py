@@ -61,6 +61,7 @@ def map_from_result(d):
 
 def run_once(arena_file, seed, out_dir, rtf, timeout, quiet):
     """Run one scan; returns the result dict (with 'failure' when something went wrong)."""
+    out_dir = os.path.abspath(out_dir)
     os.makedirs(out_dir, exist_ok=True)
     result_file = os.path.join(out_dir, 'result.json')
     if os.path.exists(result_file):
@@ -145,6 +146,7 @@ def main(argv=None):
     ap.add_argument('--rtf', type=float, default=0.0, help='max real-time factor (0 = as fast as possible)')
     ap.add_argument('--timeout', type=float, default=900.0, help='[s real] per run')
     a = ap.parse_args(argv)
+    a.out = os.path.abspath(a.out)      # the launched nodes run in ROS_HOME
     if a.arena is None and a.seed is None:
         ap.error('give --arena FILE or --seed N')
     if a.seeds < 1 or (a.arena and a.seeds != 1):

@@ -69,8 +69,10 @@ class ScanFlight:
     def __init__(self):
         g = rospy.get_param
         self.arena = load_arena(g('~arena'))
-        self.result_file = g('~result_file')
+        self.result_file = os.path.abspath(g('~result_file'))
         self.dmap_file = g('~detection_map_file', '')
+        if self.dmap_file:
+            self.dmap_file = os.path.abspath(self.dmap_file)
         self.uav = g('~uav', 'uav1')
         names = ['uav%d' % (i + 1) for i in range(len(self.arena.uav_start))]
         if self.uav not in names:
@@ -213,7 +215,11 @@ class ScanFlight:
             o = np.array(self.offsets)
             self.result['gps_offset'] = [float(v) for v in o.mean(axis=0)]
             self.result['gps_offset_max'] = float(np.max(np.hypot(*(o - o.mean(axis=0)).T)))
-        self.record_detection_map()
+        try:
+            self.record_detection_map()
+        except (OSError, yaml.YAMLError) as e:
+            self.result['detection_map_file_error'] = str(e)
+            rospy.logerr('evaluate_mapping: cannot write %s: %s', self.dmap_file, e)
         os.makedirs(os.path.dirname(os.path.abspath(self.result_file)), exist_ok=True)
         with open(self.result_file, 'w') as f:
             json.dump(self.result, f, indent=1)
