@@ -41,7 +41,8 @@ def main():
     for k, target in TARGETS.items():
         v = s['values'].get(k)
         if v is None or not math.isfinite(v):
-            print('mapping_%s: - (no value: %s)   (issue 5: %s)' % (k, s['failures'] or 'incomplete maps', target))
+            print('mapping_%s: - (no value: %d of %d runs without a map)   (issue 5: %s)'
+                  % (k, s['runs'] - s['maps'], s['runs'], target))
             continue
         record('mapping_' + k, v, '', 'issue 5: %s' % target)
     return 0
