@@ -29,7 +29,7 @@ from ..arena.geometry import ccw, inside_depth
 from .detection_map import BRICK_TYPE_IDS, is_brick
 from .kalman import axial_diff, axial_median, axial_mean
 from .map_types import BrickLine, MappingError, StackMap
-from .robust import gaps_1d, iterative_median, pca2
+from .robust import checked_median, gaps_1d, pca2
 
 EXPECTED_ROWS = Counter(c for c, _ in UAV_STACK_ROWS)      # colour -> rows in the UAV stack
 
@@ -202,12 +202,7 @@ def stack_frame(bricks, params, diag):
     the PCA major axis), then bricks beyond the 8 x 4 m stack + stack_size_tolerance dropped."""
     p = params
     xy = np.array([b.xy for b in bricks])
-    try:
-        med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
-    except ValueError as e:
-        raise _fail('UAV stack bricks scattered: %s' % e)
-    if not med.converged:
-        diag.warnings.append('brick median did not converge in %d iterations' % med.iterations)
+    med = checked_median(xy, p, 'UAV stack bricks', _fail, diag.warnings)
     keep = med.keep.copy()
     _, std, axes = pca2(xy[keep])
     major = math.atan2(axes[0][1], axes[0][0])

@@ -40,6 +40,19 @@ def iterative_median(xy, max_distance, max_iterations, tolerance):
     return MedianResult(keep, med, it, converged)
 
 
+def checked_median(xy, p, what, fail, warnings):
+    """iterative_median with the parameters p.median_outlier_distance, p.median_max_iterations and
+    p.median_tolerance: raises fail('<what> scattered: ...') when no point is left, and appends a
+    warning to the list warnings when the median did not converge."""
+    try:
+        med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
+    except ValueError as e:
+        raise fail('%s scattered: %s' % (what, e))
+    if not med.converged:
+        warnings.append('%s median did not converge in %d iterations' % (what, med.iterations))
+    return med
+
+
 def pca2(xy, weights=None):
     """Principal axes of 2-D points: (mean (2,), stds (2,) [m] descending, axes (2, 2) rows = unit
     principal directions).  The stds are the square roots of the PCA variances (Sec. 5.5: they are

@@ -25,7 +25,7 @@ from ..arena.w_shape import WSegment, check_w, order_w
 from .detection_map import WALL
 from .kalman import axial_diff, axial_mean
 from .map_types import MapChannel, MappingError
-from .robust import iterative_median
+from .robust import checked_median
 
 
 def _fail(reason):
@@ -259,12 +259,7 @@ def map_walls(objects, params, diag=None):
         raise _fail('only %d wall detections with >= %d corrections (%d channels needed)'
                     % (len(idx), p.min_corrections, N_CHANNELS))
     xy = np.array([objects[k].position[:2] for k in idx], dtype=float)
-    try:
-        med = iterative_median(xy, p.median_outlier_distance, p.median_max_iterations, p.median_tolerance)
-    except ValueError as e:
-        raise _fail('wall detections scattered: %s' % e)
-    if not med.converged:
-        diag.warnings.append('wall median did not converge in %d iterations' % med.iterations)
+    med = checked_median(xy, p, 'wall detections', _fail, diag.warnings)
     idx = [k for k, keep in zip(idx, med.keep) if keep]
     diag.used = idx
     walls = [objects[k] for k in idx]
