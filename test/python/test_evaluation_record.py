@@ -1,0 +1,118 @@
+"""Trial record downsampling, progress/end detection, map error and the plots."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+from wall_building.arena import load_arena
+from wall_building.evaluation import ProgressTracker, TrialRecord, format_progress
+from wall_building.evaluation.map_error import map_error
+from wall_building.evaluation.plots import carrying_intervals, scan_path, write_plots
+
+ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
+
+
+@pytest.fixture(scope='module')
+def arena():
+    return load_arena(ARENA)
+
+
+def test_downsampling_and_changes():
+    rec = TrialRecord(['uav1'], traj_dt=0.5, max_detections=8)
+    kept = [rec.add_pose('uav1', 0.1 * k, k, 0, 1) for k in range(21)]
+    assert sum(kept) == 5                                  # t = 0, 0.5, 1.0, 1.5, 2.0
+    assert not rec.add_pose('uav1', 3.0, math.nan, 0, 1)
+    for t, s in ((0, 'LANDED'), (1, 'LANDED'), (2, 'FLYING'), (3, 'FLYING')):
+        rec.add_control_state('uav1', t, s)
+    assert rec.control_states['uav1'] == [[0, 'LANDED'], [2, 'FLYING']]
+    for k in range(40):
+        rec.add_detections('uav1', k, [(1, k, 0, 0)])
+    assert len(rec.detections['uav1']) < 8                 # thinned, spread over the whole run
+    xs = [d[2] for d in rec.detections['uav1']]
+    assert xs[0] == 0 and xs[-1] >= 30
+    with pytest.raises(KeyError):
+        rec.add_pose('uav9', 0, 0, 0, 0)
+
+
+def test_progress_end_detection():
+    p = ProgressTracker(['uav1', 'uav2'], duration=100.0, landed_hold=3.0)
+    p.update(1.0, {'uav1': 'LANDED', 'uav2': 'LANDED'})
+    assert p.stop_reason() is None                         # never flew: not finished
+    p.update(5.0, {'uav1': 'FLYING', 'uav2': 'FLYING'})
+    p.update(20.0, {'uav1': 'LANDED', 'uav2': 'FLYING'})
+    p.update(22.0, {'uav1': 'LANDED', 'uav2': 'CRASHED'})
+    assert p.finished == {'uav1': None, 'uav2': 'crashed'}
+    p.update(23.5, {'uav1': 'LANDED', 'uav2': 'CRASHED'})
+    assert p.finished['uav1'] == 'landed' and p.stop_reason().startswith('every UAV finished')
+    q = ProgressTracker(['uav1'], duration=50.0)
+    q.update(10.0, {'uav1': 'LANDED'}, {'uav1': 'MISSION/FINISHED'})
+    assert q.finished['uav1'] == 'mission FINISHED'
+    q2 = ProgressTracker(['uav1'], duration=50.0)
+    q2.update(50.0, {'uav1': 'FLYING'})
+    assert q2.stop_reason().startswith('duration')
+
+
+def test_format_progress():
+    line = format_progress(12.34, 1500, 3.0, [('uav1', 'BUILD/GRASPING'), ('uav2', '')], 2, 3, 14, 1)
+    assert 'uav1 GRASPING' in line and 'uav2 -' in line and '12.3/1500' in line
+    assert 'placed 2 (3 on wall)' in line and 'score 14 (1 mistake)' in line
+
+
+def _perfect_map(arena):
+    return {'source_uav': 'uav1', 'stamp': 100.0,
+            'uav_wall': [{'center': list(c.center), 'heading': c.heading + (math.pi if i == 1 else 0)}
+                         for i, c in enumerate(arena.channels)],
+            'uav_stack': {'center': list(arena.uav_stack.center), 'heading': arena.uav_stack.heading},
+            'uav_stack_size': [8.0, 4.0], 'channel_lengths': [4.0] * 4,
+            'brick_lines': {}}
+
+
+def test_map_error(arena):
+    m = _perfect_map(arena)
+    e = map_error(m, arena)
+    assert e['channel_center_m']['max'] < 1e-6 and e['channel_heading_deg']['max'] < 1e-6
+    m['uav_wall'][2]['center'][0] += 0.3
+    m['channel_lengths'][3] = 3.8
+    m['uav_stack']['heading'] += math.radians(5)
+    e = map_error(m, arena)
+    assert e['channels'][2]['center_m'] == pytest.approx(0.3)
+    assert e['channel_length_m']['max'] == pytest.approx(0.2)
+    assert e['stack_heading_deg'] == pytest.approx(5.0, abs=1e-3)
+    assert 'problem' in map_error({'uav_wall': []}, arena)
+
+
+def _plot_record(arena):
+    rec = TrialRecord(['uav1', 'uav2'])
+    for k in range(200):
+        t = 0.5 * k
+        rec.add_pose('uav1', t, 10 + 0.1 * k, 10 + 5 * np.sin(0.05 * k), 4.5)
+        rec.add_pose('uav2', t, 20, 5 + 0.1 * k, 3.0)
+    rec.add_mission_state('uav1', 0.0, 'TAKEOFF')
+    rec.add_mission_state('uav1', 10.0, 'SCANNING')
+    rec.add_mission_state('uav1', 60.0, 'BUILD/GRASPING')
+    rec.add_detections('uav1', 20.0, [(1, 12.0, 22.0, 0.1), (10, 18.0, 38.0, 1.7)])
+    rec.add_event(30.0, 'BRICK_ATTACHED', 'uav2', 'uav_R_00')
+    rec.add_event(50.0, 'BRICK_RELEASED', 'uav2', 'uav_R_00')
+    rec.add_event(70.0, 'BRICK_ATTACHED', 'uav2', 'uav_R_01')
+    rec.set_map('uav1', 80.0, _perfect_map(arena))
+    return rec
+
+
+def test_scan_path_and_carrying(arena):
+    rec = _plot_record(arena)
+    u, tr = scan_path(rec)
+    assert u == 'uav1' and tr[0, 0] == pytest.approx(10.0) and tr[-1, 0] < 60.0
+    assert carrying_intervals(rec, 'uav2') == [(30.0, 50.0), (70.0, None)]
+
+
+def test_plots_written(arena, tmp_path):
+    rec = _plot_record(arena)
+    out = write_plots(rec, arena, str(tmp_path))
+    assert set(out) == {'scan_path', 'topological_map', 'trajectories'}
+    for p in out.values():
+        with open(p, 'rb') as f:
+            assert f.read(8) == b'\x89PNG\r\n\x1a\n'
+        assert os.path.getsize(p) > 10000
+    empty = TrialRecord(['uav1'])                          # nothing happened: still drawn
+    assert len(write_plots(empty, arena, str(tmp_path / 'empty'))) == 3
