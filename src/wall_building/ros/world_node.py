@@ -4,12 +4,15 @@
 Parameters (private, defaults in config/sim.yaml, loaded by launch/simulation.launch):
   ~arena (str, required): arena YAML file;  ~seed (int, default 0);  ~physics_dt [s];
   ~max_real_time_factor [-] (0 = as fast as possible);  ~uav_names (list);  ~rates/* [Hz];
-  ~lockstep_timeout [s real time].
+  ~lockstep_timeout [s real time];  ~wall_bricks (str, default ''): YAML file of the bricks already
+  in the wall at t = 0, a list of {id, channel, layer, along [m]} (a restarted trial, run_trial
+  --resume).
 """
 import threading
 import time
 
 import rospy
+import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rosgraph_msgs.msg import Clock
 from tf2_msgs.msg import TFMessage
@@ -50,7 +53,8 @@ class WorldNode:
             raise ValueError(f'~num_uavs: {n} not in [1, {len(self.p["uav_names"])}]')
         names = self.p['uav_names'][:n]
         dt = self.p['physics_dt']
-        self.world = World(arena, names, self.seed, dt=dt)
+        self.world = World(arena, names, self.seed, dt=dt,
+                           wall_bricks=_wall_bricks(rospy.get_param('~wall_bricks', '')))
         rospy.loginfo('sim_world: arena %s, seed %d, %d UAVs %s, dt %.4f s, max RTF %.1f',
                       arena_file, self.seed, n, names, dt, self.p['max_real_time_factor'])
         self.lock = threading.RLock()
@@ -214,6 +218,24 @@ class WorldNode:
                     KeyValue('lockstep_consumers', ','.join(sorted(self.lockstep.consumers()))),
                     KeyValue('lockstep_wait_real_s', f'{self.wait_real:.3f}')]
         self.pub_diag.publish(DiagnosticArray(header=rospy.Header(stamp=st), status=[s]))
+
+
+def _wall_bricks(path):
+    """The ~wall_bricks file: [] for '', else its list of {id, channel, layer, along}."""
+    if not path:
+        return []
+    try:
+        with open(path) as f:
+            rows = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise ValueError(f'~wall_bricks: cannot read {path}: {e}')
+    if isinstance(rows, dict):
+        rows = rows.get('wall_bricks')
+    if not isinstance(rows, list) or not all(
+            isinstance(r, dict) and {'id', 'channel', 'layer', 'along'} <= set(r) for r in rows):
+        raise ValueError(f'~wall_bricks: {path} is not a list of {{id, channel, layer, along}}')
+    rospy.loginfo('sim_world: %d bricks already in the wall (%s)', len(rows), path)
+    return rows
 
 
 def main():

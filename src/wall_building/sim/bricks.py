@@ -235,6 +235,34 @@ class BrickField:
                 o.supported_by = None
                 self._start_fall(o, 0.0, 0.0, 0.0)
 
+    def place_on_wall(self, brick_id, channel, layer, along):
+        """Put a brick ON_WALL at ``along`` [m] from the start of channel index ``channel`` in
+        ``layer`` (1, 2), as if it had settled there: a restarted trial keeps the bricks already
+        placed (sim_world ``~wall_bricks``).  Place layer 1 before layer 2.  Raises ValueError on
+        an unknown brick or channel, a brick not RESTING, or no free position within 0.05 m."""
+        b = self.by_id.get(brick_id)
+        ch = next((c for c in self.channels if c.index == int(channel)), None)
+        if b is None or ch is None or int(layer) not in (1, 2):
+            raise ValueError('wall brick %r: unknown brick, channel %r or layer %r'
+                             % (brick_id, channel, layer))
+        if b.state != RESTING:
+            raise ValueError('wall brick %s: is %s, not RESTING' % (brick_id, b.state))
+        layer = int(layer)
+        slot = self._free_slot(ch, layer, float(along) - ch.half, b.length)
+        if slot is None or abs(slot + ch.half - float(along)) > 0.05:
+            raise ValueError('wall brick %s: no free position in channel %d layer %d at %.3f m'
+                             % (brick_id, ch.index, layer, float(along)))
+        self.take(b, '')
+        below = [o for o in ch.layers[1] if abs(o.along - ch.half - slot) < 0.5 * o.length] \
+            if layer == 2 else []
+        x, y = ch.point(slot, 0.0)
+        b.set_pose((x, y, ch.floor_z + (layer - 0.5) * b.height), ch.heading)
+        b.state, b.attached_to, b.rot = ON_WALL, '', None
+        b.channel, b.layer, b.along = ch.index, layer, slot + ch.half
+        b.supported_by = below[0] if below else None
+        ch.layers[layer].append(b)
+        self.grid.insert(b.box)
+
     def release(self, b, vx, vy, vz):
         """The magnet let b go with velocity (vx, vy, vz) [m/s] of its centre."""
         b.attached_to, b.rot, b.bounced = '', None, -1

@@ -107,6 +107,14 @@ class Environment:
         return cls(boxes, bricks, chans, getattr(arena, 'border', None), uav_names, frames, params,
                    rng)
 
+    def place_on_wall(self, bricks):
+        """Bricks already in the wall at the start (a restarted trial): [{'id', 'channel',
+        'layer', 'along'}] (layer [1, 2], along [m] from the channel start); layer 1 first.
+        Raises ValueError naming the brick when one cannot be placed."""
+        for w in sorted(bricks, key=lambda w: int(w['layer'])):
+            self.field.place_on_wall(w['id'], w['channel'], w['layer'], w['along'])
+        self.version += 1
+
     # --- gripper ---------------------------------------------------------------------------
     def set_magnet(self, uav, on):
         """Switch the magnet of ``uav``; returns (success, message).  Switching off releases a held

@@ -30,9 +30,11 @@ class World:
     :param dt: physics step [s]
     :param config_dir: directory with uav_frames.yaml, uav_dynamics.yaml, control.yaml and
         environment.yaml (default: the package's config/)
+    :param wall_bricks: bricks already in the wall at t = 0 (Environment.place_on_wall), or None
     """
 
-    def __init__(self, arena, uav_names, seed, dt=0.005, config_dir=None, uav_overrides=None):
+    def __init__(self, arena, uav_names, seed, dt=0.005, config_dir=None, uav_overrides=None,
+                 wall_bricks=None):
         if len(uav_names) > len(arena.uav_start):
             raise ValueError(f'{len(uav_names)} UAVs requested but the arena has only '
                              f'{len(arena.uav_start)} uav_start entries')
@@ -57,6 +59,8 @@ class World:
                                      safety_area=border, rng=np.random.default_rng(streams[1 + i]))
         self.env = Environment.from_arena(arena, self.names, frames, env_params,
                                           np.random.default_rng(streams[0]))
+        if wall_bricks:
+            self.env.place_on_wall(wall_bricks)
         self.events = []
 
     def step(self):
