@@ -79,7 +79,7 @@ include(cmake/vision.cmake)
 #catkin_lint: ignore uninstalled_script
 catkin_install_python(PROGRAMS
   nodes/arena_tool nodes/detection_map nodes/plan_scan nodes/relay nodes/sim_world
-  nodes/static_frames nodes/topological_mapper nodes/trial_flight
+  nodes/run_trial nodes/static_frames nodes/topological_mapper nodes/trial_flight
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -9,6 +9,10 @@
   <arg name="lockstep_wait_for" default="" doc="space-separated node names the world waits for at t=0"/>
   <arg name="cameras" default="true" doc="simulated depth and fish-eye cameras per UAV (sim_cameras.launch)"/>
   <arg name="detectors" default="$(arg cameras)" doc="detector nodelets per UAV (they load into the cameras' manager)"/>
+  <arg name="mission" default="false" doc="launch/mission.launch per UAV (issue 7; run_trial sets it when the file exists)"/>
+  <arg name="resume_dir" default="" doc="mission: report folder of the trial to continue (docs/trial.md)"/>
+  <arg name="uav2_waits" default="false" doc="mission: UAV2 waits until the others land (paper strategy)"/>
+  <arg name="wall_bricks" default="" doc="YAML of bricks already in the wall at t = 0 (a restarted trial)"/>
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="wall_building" type="sim_world" name="sim_world" output="screen" required="true">
@@ -18,6 +22,7 @@
     <param name="num_uavs" value="$(arg num_uavs)"/>
     <param name="max_real_time_factor" value="$(arg rtf)"/>
     <param name="lockstep_wait_for" value="$(arg lockstep_wait_for)"/>
+    <param name="wall_bricks" value="$(arg wall_bricks)"/>
   </node>
 
   <include file="$(find wall_building)/launch/uav.launch">
@@ -45,5 +50,22 @@
   <include file="$(find wall_building)/launch/sim_cameras.launch" if="$(eval arg('cameras') and int(num_uavs) >= 3)">
     <arg name="UAV_NAME" value="uav3"/>
     <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <!-- The mission (issue 7), one per UAV; contract of its args: docs/trial.md. -->
+  <include file="$(find wall_building)/launch/mission.launch" if="$(arg mission)">
+    <arg name="UAV_NAME" value="uav1"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
+  </include>
+  <include file="$(find wall_building)/launch/mission.launch" if="$(eval arg('mission') and int(num_uavs) >= 2)">
+    <arg name="UAV_NAME" value="uav2"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
+  </include>
+  <include file="$(find wall_building)/launch/mission.launch" if="$(eval arg('mission') and int(num_uavs) >= 3)">
+    <arg name="UAV_NAME" value="uav3"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
   </include>
 </launch>

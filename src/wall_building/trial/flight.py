@@ -112,12 +112,22 @@ def mission(client, waypoints, heading, tolerance=0.25):
     rec['estimate_vs_truth_xy'] = float(np.linalg.norm((_xyz(client.odom) - _xyz(client.truth))[:2]))
 
 
-def square(start_xy, heading, altitude, side):
-    """Four corners of a square of ``side`` [m] ahead-left of the start, at ``altitude`` [m]."""
+def square(start_xy, heading, altitude, side, inside=None):
+    """Four corners of a square of ``side`` [m] ahead-left of the start, at ``altitude`` [m].
+
+    inside: optional predicate on (x, y) [m]; when a corner fails it, the square is mirrored
+    (ahead-right, then behind-left, behind-right) and the first variant inside is returned (a
+    random arena may put the take-off area with the UAVs facing the net)."""
     c, s = math.cos(heading), math.sin(heading)
     fwd, left = np.array((c, s, 0.0)), np.array((-s, c, 0.0))
     o = np.array((start_xy[0], start_xy[1], altitude))
-    return [o + side * fwd, o + side * (fwd + left), o + side * left, o.copy()]
+    variants = [(f, lft) for f in (1.0, -1.0) for lft in (1.0, -1.0)]
+    for f, lft in variants:
+        corners = [o + side * f * fwd, o + side * (f * fwd + lft * left), o + side * lft * left, o.copy()]
+        if inside is None or all(inside(p[:2]) for p in corners):
+            return corners
+    raise ValueError('no %.1f m square around (%.2f, %.2f) fits inside the arena'
+                     % (side, start_xy[0], start_xy[1]))
 
 
 def fly_all(clients, plans, timeout_sim, period=0.1, data_timeout=30.0):

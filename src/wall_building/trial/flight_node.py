@@ -42,7 +42,8 @@ def main():
     plans = {}
     for i, c in enumerate(clients):
         x, y, h = arena.uav_start[i]
-        plans[c.name] = (square((x, y), h, altitudes[i % len(altitudes)], side), h)
+        plans[c.name] = (square((x, y), h, altitudes[i % len(altitudes)], side,
+                                 inside=lambda p: arena.contains(p, margin=1.5)), h)
     records = fly_all(clients, plans, timeout_sim=float(rospy.get_param('~timeout', 600.0)))
     for line in summary_lines(records, seed):
         print(line, flush=True)
