@@ -2,7 +2,10 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 SEED ?= 1
-ARENA ?= config/arenas/default.yaml
+# make trial: ARENA = an arena file (empty: a random arena from SEED); TRIAL_ARGS = more run_trial
+# options, e.g. TRIAL_ARGS="--duration 300 --no-cameras" (docs/trial.md)
+ARENA ?=
+TRIAL_ARGS ?=
 
 .PHONY: deps build test trial bench clean lint
 
@@ -16,7 +19,7 @@ test: build
 	@scripts/run_tests.sh
 
 trial: build
-	@scripts/trial.sh $(abspath $(ARENA)) $(SEED) $(abspath build/trial/report.json)
+	@scripts/trial.sh $(SEED) "$(if $(ARENA),$(abspath $(ARENA)))" $(TRIAL_ARGS)
 
 bench: build
 	@scripts/ros_env.sh python3 scripts/bench/run_all.py

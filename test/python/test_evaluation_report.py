@@ -164,3 +164,18 @@ def test_record_round_trip(arena, tmp_path):
     assert build_report(again, arena) == build_report(rec, arena)
     with pytest.raises(ValueError):
         TrialRecord.from_dict({'uavs': []})
+
+
+def test_wall_bricks_include_the_kept_ones(arena):
+    """A resumed trial: bricks that started in the wall (no BRICK_ON_WALL event) are kept again."""
+    rec = TrialRecord(['uav1'], meta={'kept_wall_bricks': []})
+    bricks = _stack_bricks(arena)
+    s = arena.channels[2].slots(1)[0]
+    bid = next(b['id'] for b in bricks if b['colour'] == s.colour)
+    _put(bricks, bid, s.center, s.heading)
+    rec.set_bricks(10.0, bricks)
+    assert wall_bricks(rec, arena) == []               # on the wall but never placed: not listed
+    rec.meta['kept_wall_bricks'] = [bid]
+    w = wall_bricks(rec, arena)
+    assert [(x['id'], x['channel'], x['layer']) for x in w] == [(bid, 2, 1)]
+    assert build_report(rec, arena)['score']['placed_correctly'] == 1

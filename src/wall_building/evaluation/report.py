@@ -98,8 +98,10 @@ def _where_on_wall(arena, center, z_tol=0.06):
 def wall_bricks(rec, arena):
     """Bricks resting in a channel at the end (BRICK_ON_WALL and still there), layer 1 first:
     [{'id', 'colour', 'channel', 'layer', 'along', 'center', 'heading'}]; the file a restart
-    keeps (``--resume``, sim_world ``~wall_bricks``)."""
+    keeps (``--resume``, sim_world ``~wall_bricks``).  Bricks that started in the wall (a resumed
+    trial) are listed in ``rec.meta['kept_wall_bricks']`` (ids)."""
     on_wall = {e['other'] for e in rec.events_of('BRICK_ON_WALL')}
+    on_wall |= set(rec.meta.get('kept_wall_bricks') or [])
     out = []
     for b in resting_bricks(rec):
         if b['id'] not in on_wall:

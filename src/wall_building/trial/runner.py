@@ -36,6 +36,9 @@ UAV_NAMES = ('uav1', 'uav2', 'uav3')
 MISSION_ARGS = ('UAV_NAME', 'resume_dir', 'uav2_waits')     # what simulation.launch passes
 CAMERA_TOPICS = r'.*/(image_raw|image_rect_raw|camera_info|debug)(/.*)?|.*/compressed.*'
 NEVER_BAGGED = r"/sim/world_state|/sim/markers|/clock|/rosout_agg"
+OUTPUTS = ('report.json', 'record.json', 'trial_flight.json', 'trial.bag', 'trial.bag.active',
+           'scan_path.png', 'topological_map.png', 'trajectories.png', 'wall_bricks.yaml',
+           'arena_map.yaml', 'plan_progress.yaml', 'launch.log')
 STALL_S = 90.0                   # [s wall] without sim time progress = the simulator stalled
 
 
@@ -110,6 +113,9 @@ def prepare(a):
     if resume and os.path.realpath(out) == os.path.realpath(resume):
         raise TrialError('--report must differ from --resume (the old trial stays as it was)')
     os.makedirs(out, exist_ok=True)
+    for name in OUTPUTS:                # a previous trial's files in the same folder
+        if os.path.isfile(os.path.join(out, name)):
+            os.remove(os.path.join(out, name))
     arena_copy = os.path.join(out, 'arena.yaml')
     if a.arena:
         try:
@@ -127,12 +133,15 @@ def prepare(a):
         with open(arena_copy, 'w') as f:
             f.write(dump_arena_yaml(d, 'random arena of run_trial --seed %d' % a.seed))
         arena, source = load_arena(arena_copy), arena_copy
-    walls = ''
+    walls, kept = '', []
     if resume:
         walls = os.path.join(resume, 'wall_bricks.yaml')
-        if not os.path.isfile(walls):
-            raise TrialError('--resume %s: no wall_bricks.yaml there' % resume)
-    return out, arena, source, arena_copy, resume, walls
+        try:
+            with open(walls) as f:
+                kept = [str(w['id']) for w in (yaml.safe_load(f) or {}).get('wall_bricks') or []]
+        except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError) as e:
+            raise TrialError('--resume %s: unreadable wall_bricks.yaml: %s' % (resume, e))
+    return out, arena, source, arena_copy, resume, walls, kept
 
 
 def launch_args(a, arena_file, out, mission, resume, walls):
@@ -158,7 +167,7 @@ def progress_line(rec_snapshot, arena, duration, rtf, uavs, use_mission):
 
 
 def run(a):
-    out, arena, source, arena_copy, resume, walls = prepare(a)
+    out, arena, source, arena_copy, resume, walls, kept = prepare(a)
     mission, problem = mission_launch()
     if problem:
         raise TrialError(problem)
@@ -168,7 +177,7 @@ def run(a):
         notes.append('the mission is not available (no launch/mission.launch): the UAVs fly the '
                      'take-off / square / landing check of trial_flight and build nothing')
     if resume:
-        notes.append('resumed from %s' % resume)
+        notes.append('resumed from %s with %d bricks kept in the wall' % (resume, len(kept)))
     say = lambda s: print('[trial] ' + s, flush=True)   # noqa: E731
     say('seed %d, arena %s, report %s' % (a.seed, source, out))
     for n in notes:
@@ -181,7 +190,7 @@ def run(a):
     say('ROS master %s (simulator log %s)' % (session.uri, session.log_path))
     meta = {'seed': a.seed, 'arena_file': source, 'mission': bool(mission), 'report_dir': out,
             'resumed_from': resume, 'duration_s': a.duration, 'cameras': not a.no_cameras,
-            'uav2_waits': a.uav2_waits, 'notes': notes}
+            'uav2_waits': a.uav2_waits, 'notes': notes, 'kept_wall_bricks': kept}
     rec = TrialRecord(uavs, meta)
     failure, recorder, reason, interrupted = None, None, None, False
     try:
@@ -246,13 +255,11 @@ def finish(rec, recorder, arena, out, wall, reason, failure, interrupted, say):
     rec.meta.update(meta)
     rep = build_report(rec, arena, meta)
     rep.update(stop_reason=reason, failure=failure, complete=failure is None and not interrupted,
-               resumed_from=rec.meta.get('resumed_from'), kept_bricks=None)
+               resumed_from=rec.meta.get('resumed_from'),
+               kept_bricks=len(rec.meta['kept_wall_bricks']) if rec.meta.get('resumed_from') else None)
     walls = wall_bricks(rec, arena)
     with open(os.path.join(out, 'wall_bricks.yaml'), 'w') as f:
         yaml.safe_dump({'wall_bricks': walls}, f, sort_keys=False)
-    if rec.meta.get('resumed_from'):
-        with open(os.path.join(rec.meta['resumed_from'], 'wall_bricks.yaml')) as f:
-            rep['kept_bricks'] = len((yaml.safe_load(f) or {}).get('wall_bricks') or [])
     if rec.maps:
         save_latest_map(rec, out)
     if recorder is not None and recorder.plan:

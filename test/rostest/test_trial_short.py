@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""rostest: ``run_trial`` end to end on a short trial, then ``--resume`` from its report.
+
+1. ``run_trial --seed 5`` (a random arena from the seed; without the mission: the trial_flight
+   take-off / square / landing on 3 UAVs without cameras; with it: 3 UAVs and cameras for
+   MISSION_DURATION s sim) must exit 0 and write report.json with the documented fields, the
+   three plots, record.json, wall_bricks.yaml and a bag.
+2. With the mission: bricks were placed, in pattern order (evaluation.pattern_order_violations).
+   Without it the check is *skipped* with the reason printed.
+3. ``--resume`` from a copy of that report whose wall_bricks.yaml lists three correct bricks: the
+   new trial starts with them in the wall, so its score counts them.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import rospkg
+import rostest
+import yaml
+
+from wall_building.arena import load_arena
+
+PKG = rospkg.RosPack().get_path('wall_building')
+HAS_MISSION = os.path.isfile(os.path.join(PKG, 'launch', 'mission.launch'))
+MISSION_DURATION = 600.0        # [s sim] long enough for the scan and the first bricks
+FALLBACK_DURATION = 200.0       # [s sim] the square flight takes about 45 s
+SEED = 5
+FIELDS = ('seed', 'arena_file', 'sim_duration_s', 'wall_time_s', 'score', 'bricks', 'per_uav',
+          'events', 'map_error')
+
+
+def run_trial(*args, timeout=2000):
+    cmd = ['rosrun', 'wall_building', 'run_trial', '--print-period', '20'] + list(args)
+    env = {k: v for k, v in os.environ.items() if k != 'ROS_MASTER_URI'}
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
+                       timeout=timeout)
+    print(p.stdout[-4000:], flush=True)
+    return p.returncode, p.stdout
+
+
+class TestTrialShort(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix='trial_short_')
+        cls.dir1 = os.path.join(cls.tmp, 'first')
+        args = ['--seed', str(SEED), '--report', cls.dir1]
+        args += ['--duration', str(MISSION_DURATION)] if HAS_MISSION else \
+            ['--duration', str(FALLBACK_DURATION), '--no-cameras']
+        cls.rc, cls.out = run_trial(*args)
+        path = os.path.join(cls.dir1, 'report.json')
+        cls.report = json.load(open(path)) if os.path.isfile(path) else None
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_1_report_written_with_the_fields(self):
+        self.assertEqual(self.rc, 0, self.out[-3000:])
+        rep = self.report
+        self.assertIsNotNone(rep)
+        for k in FIELDS:
+            self.assertIn(k, rep)
+        self.assertEqual(rep['seed'], SEED)
+        self.assertTrue(rep['complete'])
+        for k in ('points', 'mistakes'):
+            self.assertIsInstance(rep['score'][k], int)
+        for k in ('grasp_attempts', 'grasped', 'placed', 'bounced', 'dropped', 'by_colour'):
+            self.assertIn(k, rep['bricks'])
+        self.assertEqual([u['name'] for u in rep['per_uav']], ['uav1', 'uav2', 'uav3'])
+        for u in rep['per_uav']:
+            for k in ('placed', 'grasped', 'flight_time_s', 'landed_reason'):
+                self.assertIn(k, u)
+            self.assertGreater(u['flight_time_s'], 10.0)         # every UAV flew
+        for k in ('collisions', 'border', 'crashes'):
+            self.assertEqual(rep['events'][k], 0, rep['events'])
+        self.assertEqual(rep['mission'], HAS_MISSION)
+        self.assertTrue(0 < rep['sim_duration_s'] <= (MISSION_DURATION if HAS_MISSION
+                                                      else FALLBACK_DURATION) + 1.0)
+        if not HAS_MISSION:
+            self.assertIn('every UAV finished', rep['stop_reason'])
+            self.assertTrue(any('mission is not available' in n for n in rep['notes']))
+            self.assertIn('MISSION IS NOT AVAILABLE', self.out)
+            self.assertEqual(sorted(rep['trial_flight']), ['uav1', 'uav2', 'uav3'])
+        for name in ('scan_path.png', 'topological_map.png', 'trajectories.png', 'record.json',
+                     'wall_bricks.yaml', 'arena.yaml', 'trial.bag'):
+            p = os.path.join(self.dir1, name)
+            self.assertTrue(os.path.isfile(p) and os.path.getsize(p) > 0, p)
+        self.assertIn('[trial] t ', self.out)                    # the progress line
+
+    def test_2_bricks_placed_in_pattern_order(self):
+        if not HAS_MISSION:
+            print('SKIP bricks placed in pattern order: launch/mission.launch does not exist yet '
+                  '(issue 7 mission); the trial ran the trial_flight fallback', flush=True)
+            self.skipTest('no launch/mission.launch: the mission is not available, nothing is built')
+        from wall_building.evaluation import pattern_order_violations
+        rep = self.report
+        self.assertGreater(rep['bricks']['placed_correctly'], 0, rep['bricks'])
+        self.assertEqual(pattern_order_violations(rep), [])
+
+    def test_3_resume_keeps_the_bricks_in_the_wall(self):
+        self.assertIsNotNone(self.report, 'the first trial wrote no report')
+        old = os.path.join(self.tmp, 'resume_from')
+        shutil.copytree(self.dir1, old)
+        arena = load_arena(os.path.join(old, 'arena.yaml'))
+        free = {}
+        for b in arena.uav_bricks():
+            free.setdefault(b.colour, []).append(b.id)
+        walls = [{'id': free[s.colour].pop(), 'channel': 1, 'layer': 1, 'along': round(s.along, 4)}
+                 for s in arena.channels[1].slots(1)[:3]]
+        with open(os.path.join(old, 'wall_bricks.yaml'), 'w') as f:
+            yaml.safe_dump({'wall_bricks': walls}, f)
+        dir2 = os.path.join(self.tmp, 'second')
+        rc, out = run_trial('--resume', old, '--report', dir2, '--no-cameras', '--duration',
+                            str(FALLBACK_DURATION), timeout=1200)
+        self.assertEqual(rc, 0, out[-3000:])
+        rep = json.load(open(os.path.join(dir2, 'report.json')))
+        self.assertEqual(rep['seed'], SEED)
+        self.assertEqual(rep['resumed_from'], old)
+        self.assertEqual(rep['kept_bricks'], 3)
+        self.assertGreaterEqual(rep['score']['placed_correctly'], 3)
+        kept = yaml.safe_load(open(os.path.join(dir2, 'wall_bricks.yaml')))['wall_bricks']
+        self.assertTrue({w['id'] for w in walls} <= {w['id'] for w in kept})
+
+
+if __name__ == '__main__':
+    rostest.rosrun('wall_building', 'trial_short', TestTrialShort, sys.argv)
