@@ -3,6 +3,7 @@ import json
 import os
 
 import pytest
+import yaml
 
 from wall_building.arena import load_arena
 from wall_building.evaluation import TrialRecord, build_report, pattern_order_violations, wall_bricks
@@ -178,4 +179,5 @@ def test_wall_bricks_include_the_kept_ones(arena):
     rec.meta['kept_wall_bricks'] = [bid]
     w = wall_bricks(rec, arena)
     assert [(x['id'], x['channel'], x['layer']) for x in w] == [(bid, 2, 1)]
+    assert yaml.safe_load(yaml.safe_dump({'wall_bricks': w}))['wall_bricks'] == w   # plain types
     assert build_report(rec, arena)['score']['placed_correctly'] == 1

@@ -110,7 +110,8 @@ def wall_bricks(rec, arena):
         if where is None:
             continue
         out.append({'id': b['id'], 'colour': b['colour'], 'channel': where[0], 'layer': where[1],
-                    'along': round(where[2], 4), 'center': b['center'], 'heading': b['heading']})
+                    'along': round(float(where[2]), 4), 'center': [float(c) for c in b['center']],
+                    'heading': float(b['heading'])})
     return sorted(out, key=lambda w: (w['layer'], w['channel'], w['along']))
 
 

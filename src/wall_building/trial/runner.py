@@ -227,7 +227,8 @@ def run(a):
                 recorder.find_status_topics(topics)
                 nodes = {n for _, ns in master.getSystemState()[0] for n in ns}
                 if not mission:         # the fallback flight node failed before the landings
-                    flight_seen = flight_seen or '/trial_flight' in nodes
+                    # seen, or given 60 s wall to start (it may die before it registers)
+                    flight_seen = flight_seen or '/trial_flight' in nodes or now - wall0 > 60.0
                     if flight_seen and '/trial_flight' not in nodes and not tracker.all_finished():
                         flight_gone = t if flight_gone is None else flight_gone
                         if t - flight_gone > 10.0:
