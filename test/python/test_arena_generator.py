@@ -1,6 +1,5 @@
-"""Random arena generator: every seed valid, deterministic, varied, fast."""
+"""Random arena generator: every seed valid, deterministic, varied (its speed: scripts/bench)."""
 import math
-import time
 
 import numpy as np
 import pytest
@@ -12,14 +11,11 @@ from wall_building.arena.geometry import edge_normals, inside_depth
 from wall_building.arena.w_shape import check_w, order_w
 
 
-def test_1000_seeds_are_valid_and_fast():
-    t0 = time.perf_counter()
+def test_1000_seeds_are_valid():
     for seed in range(1000):
         d = generate_arena(seed, verify=False)
         a = load_arena(d)                      # raises ArenaError listing the problems
         assert a.extra['seed'] == seed
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 30.0, elapsed
 
 
 def test_deterministic_per_seed_and_seeds_differ():
@@ -70,8 +66,6 @@ def test_custom_convex_border():
 
 
 def test_too_small_border_raises_clear_error():
-    t0 = time.perf_counter()
     with pytest.raises(GenerationError) as e:
         generate_arena(1, size=(22.0, 14.0), max_attempts=50, max_restarts=3)
     assert 'no arena layout found' in str(e.value)
-    assert time.perf_counter() - t0 < 10.0
