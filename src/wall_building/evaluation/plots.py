@@ -2,7 +2,7 @@
 
 * ``scan_path.png`` (Fig. 21): the scanning UAV's path (the part of its trajectory whose mission
   state contains SCAN; the whole trajectory of the first UAV when no mission state says so) with
-  its raw detections, bricks coloured by colour, wall segments black.
+  the raw detections it made meanwhile, bricks coloured by colour, wall segments black.
 * ``topological_map.png`` (Fig. 22): each mapped channel (numbered) over the true W, the mapped
   UAV stack and brick lines over the true stack.
 * ``trajectories.png`` (Fig. 25): every UAV's ground-truth path, thicker while carrying a brick
@@ -88,13 +88,14 @@ def plot_scan(rec, arena, path):
     if len(tr):
         ax.plot(tr[:, 1], tr[:, 2], color='tab:purple', lw=1.2, label='%s scan path' % u)
     n = 0
-    for uav, dets in rec.detections.items():
-        d = np.asarray(dets, float).reshape(-1, 5)
-        for typ, colour in TYPE_COLOUR.items():
-            sel = d[d[:, 1] == typ]
-            if len(sel):
-                ax.scatter(sel[:, 2], sel[:, 3], s=3, color=colour, alpha=0.5)
-                n += len(sel)
+    d = np.asarray(rec.detections.get(u) or np.zeros((0, 5)), float).reshape(-1, 5)
+    if len(tr):                            # the scanning UAV's detections made during the scan
+        d = d[(d[:, 0] >= tr[0, 0]) & (d[:, 0] <= tr[-1, 0])]
+    for typ, colour in TYPE_COLOUR.items():
+        sel = d[d[:, 1] == typ]
+        if len(sel):
+            ax.scatter(sel[:, 2], sel[:, 3], s=3, color=colour, alpha=0.5)
+            n += len(sel)
     ax.set_title('Scan path and detections (%d shown)' % n)
     ax.legend(loc='upper right', fontsize=8)
     fig.savefig(path, dpi=110, bbox_inches='tight')
