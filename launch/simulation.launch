@@ -55,16 +55,25 @@
   <!-- The mission (issue 7), one per UAV; contract of its args: docs/trial.md. -->
   <include file="$(find wall_building)/launch/mission.launch" if="$(arg mission)">
     <arg name="UAV_NAME" value="uav1"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="lockstep" value="true"/>
+    <arg name="autostart" value="true"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
   </include>
   <include file="$(find wall_building)/launch/mission.launch" if="$(eval arg('mission') and int(num_uavs) >= 2)">
     <arg name="UAV_NAME" value="uav2"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="lockstep" value="true"/>
+    <arg name="autostart" value="true"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
   </include>
   <include file="$(find wall_building)/launch/mission.launch" if="$(eval arg('mission') and int(num_uavs) >= 3)">
     <arg name="UAV_NAME" value="uav3"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="lockstep" value="true"/>
+    <arg name="autostart" value="true"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
   </include>

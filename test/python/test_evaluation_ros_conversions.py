@@ -74,12 +74,11 @@ def test_mission_launch_contract(tmp_path, monkeypatch):
     assert runner.mission_launch() == (None, None)                     # no file: the fallback
     os.makedirs(tmp_path / 'pkg' / 'launch')
     path = str(tmp_path / 'pkg' / 'launch' / 'mission.launch')
+    full = ''.join('<arg name="%s" default="x"/>' % a for a in runner.MISSION_ARGS)
     for body, problem in (
-            ('<arg name="UAV_NAME"/><arg name="resume_dir" default=""/><arg name="uav2_waits" default="0"/>',
-             None),
-            ('<arg name="UAV_NAME"/><arg name="resume_dir" default=""/>', "missing ['uav2_waits']"),
-            ('<arg name="UAV_NAME"/><arg name="resume_dir" default=""/><arg name="uav2_waits" default="0"/>'
-             '<arg name="needed"/>', "no default: ['needed']"),
+            (full, None),
+            (full.replace('<arg name="resume_dir" default="x"/>', ''), "(missing ['resume_dir'])"),
+            (full + '<arg name="needed"/>', "no default: ['needed']"),
             ('<arg name="UAV_NAME"', 'cannot parse')):
         with open(path, 'w') as f:
             f.write('<launch>%s</launch>' % body)

@@ -33,7 +33,7 @@ from wall_building.scoring import score
 from .session import LaunchSession, launch_args_declared
 
 UAV_NAMES = ('uav1', 'uav2', 'uav3')
-MISSION_ARGS = ('UAV_NAME', 'resume_dir', 'uav2_waits')     # what simulation.launch passes
+MISSION_ARGS = ('UAV_NAME', 'arena', 'lockstep', 'autostart', 'uav2_waits', 'resume_dir')  # simulation.launch passes them
 CAMERA_TOPICS = r'.*/(image_raw|image_rect_raw|camera_info|debug)(/.*)?|.*/compressed.*'
 NEVER_BAGGED = r"/sim/world_state|/sim/markers|/clock|/rosout_agg"
 OUTPUTS = ('report.json', 'record.json', 'trial_flight.json', 'trial.bag', 'trial.bag.active',
@@ -62,7 +62,7 @@ def parse_args(argv):
     p.add_argument('--rtf', type=float, default=0.0, help='max real-time factor, 0 = fastest')
     p.add_argument('--lockstep-wait-for', default=None,
                    help="nodes the world waits for at t=0 (default: /trial_flight without the "
-                        "mission, none with it)")
+                        "mission, /uavN/mission with it)")
     p.add_argument('--print-period', type=float, default=1.0, help='[s wall] progress line period')
     a = p.parse_args(argv)
     if a.seed is None and not a.resume:
@@ -147,7 +147,8 @@ def prepare(a):
 def launch_args(a, arena_file, out, mission, resume, walls):
     cams = not a.no_cameras
     exclude = NEVER_BAGGED if a.bag_cameras else NEVER_BAGGED + '|' + CAMERA_TOPICS
-    wait = a.lockstep_wait_for if a.lockstep_wait_for is not None else ('' if mission else '/trial_flight')
+    default = ' '.join('/%s/mission' % u for u in UAV_NAMES[:a.num_uavs]) if mission else '/trial_flight'
+    wait = a.lockstep_wait_for if a.lockstep_wait_for is not None else default
     return {'arena': arena_file, 'seed': a.seed, 'num_uavs': a.num_uavs, 'rtf': a.rtf,
             'cameras': str(cams).lower(), 'mission': str(bool(mission)).lower(),
             'resume_dir': resume or '', 'uav2_waits': str(a.uav2_waits).lower(),
