@@ -48,6 +48,12 @@ def test_progress_end_detection():
     q = ProgressTracker(['uav1'], duration=50.0)
     q.update(10.0, {'uav1': 'LANDED'}, {'uav1': 'MISSION/FINISHED'})
     assert q.finished['uav1'] == 'mission FINISHED'
+    q.update(11.0, {'uav1': 'LANDED'}, {'uav1': 'S8_LAND'})          # still landing: not an outcome
+    q3 = ProgressTracker(['uav1'], duration=50.0)
+    q3.update(11.0, {'uav1': 'LANDED'}, {'uav1': 'S8_LAND'})
+    assert q3.finished['uav1'] is None
+    q3.update(12.0, {'uav1': 'LANDED'}, {'uav1': 'landed'})          # the state machine's outcome
+    assert q3.finished['uav1'] == 'mission LANDED'
     q2 = ProgressTracker(['uav1'], duration=50.0)
     q2.update(50.0, {'uav1': 'FLYING'})
     assert q2.stop_reason().startswith('duration')

@@ -5,12 +5,13 @@ A UAV has *finished* when
 * it crashed (control state CRASHED or a CRASH event), or
 * it has been airborne and its control state has been LANDED for ``landed_hold`` [s sim]
   (a landing followed by a new take-off within that time is not an end), or
-* its mission state (the last element of the state path) is one of ``FINISHED_STATES``.
+* its mission state (the last element of the state path, case-insensitive) is one of
+  ``FINISHED_STATES`` (the outcomes of the mission's state machine).
 
 The trial is over at ``duration`` [s sim] or when every UAV has finished.  The real-time factor
 is sim time over wall time between two updates.
 """
-FINISHED_STATES = ('FINISHED', 'DONE', 'ABORTED', 'FAILED', 'END')
+FINISHED_STATES = ('FINISHED', 'DONE', 'ABORTED', 'FAILED', 'END', 'LANDED', 'ELANDED')
 
 
 def last_state(path):
