@@ -1,0 +1,95 @@
+# The mission state machines of one UAV (issue 7; paper Sec. 4.1, 6.4, 7.2, Fig. 6, 16, 19).
+# Loaded by wall_building.mission.params.load_mission_params (every key validated, unknown keys
+# refused).  Units: m, s, rad, kg.  Heights "GPS z" are body-origin heights in the GPS frame (above
+# the ground); "BRICK z" are in the BRICK estimator's frame (the UAV's height above the tracked
+# brick's centre, the detector's eq. 7 origin, src/vision/brick_relative_pose.cpp).
+
+strategy:
+  uav2_waits: false          # true: the paper's strategy (Sec. 4.1): UAV2 waits in S4 until UAV1 and
+                             # UAV3 have landed or stopped responding; false (default, issue 7): all
+                             # three build at once
+  scanner: uav1              # the UAV that scans the arena (S5) and shares the map (Sec. 4.1)
+  scan: true                 # false: no scanning flight; the map comes from the port (a given or
+                             # saved map, e.g. a restart or a test with the ground-truth map)
+  max_items: 0               # [-] bricks of the plan handled (0 = all; >0 shortens a trial for tests)
+  wait_start: true           # S1 waits for the start signal of the port (false: start at once)
+
+timing:
+  decision_period: 0.1       # [s] states decide at 10 Hz; chosen (detections at 20-30 Hz, paper
+                             # Sec. 6.1: servoing needs a fresh estimate, not a decision each frame)
+  takeoff_timeout: 30.0      # [s] S2: the UAV must be FLYING after this; chosen (take-off ~8 s)
+  goto_speed_estimate: 2.0   # [m/s] used only for timeouts of transfer flights (timeout =
+                             # distance / this + goto_margin); the medium constraints fly 2-3 m/s
+  goto_margin: 20.0          # [s] chosen
+  land_timeout: 120.0        # [s] S8 landing at home; chosen
+  odom_timeout: 1.0          # [s] no odometry this long = lost estimator: hard failure (Sec. 4.1)
+  map_timeout: 0.0           # [s] S3 waits this long for the map (0 = forever)
+
+check:                       # S9 check UAV (Sec. 4.1: sensors connected, battery ready-to-fly)
+  min_battery_voltage: 21.0  # [V] 6S pack, 3.5 V per cell; chosen (25.2 V full, sim battery model)
+  stream_timeout: 1.0        # [s] a camera / depth / altimeter stream older than this is dead; chosen
+
+safety:                      # hard failures: emergency landing where the UAV is (Sec. 4.1)
+  hard_tilt_error: 0.6       # [rad] attitude control error beyond which the UAV elands; chosen
+                             # (well above the 0.25 rad grasp abort)
+
+altitudes:
+  search_height: 2.0         # [m] GPS z of the first alignment above the stack (the detector's
+                             # "grasp approach at 2.0 m", issue 4); chosen
+  place_height: 3.5          # [m] GPS z of the fixed altitude above the channel (Sec. 6.4/7.2:
+                             # "flies to the fixed altitude above the mapped position"): the
+                             # 1.7 m wall + 1.8 m so the whole 4 m channel fits the depth image
+  wait_offset: 3.0           # [m] the wait position is this far beside the channel, toward the
+                             # stack (Sec. 4.1 "designated wait position next to wall"); chosen
+  arrive_tolerance: 0.3      # [m] a transfer flight has arrived within this; chosen
+
+grasp:                       # S10, Fig. 16, Sec. 6.4
+  align_tolerance: 0.2       # [m] first (GPS) alignment with the brick (Sec. 6.4)
+  align_heading_tolerance: 0.2   # [rad] body x along the brick (the legs straddle it, uav_frames.yaml); chosen
+  descend_height: 0.8        # [m] GPS z of the end of the GPS descent (Sec. 6.4)
+  break_distance: 0.3        # [m] horizontal error that breaks the alignment during the descent; chosen
+                             # (> the 0.2 m criterion so noise does not break it)
+  lost_timeout: 1.0          # [s] no detection of the brick this long breaks the alignment; chosen
+  max_alignment_failures: 2  # [-] broken alignments before the brick is abandoned and banned (Sec. 6.4)
+  detection_timeout: 5.0     # [s] no brick of the wanted colour seen: the grasp fails (ban); chosen
+  search_radius: 2.5         # [m] a detection counts when this close to the grasp position; chosen
+                             # (a stack part is 8/3 m long, Sec. 4.2)
+  brick_align_tolerance: 0.03   # [m] second (BRICK) alignment, initial criterion (Sec. 6.4)
+  brick_align_relax: 0.01    # [m/s] the criterion grows with time (Sec. 6.4 "relaxes with time"); chosen
+  brick_align_max: 0.10      # [m] ... up to this; chosen (half the 0.20 m brick width)
+  brick_align_timeout: 20.0  # [s] chosen
+  touch_height: 0.43         # [m] BRICK z where the magnet face meets the plate: 0.10 (half the
+                             # 0.20 m brick) + 0.006 (plate) + 0.32 (gripper face, uav_frames.yaml)
+  descend_overshoot: 0.12    # [m] the descent reference goes this far below the touch height (the
+                             # 0.05 m spring is compressed before the legs reach the ground); chosen
+  descend_speed: 0.25        # [m/s] (Sec. 8.5); flown with the 'slow' constraint set
+  grasp_constraints: slow    # control.yaml set for grasping and placing (0.25 m/s descent)
+  transfer_constraints: medium   # control.yaml set for transfer flights
+  mass_drop_factor: 0.75     # [-] estimated mass below this x nominal without the Hall sensors:
+                             # the weight rests on the brick, the magnet did not attach (Sec. 6.3); chosen
+  grasp_tilt_abort: 0.25     # [rad] attitude error growth during the descent: landing gear on the
+                             # ground (Sec. 6.3); chosen
+  bottom_timeout: 2.0        # [s] at the bottom of the descent without a grasp: abort; chosen
+  max_grasp_attempts: 3      # [-] magnet descents per brick before the grasp fails (Sec. 6.3 "aborted
+                             # and repeated"); chosen
+  ascend_height: 1.5         # [m] BRICK z of the ascent after a grasp or an abort; chosen
+  hall_confirm_time: 0.3     # [s] the Hall sensors must hold this long; chosen
+
+place:                       # S12, Fig. 19, Sec. 7.2
+  align_tolerance: 0.10      # [m] horizontal alignment with the place spot; chosen (the channel
+                             # mouth is 0.39 m for a 0.20 m brick, arena constants)
+  spot_timeout: 8.0          # [s] no complete spot this long: the mapped place position is used; chosen
+  align_timeout: 30.0        # [s] chosen
+  release_gap: 0.05          # [m] brick bottom above the layer surface at release; chosen
+  carried_drop: 0.526        # [m] body origin above the carried brick's bottom: 0.32 (gripper face)
+                             # + 0.006 (plate) + 0.20 (brick height)
+  release_wait: 1.0          # [s] after the magnet is off; chosen
+  check_timeout: 3.0         # [s] place detection after the release; chosen
+  moved_fraction: 0.5        # [-] the free spot must move by this x the brick length after a good
+                             # placement; chosen
+
+team:                        # area locks (docs/mission.md "Sharing the arena")
+  lock_radius: 3.0           # [m] two UAVs never work below their transit altitude closer than
+                             # this (horizontally); chosen (> 2 x the 0.65 m frame + GPS drift)
+  lock_timeout: 60.0         # [s] waiting longer fails the grasp / placing attempt softly; chosen
+  low_margin: 0.5            # [m] a peer more than this below its transit altitude is "working low"

@@ -1,0 +1,209 @@
+"""Shared pieces of the mission's SMACH states (ROS-free): the context every state holds, the
+status (active state path and counters) and the base state with its decision loop.
+
+Every state runs a loop at ``timing.decision_period``: read the port, decide, command, then
+``MissionContext.tick()`` (publishes the status, lets time pass).  Two outcomes exist in every
+state besides its own: ``preempted`` (the port asks to stop, or SMACH preemption) and
+``hard_failure`` (paper Sec. 4.1: lost estimator, attitude error beyond limits, a crashed or
+emergency-landing UAV), after which the top machine lands where the UAV is.
+"""
+import math
+
+from .smach_compat import smach
+
+PREEMPTED, HARD = 'preempted', 'hard_failure'
+COUNTERS = ('grasps_tried', 'grasped', 'placed', 'dropped', 'bounced', 'grasp_aborts',
+            'alignment_failures', 'abandoned')
+
+
+class MissionStatus:
+    """Active state path (e.g. ``S10_GRASPING/DESCEND_GPS``), its entry time, counters, the
+    current brick and the last notable message."""
+
+    def __init__(self):
+        self.path = ''
+        self.since = 0.0
+        self.counters = {k: 0 for k in COUNTERS}
+        self.item = ''
+        self.message = ''
+        self.history = []            # [(t, path)], bounded
+
+    def enter(self, path, t):
+        self.path, self.since = path, t
+        self.history.append((t, path))
+        del self.history[:-500]
+
+    def count(self, key, n=1):
+        self.counters[key] += n
+
+    @property
+    def top(self):
+        """Top-level state name (S1_PREPARE ... S12_PLACING, LANDED, ...)."""
+        return self.path.split('/')[0]
+
+
+class MissionContext:
+    """What every state shares: the port, the parameters, the UAV's name and index, the plan
+    (set by S6), the brick being handled and the status."""
+
+    def __init__(self, port, params, uav_names=('uav1', 'uav2', 'uav3'), split_params=None,
+                 plan_state_kw=None, plan_path=None, log=None):
+        self.port, self.p = port, params
+        self.name = port.name
+        self.uav_names = tuple(uav_names)
+        if self.name not in self.uav_names:
+            raise ValueError('mission: UAV %r is not one of %r' % (self.name, self.uav_names))
+        self.index = self.uav_names.index(self.name)
+        self.split_params = split_params
+        self.plan_state_kw = dict(plan_state_kw or {})
+        self.plan_path = plan_path
+        self.team_plan = None
+        self.plan = None             # UavPlan
+        self.plan_state = None       # PlanState
+        self.item = None             # PlanItem being handled
+        self.grasp_target = None     # planning.plan_state.GraspTarget
+        self.target = None           # (3,) world: current grasp / place position (shared)
+        self.predicted = None        # (dt, [(pos, heading)]) of the last reference
+        self.status = MissionStatus()
+        self.log = log or (lambda level, text: None)
+        self.home = None             # (3,) GPS frame: where the UAV took off
+        self.last_odom_t = None
+
+    # --- time ---------------------------------------------------------------------------------
+    def tick(self):
+        """Publish the status and let one decision period pass."""
+        port = self.port
+        prog = None
+        if self.plan_state is not None:
+            prog = dict(self.plan_state.progress(), channel=self.plan.channel)
+        port.publish(self.status, self.target, prog, self.predicted)
+        port.sleep(self.p.timing.decision_period)
+
+    def info(self, text):
+        self.status.message = text
+        self.log('info', '%s: %s' % (self.name, text))
+
+    def warn(self, text):
+        self.status.message = text
+        self.log('warn', '%s: %s' % (self.name, text))
+
+    # --- checks -------------------------------------------------------------------------------
+    def hard_failure(self):
+        """Reason for an emergency landing now, or None."""
+        port, p = self.port, self.p
+        st = port.uav_status()
+        if st is not None and st.state in ('CRASHED', 'ELAND'):
+            return 'UAV state %s' % st.state
+        od = port.odometry()
+        now = port.now()
+        if od is not None:
+            self.last_odom_t = od.stamp
+        if st is not None and st.state != 'LANDED':
+            age = math.inf if self.last_odom_t is None else now - self.last_odom_t
+            if age > p.timing.odom_timeout:
+                return 'lost estimator: no odometry for %.1f s' % age
+        tilt = port.tilt_error()
+        if tilt is not None and tilt > p.safety.hard_tilt_error:
+            return 'attitude error %.2f rad > %.2f rad' % (tilt, p.safety.hard_tilt_error)
+        return None
+
+    def goto(self, position, heading):
+        """Command a reference (active frame) and remember the predicted straight-line path."""
+        ok, msg = self.port.goto(tuple(float(v) for v in position), float(heading))
+        if ok:
+            od = self.port.odometry()
+            if od is not None:
+                self.predicted = _straight(od.position, position, heading,
+                                           self.p.timing.goto_speed_estimate)
+        else:
+            self.warn('goto refused: %s' % msg)
+        return ok, msg
+
+    def arrived(self, position, tol=None):
+        """The estimate is within tol (default altitudes.arrive_tolerance) of position and the
+        controller has no goal left."""
+        od, st = self.port.odometry(), self.port.uav_status()
+        if od is None or st is None:
+            return False
+        tol = self.p.altitudes.arrive_tolerance if tol is None else tol
+        return dist3(od.position, position) < tol and not st.has_goal
+
+    def flight_timeout(self, position):
+        od = self.port.odometry()
+        d = 0.0 if od is None else dist3(od.position, position)
+        return d / self.p.timing.goto_speed_estimate + self.p.timing.goto_margin
+
+    def transit_altitude(self):
+        if self.plan is not None:
+            return self.plan.altitude
+        alts = getattr(self.split_params, 'altitudes', (3.0, 4.0, 5.0))
+        return float(alts[self.index])
+
+
+class MissionState(smach.State):
+    """Base of every mission state: ``outcomes`` + preempted + hard_failure; ``path`` is set by the
+    machine builder; subclasses implement :meth:`run` (not execute)."""
+
+    def __init__(self, ctx, outcomes):
+        smach.State.__init__(self, outcomes=list(outcomes) + [PREEMPTED, HARD])
+        self.ctx = ctx
+        self.path = type(self).__name__
+
+    def execute(self, userdata):
+        ctx = self.ctx
+        ctx.status.enter(self.path, ctx.port.now())
+        return self.run()
+
+    def run(self):
+        raise NotImplementedError
+
+    def interrupted(self):
+        """PREEMPTED / HARD when the state must stop now, else None."""
+        if self.preempt_requested() or self.ctx.port.shutdown_requested():
+            self.service_preempt()
+            return PREEMPTED
+        why = self.ctx.hard_failure()
+        if why:
+            self.ctx.warn('hard failure in %s: %s' % (self.path, why))
+            return HARD
+        return None
+
+    def wait(self, cond, timeout, on_timeout):
+        """Tick until cond() is truthy (returns None) or timeout [s] (returns on_timeout);
+        PREEMPTED / HARD as :meth:`interrupted`."""
+        t0 = self.ctx.port.now()
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if cond():
+                return None
+            if timeout is not None and self.ctx.port.now() - t0 > timeout:
+                return on_timeout
+            self.ctx.tick()
+
+
+def dist2(a, b):
+    return math.hypot(a[0] - b[0], a[1] - b[1])
+
+
+def dist3(a, b):
+    return math.sqrt((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2)
+
+
+def wrap(a):
+    return math.remainder(a, 2.0 * math.pi)
+
+
+def closest_axis_heading(brick_heading, current):
+    """The heading along the brick's axis (brick_heading or +pi) closest to ``current`` [rad]."""
+    a = wrap(brick_heading)
+    b = wrap(brick_heading + math.pi)
+    return a if abs(wrap(a - current)) <= abs(wrap(b - current)) else b
+
+
+def _straight(a, b, heading, speed, dt=0.5, max_points=50):
+    d = dist3(a, b)
+    n = max(2, min(max_points, int(d / (speed * dt)) + 2))
+    pts = [(tuple(a[i] + (b[i] - a[i]) * k / (n - 1) for i in range(3)), heading) for k in range(n)]
+    return (max(dt, d / speed / (n - 1)) if d > 0 else dt, pts)

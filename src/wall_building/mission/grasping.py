@@ -1,0 +1,351 @@
+"""The grasping sub-machine, state S10 of the mission (paper Sec. 6.2-6.4, Fig. 16), ROS-free.
+
+    FLY_TO_GRASP -> AREA_LOCK -> ALIGN_GPS -> DESCEND_GPS -> ALIGN_BRICK -> DESCEND_MAGNET
+        -> ASCEND -> grasped
+
+* FLY_TO_GRASP: the mapped grasp position of the brick's colour in the UAV's stack part, at the
+  transit altitude; the detector is set to GRASP that colour.
+* ALIGN_GPS (GPS): down to ``search_height`` above the closest detected brick of the colour, body x
+  along the brick, until within ``align_tolerance`` (0.2 m).
+* DESCEND_GPS (GPS): slowly to ``descend_height`` (0.8 m) following the detection.  A detection lost
+  for ``lost_timeout`` or farther than ``break_distance`` breaks the alignment -> REALIGN: ascend to
+  the search height and align again; after ``max_alignment_failures`` (2) broken alignments the
+  brick is abandoned and its location banned (PlanState.report_grasp).  At 0.8 m the estimator is
+  switched to BRICK (visual servoing: the UAV pose in the brick frame, eq. 6-7).
+* ALIGN_BRICK (BRICK): over the brick's origin with a criterion of 3 cm that relaxes with time.
+* DESCEND_MAGNET (BRICK): magnet on, down at 0.25 m/s (the 'slow' constraints) to below the touch
+  height; the Hall sensors confirm the grasp.  A mass-estimate drop without Hall (the weight rests
+  on the brick: the magnet did not attach) or a growing attitude error (the landing gear on the
+  ground, Sec. 6.3), or the bottom reached without a grasp, aborts: magnet off, ascend, align
+  again, at most ``max_grasp_attempts`` descents.
+* ASCEND: up in the BRICK frame, back to GPS, up to the transit altitude.
+Failures go through RECOVER (magnet off, GPS, transit altitude) and end 'failed' (or 'abandoned').
+"""
+import math
+
+from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2, wrap
+from .common_states import AreaLock
+from .port import BRICK, DET_GRASP, DET_OFF, GPS
+from .smach_compat import smach
+
+BRICK_TYPE = {'RED': 1, 'GREEN': 2, 'BLUE': 3, 'ORANGE': 4}
+
+
+class _GraspState(MissionState):
+    def fresh_brick(self, max_age):
+        """The latest detection if younger than max_age [s] and within search_radius of the grasp
+        target, else None."""
+        ctx = self.ctx
+        b = ctx.port.brick()
+        if b is None or ctx.port.now() - b.stamp > max_age:
+            return None
+        t = ctx.grasp_target
+        if t is not None and math.hypot(b.position[0] - t.x, b.position[1] - t.y) > \
+                ctx.p.grasp.search_radius:
+            return None
+        return b
+
+    def follow(self, xy, z, heading, last):
+        """goto (xy, z, heading) unless it differs from the last command by < 2 cm / 0.05 rad."""
+        cmd = (float(xy[0]), float(xy[1]), float(z), float(heading))
+        if last is not None and math.hypot(cmd[0] - last[0], cmd[1] - last[1]) < 0.02 and \
+                abs(cmd[2] - last[2]) < 0.02 and abs(wrap(cmd[3] - last[3])) < 0.05:
+            return last
+        ok, _ = self.ctx.goto(cmd[:3], cmd[3])
+        return cmd if ok else last
+
+
+class FlyToGrasp(_GraspState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['arrived', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, p = ctx.port, ctx.p
+        ctx.grasp = {'alignment_failures': 0, 'attempts': 0}
+        ctx.status.count('grasps_tried')
+        t = ctx.grasp_target = ctx.plan_state.grasp_target(ctx.item, port.now())
+        if t is None:
+            ctx.warn('no grasp position for %s' % ctx.item.colour)
+            return 'failed'
+        ctx.target = (t.x, t.y, 0.0)
+        port.set_constraints(p.grasp.transfer_constraints)
+        port.set_detector(DET_GRASP, colour=BRICK_TYPE[ctx.item.colour])
+        goal = (t.x, t.y, ctx.transit_altitude())
+        od = port.odometry()
+        heading = t.heading if od is None else closest_axis_heading(t.heading, od.heading)
+        ok, msg = ctx.goto(goal, heading)
+        if not ok:
+            return 'failed'
+        ctx.info('S10: %s to grasp %s at (%.2f, %.2f)' % (ctx.item.id, t.colour, t.x, t.y))
+        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), 'failed')
+        return r or 'arrived'
+
+
+class AlignGps(_GraspState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['aligned', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, g = ctx.port, ctx.p.grasp
+        port.set_constraints(g.transfer_constraints)
+        z = ctx.p.altitudes.search_height
+        last, t_seen = None, port.now()
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            od, b = port.odometry(), self.fresh_brick(g.lost_timeout)
+            if b is not None:
+                t_seen = port.now()
+                h = closest_axis_heading(b.heading, od.heading)
+                last = self.follow(b.position, z, h, last)
+                if dist2(od.position, b.position) < g.align_tolerance and \
+                        abs(wrap(od.heading - h)) < g.align_heading_tolerance and \
+                        abs(od.position[2] - z) < 0.3:
+                    return 'aligned'
+            elif last is None and port.now() - t_seen < g.detection_timeout:
+                # nothing seen yet: come down to the search height over the grasp position
+                t = ctx.grasp_target
+                last = self.follow((t.x, t.y), z, od.heading, last)
+            if port.now() - t_seen > g.detection_timeout:
+                ctx.warn('no %s brick seen for %.0f s' % (ctx.item.colour, g.detection_timeout))
+                return 'failed'
+            ctx.tick()
+
+
+class DescendGps(_GraspState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['reached', 'broken'])
+
+    def run(self):
+        ctx = self.ctx
+        port, g = ctx.port, ctx.p.grasp
+        port.set_constraints(g.grasp_constraints)
+        last = None
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            od, b = port.odometry(), self.fresh_brick(g.lost_timeout)
+            if b is None:
+                ctx.warn('alignment broken: brick not seen for %.1f s' % g.lost_timeout)
+                return 'broken'
+            e = dist2(od.position, b.position)
+            if e > g.break_distance:
+                ctx.warn('alignment broken: %.2f m off the brick' % e)
+                return 'broken'
+            h = closest_axis_heading(b.heading, od.heading)
+            last = self.follow(b.position, g.descend_height, h, last)
+            if od.position[2] < g.descend_height + 0.05 and e < g.align_tolerance:
+                ok, msg = port.set_estimator(BRICK)
+                if not ok:
+                    ctx.warn('alignment broken: BRICK estimator refused (%s)' % msg)
+                    return 'broken'
+                return 'reached'
+            ctx.tick()
+
+
+class Realign(_GraspState):
+    """A broken alignment: back to GPS, up to the search height; 'retry' or 'abandoned'."""
+
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['retry', 'abandoned'])
+
+    def run(self):
+        ctx = self.ctx
+        port, g = ctx.port, ctx.p.grasp
+        port.set_magnet(False)
+        port.set_estimator(GPS)
+        ctx.grasp['alignment_failures'] += 1
+        ctx.status.count('alignment_failures')
+        if ctx.grasp['alignment_failures'] >= g.max_alignment_failures:
+            return 'abandoned'
+        od = port.odometry()
+        goal = (od.position[0], od.position[1], ctx.p.altitudes.search_height)
+        ctx.goto(goal, od.heading)
+        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+        return r or 'retry'
+
+
+class AlignBrick(_GraspState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['aligned', 'lost'])
+
+    def run(self):
+        ctx = self.ctx
+        port, g = ctx.port, ctx.p.grasp
+        port.set_constraints(g.grasp_constraints)
+        od = port.odometry()
+        if od is None or od.frame != BRICK:
+            return 'lost'
+        z = max(od.position[2], g.touch_height + 0.2)
+        h = closest_axis_heading(0.0, od.heading)
+        t0 = port.now()
+        ctx.goto((0.0, 0.0, z), h)
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            od = port.odometry()
+            if od.frame != BRICK:
+                ctx.warn('BRICK estimator lost during the alignment')
+                return 'lost'
+            el = port.now() - t0
+            tol = min(g.brick_align_max, g.brick_align_tolerance + g.brick_align_relax * el)
+            if math.hypot(od.position[0], od.position[1]) < tol and \
+                    abs(wrap(od.heading - h)) < g.align_heading_tolerance:
+                return 'aligned'
+            if el > g.brick_align_timeout:
+                ctx.warn('BRICK alignment not reached in %.0f s' % g.brick_align_timeout)
+                return 'lost'
+            ctx.tick()
+
+
+class DescendMagnet(_GraspState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['gripped', 'retry', 'failed', 'lost'])
+
+    def run(self):
+        ctx = self.ctx
+        port, g = ctx.port, ctx.p.grasp
+        ctx.grasp['attempts'] += 1
+        port.set_constraints(g.grasp_constraints)
+        port.set_magnet(True)
+        od = port.odometry()
+        bottom = g.touch_height - g.descend_overshoot
+        h = closest_axis_heading(0.0, od.heading)
+        ctx.goto((0.0, 0.0, bottom), h)
+        t_hall, t_bottom, why = None, None, None
+        tilt0 = port.tilt_error() or 0.0
+        while why is None:
+            r = self.interrupted()
+            if r:
+                port.set_magnet(False)
+                return r
+            od, gr, now = port.odometry(), port.gripper(), port.now()
+            if od.frame != BRICK:
+                why = 'lost'
+                break
+            if gr is not None and any(gr.hall):
+                t_hall = now if t_hall is None else t_hall
+                if now - t_hall >= g.hall_confirm_time:
+                    return 'gripped'
+            else:
+                t_hall = None
+                m = port.mass()
+                tilt = port.tilt_error()
+                if m is not None and m[0] < g.mass_drop_factor * m[1]:
+                    why = 'mass dropped to %.2f kg (nominal %.2f): the magnet did not attach' % m
+                elif tilt is not None and tilt - tilt0 > g.grasp_tilt_abort:
+                    why = 'attitude error %.2f rad: landing gear on the ground' % tilt
+                elif od.position[2] < bottom + 0.03:
+                    t_bottom = now if t_bottom is None else t_bottom
+                    if now - t_bottom > g.bottom_timeout:
+                        why = 'bottom of the descent reached without a grasp'
+            ctx.tick()
+        port.set_magnet(False)
+        if why == 'lost':
+            ctx.warn('BRICK estimator lost during the descent')
+            return 'lost'
+        ctx.status.count('grasp_aborts')
+        ctx.warn('grasp aborted (%s)' % why)
+        goal = (0.0, 0.0, g.ascend_height)
+        port.set_constraints(g.transfer_constraints)
+        ctx.goto(goal, h)
+        r = self.wait(lambda: ctx.arrived(goal, 0.15), 15.0, None)
+        if r:
+            return r
+        if port.odometry().frame != BRICK:
+            return 'lost'
+        return 'retry' if ctx.grasp['attempts'] < g.max_grasp_attempts else 'failed'
+
+
+class Ascend(_GraspState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['grasped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, g = ctx.port, ctx.p.grasp
+        port.set_constraints(g.grasp_constraints)
+        od = port.odometry()
+        if od.frame == BRICK:
+            goal = (0.0, 0.0, g.ascend_height)
+            ctx.goto(goal, od.heading)
+            r = self.wait(lambda: ctx.arrived(goal, 0.15) or port.odometry().frame != BRICK,
+                          15.0, None)
+            if r:
+                return r
+        port.set_estimator(GPS)
+        port.set_constraints(g.transfer_constraints)
+        od = port.odometry()
+        goal = (od.position[0], od.position[1], ctx.transit_altitude())
+        ctx.goto(goal, od.heading)
+        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+        if r:
+            return r
+        gr = port.gripper()
+        if gr is None or not any(gr.hall):
+            ctx.warn('brick lost while ascending')
+            ctx.status.count('dropped')
+            return 'failed'
+        ctx.status.count('grasped')
+        ctx.plan_state.report_grasp(ctx.item.id, True, port.now(), ctx.grasp_target.index)
+        port.set_detector(DET_OFF)
+        ctx.info('S10: grasped %s' % ctx.item.id)
+        return 'grasped'
+
+
+class Recover(_GraspState):
+    """After a failed or abandoned grasp: magnet off, GPS, transit altitude; report to the plan
+    (the candidate is banned, PlanState.report_grasp)."""
+
+    def __init__(self, ctx, outcome):
+        MissionState.__init__(self, ctx, [outcome])
+        self.outcome = outcome
+
+    def run(self):
+        ctx = self.ctx
+        port = ctx.port
+        port.set_magnet(False)
+        port.set_estimator(GPS)
+        port.set_constraints(ctx.p.grasp.transfer_constraints)
+        port.set_detector(DET_OFF)
+        if self.outcome == 'abandoned':
+            ctx.status.count('abandoned')
+        t = ctx.grasp_target
+        if t is not None:
+            ctx.plan_state.report_grasp(ctx.item.id, False, port.now(), t.index)
+        ctx.warn('S10: grasp of %s %s' % (ctx.item.id, self.outcome))
+        od = port.odometry()
+        goal = (od.position[0], od.position[1], ctx.transit_altitude())
+        ctx.goto(goal, od.heading)
+        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+        return r if r else self.outcome
+
+
+def grasping_machine(ctx, prefix='S10_GRASPING'):
+    """The S10 StateMachine: outcomes grasped, failed, abandoned, hard_failure, preempted."""
+    sm = smach.StateMachine(outcomes=['grasped', 'failed', 'abandoned', HARD, PREEMPTED])
+    end = {HARD: HARD, PREEMPTED: PREEMPTED}
+
+    def add(label, state, transitions):
+        state.path = '%s/%s' % (prefix, label)
+        trans = dict(end, **transitions)
+        own = state.get_registered_outcomes()
+        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    with sm:
+        add('FLY_TO_GRASP', FlyToGrasp(ctx), {'arrived': 'AREA_LOCK', 'failed': 'RECOVER_FAILED'})
+        add('AREA_LOCK', AreaLock(ctx), {'free': 'ALIGN_GPS', 'failed': 'RECOVER_FAILED'})
+        add('ALIGN_GPS', AlignGps(ctx), {'aligned': 'DESCEND_GPS', 'failed': 'RECOVER_FAILED'})
+        add('DESCEND_GPS', DescendGps(ctx), {'reached': 'ALIGN_BRICK', 'broken': 'REALIGN'})
+        add('REALIGN', Realign(ctx), {'retry': 'ALIGN_GPS', 'abandoned': 'RECOVER_ABANDONED'})
+        add('ALIGN_BRICK', AlignBrick(ctx), {'aligned': 'DESCEND_MAGNET', 'lost': 'REALIGN'})
+        add('DESCEND_MAGNET', DescendMagnet(ctx), {'gripped': 'ASCEND', 'retry': 'ALIGN_BRICK',
+                                                   'failed': 'RECOVER_FAILED', 'lost': 'REALIGN'})
+        add('ASCEND', Ascend(ctx), {'grasped': 'grasped', 'failed': 'RECOVER_FAILED'})
+        add('RECOVER_FAILED', Recover(ctx, 'failed'), {'failed': 'failed'})
+        add('RECOVER_ABANDONED', Recover(ctx, 'abandoned'), {'abandoned': 'abandoned'})
+    return sm

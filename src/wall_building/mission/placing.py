@@ -1,0 +1,287 @@
+"""The placing sub-machine, state S12 of the mission (paper Sec. 7.2, Fig. 19), ROS-free.
+
+    FLY_TO_WAIT -> AREA_LOCK -> ABOVE_CHANNEL -> ALIGN -> DESCEND -> RELEASE -> CHECK -> placed
+
+* FLY_TO_WAIT: at the transit altitude, heading along the flight direction (the brick, held with
+  its long axis along body x, then meets the air end-on: the least drag), to the wait position
+  ``wait_offset`` beside the brick's place on the channel, on the side of the UAV.
+* ABOVE_CHANNEL: to ``place_height`` above the planned place, heading along the channel (the
+  brick's long axis along the channel); the detector is set to PLACE (channel, layer, carried).
+* ALIGN: move to the place spot of the detector; while the channel's left end is not in view the
+  spot is the leftmost visible wall point (move left, Sec. 7.1).  Without a complete spot for
+  ``spot_timeout`` the planned place position (from the map) is used.
+* DESCEND: down to the release height (brick bottom ``release_gap`` above the layer surface)
+  aiming at the spot.
+* RELEASE: magnet off; CHECK: climb back and confirm with place detection that the free spot
+  moved on by about a brick length (the brick stayed); else it bounced: 'bad_place'.
+The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failure: the brick is
+let go at the wait position beside the wall and the UAV goes for a fresh one ('failed'; Sec. 7.2:
+"the held brick is dropped and the UAV continues above the brick area").
+"""
+import math
+
+from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2
+from .common_states import AreaLock
+from .grasping import BRICK_TYPE
+from .port import DET_OFF, DET_PLACE
+from .smach_compat import smach
+
+
+class _PlaceState(MissionState):
+    def holding(self):
+        g = self.ctx.port.gripper()
+        return g is not None and any(g.hall)
+
+    def dropped(self):
+        """Count and report a brick lost before its release; returns 'dropped'."""
+        ctx = self.ctx
+        ctx.status.count('dropped')
+        ctx.warn('S12: %s dropped before its release' % ctx.item.id)
+        ctx.port.set_magnet(False)
+        ctx.plan_state.report_place(ctx.item.id, False)
+        return 'dropped'
+
+    def fly(self, goal, heading, tol=None, watch=True):
+        """goto and wait for arrival; None, 'dropped', 'failed' or PREEMPTED / HARD."""
+        ctx = self.ctx
+        ok, _ = ctx.goto(goal, heading)
+        if not ok:
+            return 'failed'
+        t0, timeout = ctx.port.now(), ctx.flight_timeout(goal)
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if watch and not self.holding():
+                return self.dropped()
+            if ctx.arrived(goal, tol):
+                return None
+            if ctx.port.now() - t0 > timeout:
+                return 'failed'
+            ctx.tick()
+
+
+def wait_position(item, uav_xy, offset):
+    """(x, y) ``offset`` [m] beside the item's place, perpendicular to the channel, on the side of
+    ``uav_xy``."""
+    c, s = math.cos(item.place_heading), math.sin(item.place_heading)
+    nx, ny = -s, c
+    side = 1.0 if (uav_xy[0] - item.place[0]) * nx + (uav_xy[1] - item.place[1]) * ny >= 0 else -1.0
+    return (item.place[0] + side * offset * nx, item.place[1] + side * offset * ny)
+
+
+class FlyToWait(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['arrived', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, it = ctx.port, ctx.item
+        port.set_constraints(ctx.p.grasp.transfer_constraints)
+        od = port.odometry()
+        w = wait_position(it, od.position, ctx.p.altitudes.wait_offset)
+        ctx.place = {'wait': w}
+        ctx.target = (it.place[0], it.place[1], it.place[2])
+        goal = (w[0], w[1], ctx.transit_altitude())
+        heading = math.atan2(w[1] - od.position[1], w[0] - od.position[0]) \
+            if dist2(w, od.position) > 1.0 else od.heading
+        ctx.info('S12: %s to the wait position (%.1f, %.1f)' % (it.id, w[0], w[1]))
+        return self.fly(goal, heading) or 'arrived'
+
+
+class AboveChannel(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['above', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, it = ctx.port, ctx.item
+        port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer,
+                          carried=BRICK_TYPE[it.colour])
+        port.set_constraints(ctx.p.grasp.grasp_constraints)
+        od = port.odometry()
+        h = closest_axis_heading(it.place_heading, od.heading)
+        ctx.place['heading'] = h
+        goal = (it.place[0], it.place[1], ctx.p.altitudes.place_height)
+        return self.fly(goal, h) or 'above'
+
+
+class AlignPlace(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['aligned', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        z, h = ctx.p.altitudes.place_height, ctx.place['heading']
+        t0 = t_complete = port.now()
+        last = None
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if not self.holding():
+                return self.dropped()
+            od, s, now = port.odometry(), port.place_spot(), port.now()
+            fresh = s is not None and now - s.stamp < 1.0
+            if fresh and s.complete:
+                t_complete = now
+                goal = (s.position[0], s.position[1], z)
+                if dist2(od.position, goal) < pp.align_tolerance:
+                    ctx.place['spot'] = (s.position[0], s.position[1])
+                    return 'aligned'
+            elif fresh:
+                goal = (s.position[0], s.position[1], z)     # the left end is not in view
+            elif now - t_complete > pp.spot_timeout:
+                ctx.warn('S12: no place spot for %.0f s: the mapped place is used' % pp.spot_timeout)
+                ctx.place['spot'] = (it.place[0], it.place[1])
+                return 'aligned'
+            else:
+                goal = last
+            if goal is not None and (last is None or dist2(goal, last) > 0.03):
+                if ctx.goto(goal, h)[0]:
+                    last = goal
+            if now - t0 > pp.align_timeout:
+                ctx.warn('S12: alignment with the channel not reached in %.0f s' % pp.align_timeout)
+                return 'failed'
+            ctx.tick()
+
+
+class DescendPlace(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['reached', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        surface = it.place[2] - 0.1                   # layer surface: place z is the brick centre
+        z = surface + pp.release_gap + pp.carried_drop
+        ctx.place['release_z'] = z
+        spot = ctx.place['spot']
+        h = ctx.place['heading']
+        goal = (spot[0], spot[1], z)
+        ctx.goto(goal, h)
+        t0 = port.now()
+        mean, t_last = list(spot), port.now()
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if not self.holding():
+                return self.dropped()
+            s, od, now = port.place_spot(), port.odometry(), port.now()
+            if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
+                t_last = s.stamp
+                for i in (0, 1):                      # low-pass: the spot is noisy frame to frame
+                    mean[i] += 0.2 * (s.position[i] - mean[i])
+                if dist2(mean, goal) > pp.align_tolerance * 0.5:
+                    goal = (mean[0], mean[1], z)
+                    ctx.place['spot'] = (mean[0], mean[1])
+                    ctx.goto(goal, h)
+            if abs(od.position[2] - z) < 0.05 and dist2(od.position, goal) < pp.align_tolerance:
+                return 'reached'
+            if now - t0 > ctx.flight_timeout(goal) + 10.0:
+                return 'failed'
+            ctx.tick()
+
+
+class Release(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['released'])
+
+    def run(self):
+        ctx = self.ctx
+        port = ctx.port
+        port.set_magnet(False)
+        t0 = port.now()
+        ctx.place['release_t'] = t0
+        r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
+        return r or 'released'
+
+
+class CheckPlace(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['placed', 'bad_place'])
+
+    def run(self):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        od = port.odometry()
+        goal = (od.position[0], od.position[1], ctx.p.altitudes.place_height)
+        ctx.goto(goal, ctx.place['heading'])
+        spot, t_rel = ctx.place['spot'], ctx.place['release_t']
+        verdict = [None]
+
+        def seen():
+            s = port.place_spot()
+            if s is None or not s.complete or s.stamp <= t_rel + pp.release_wait:
+                return False
+            c, sn = math.cos(it.place_heading), math.sin(it.place_heading)
+            moved = (s.position[0] - spot[0]) * c + (s.position[1] - spot[1]) * sn
+            verdict[0] = moved >= pp.moved_fraction * it.length
+            return ctx.arrived(goal, 0.3)
+        r = self.wait(seen, pp.check_timeout + ctx.flight_timeout(goal), 'timeout')
+        if r in (PREEMPTED, HARD):
+            return r
+        port.set_detector(DET_OFF)
+        ctx.target = None
+        if verdict[0] is False:
+            ctx.status.count('bounced')
+            ctx.warn('S12: %s did not stay on the wall (the free spot did not move)' % it.id)
+            ctx.plan_state.report_place(it.id, False)
+            return 'bad_place'
+        if verdict[0] is None:
+            ctx.info('S12: no place spot after the release (layer full?): %s taken as placed'
+                     % it.id)
+        ctx.status.count('placed')
+        ctx.plan_state.report_place(it.id, True)
+        ctx.info('S12: placed %s' % it.id)
+        return 'placed'
+
+
+class Discard(_PlaceState):
+    """A placing failure with the brick still held: let it go at the wait position beside the
+    wall (not over the channel), report the brick to be planned again."""
+
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port = ctx.port
+        w = ctx.place.get('wait') if getattr(ctx, 'place', None) else None
+        if w is not None and self.holding():
+            od = port.odometry()
+            r = self.fly((w[0], w[1], ctx.transit_altitude()), od.heading, watch=False)
+            if r in (PREEMPTED, HARD):
+                return r
+        port.set_magnet(False)
+        port.set_detector(DET_OFF)
+        ctx.target = None
+        ctx.plan_state.report_place(ctx.item.id, False)
+        ctx.status.count('dropped')
+        ctx.warn('S12: placing %s failed: brick let go beside the wall' % ctx.item.id)
+        return 'failed'
+
+
+def placing_machine(ctx, prefix='S12_PLACING'):
+    """The S12 StateMachine: outcomes placed, dropped, bad_place, failed, hard_failure,
+    preempted."""
+    sm = smach.StateMachine(outcomes=['placed', 'dropped', 'bad_place', 'failed', HARD, PREEMPTED])
+    end = {HARD: HARD, PREEMPTED: PREEMPTED, 'dropped': 'dropped', 'failed': 'DISCARD'}
+
+    def add(label, state, transitions):
+        state.path = '%s/%s' % (prefix, label)
+        trans = dict(end, **transitions)
+        own = state.get_registered_outcomes()
+        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    with sm:
+        add('FLY_TO_WAIT', FlyToWait(ctx), {'arrived': 'AREA_LOCK'})
+        add('AREA_LOCK', AreaLock(ctx), {'free': 'ABOVE_CHANNEL'})
+        add('ABOVE_CHANNEL', AboveChannel(ctx), {'above': 'ALIGN'})
+        add('ALIGN', AlignPlace(ctx), {'aligned': 'DESCEND'})
+        add('DESCEND', DescendPlace(ctx), {'reached': 'RELEASE'})
+        add('RELEASE', Release(ctx), {'released': 'CHECK'})
+        add('CHECK', CheckPlace(ctx), {'placed': 'placed', 'bad_place': 'bad_place'})
+        add('DISCARD', Discard(ctx), {'failed': 'failed'})
+    return sm

@@ -1,0 +1,254 @@
+"""Test helper (not shipped): a MissionPort on the ROS-free simulator World as the plant.
+
+The detector is replaced by a model of its output built from ground truth plus noise at the
+detector's accuracy (issue 4 acceptance, src/vision bench ``bench_detect.py``: median position
+error <= 0.03 m at 2.0 and 0.8 m, heading <= 0.05 rad; place spot <= 0.05 m along the channel):
+a per-axis sigma of 0.025 m gives a median 2-D error of 0.029 m (Rayleigh median 1.18 sigma), the
+paper's measured spread (Sec. 8.2: 0.029 / 0.077 m, 0.077 rad) is of the same order.
+
+* GRASP mode: the tracked brick of the wanted colour (the closest RESTING one to the UAV at the
+  first detection, then the same brick, like the detector's tracker) while it is within the
+  fish-eye's view (horizontal distance < 1.5 x height above it + 0.5 m); its position in the GPS
+  frame (truth + the GPS error of the UAV: the detector places it with the GPS pose) and the UAV
+  pose in its frame (eq. 6-7, z above the brick centre) fed to the BRICK estimator at 20 Hz.
+* PLACE mode: the next free spot of the channel layer (after the ON_WALL bricks) when the
+  channel's left end is in the depth camera's view along the channel (0.95 x height above the
+  wall top: tan(87 deg / 2)), else the leftmost visible wall point (weight 0).
+Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing), ``blind(port)``
+(no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``.
+"""
+import math
+
+import numpy as np
+
+from wall_building.arena import constants as K
+from wall_building.mission.port import (BRICK, DET_GRASP, DET_OFF, DET_PLACE, BrickSeen, Gripper,
+                                        Health, MissionPort, Odom, PlaceSpot, UavStatus)
+from wall_building.planning.task_split import map_from_arena
+from wall_building.sim.world import World
+
+COLOURS = {1: 'RED', 2: 'GREEN', 3: 'BLUE', 4: 'ORANGE'}
+SIGMA_POS = 0.025       # [m] per axis (see the module docstring)
+SIGMA_HEADING = 0.04    # [rad]
+DETECT_PERIOD = 0.05    # [s] 20 Hz (the fish-eye rate, config/cameras.yaml)
+
+
+def wrap(a):
+    return math.remainder(a, 2 * math.pi)
+
+
+class SimPort(MissionPort):
+    def __init__(self, arena, name='uav1', seed=1, names=None, given_map=True, stop=None,
+                 time_limit=600.0):
+        names = names or [name]
+        self.arena = arena
+        self.world = World(arena, names, seed=seed)
+        self.name = name
+        self.uav = self.world.uavs[name]
+        self.env = self.world.env
+        self.rng = np.random.default_rng(seed + 1000)
+        self.map = map_from_arena(arena) if given_map else None
+        self.stop, self.time_limit = stop, time_limit
+        self.mode = (DET_OFF, 0, 0, 1, 0)
+        self.tracked = None           # brick id
+        self.eta = None               # eq. 6 memory
+        self._brick = self._spot = None
+        self._t_det = -math.inf
+        self.magnet_failures = 0
+        self.blind = None
+        self.drop = None
+        self.battery = None
+        self.published = []
+        self.commands = []
+        self.magnet_calls = 0
+        self.peers = {}
+
+    # --- time ---------------------------------------------------------------------------------
+    def now(self):
+        return self.world.t
+
+    def sleep(self, dt):
+        w = self.world
+        end = w.t + dt
+        while w.t < end - 1e-9:
+            w.step()
+            if w.t - self._t_det >= DETECT_PERIOD - 1e-9:
+                self._t_det = w.t
+                self._detect()
+            if self.drop is not None and self.drop(self):
+                self.env.set_magnet(self.name, False)
+                self.drop = None
+
+    def shutdown_requested(self):
+        return self.world.t > self.time_limit or (self.stop is not None and self.stop(self))
+
+    # --- reads --------------------------------------------------------------------------------
+    def odometry(self):
+        e = self.uav.estimate()
+        return Odom(tuple(e['position'].tolist()), tuple(e['velocity'].tolist()), e['heading'],
+                    e['frame'], self.world.t)
+
+    def uav_status(self):
+        d = self.uav.diagnostics()
+        return UavStatus(d['state'], d['flying_normally'], d['has_goal'], d['active_estimator'])
+
+    def gripper(self):
+        g = self.env.gripper_state(self.name)
+        return Gripper(g.magnet_on, tuple(g.hall), g.gripping)
+
+    def mass(self):
+        return self.uav.mass_estimate(), self.uav.nominal_mass
+
+    def tilt_error(self):
+        return float(self.uav.control_error()[1])
+
+    def brick(self):
+        return self._brick
+
+    def place_spot(self):
+        return self._spot
+
+    def health(self):
+        v = self.uav.battery_voltage() if self.battery is None else self.battery
+        return Health(0.0, 0.0, 0.0, True, v)
+
+    def arena_map(self):
+        return self.map
+
+    def arena_border(self):
+        return np.asarray(self.arena.border, float)
+
+    def team(self):
+        return dict(self.peers)
+
+    # --- commands -----------------------------------------------------------------------------
+    def _cmd(self, what, result):
+        self.commands.append((self.world.t, what, result[0]))
+        return result
+
+    def takeoff(self):
+        return self._cmd('takeoff', self.uav.takeoff())
+
+    def goto(self, position, heading):
+        return self._cmd('goto', self.uav.goto(np.asarray(position, float), heading))
+
+    def trajectory(self, dt, points):
+        return self._cmd('trajectory', self.uav.set_trajectory(dt, points))
+
+    def hover(self):
+        return self._cmd('hover', self.uav.hover())
+
+    def land_home(self):
+        return self._cmd('land_home', self.uav.land_home())
+
+    def eland(self):
+        return self._cmd('eland', self.uav.eland())
+
+    def set_magnet(self, on):
+        if on:
+            self.magnet_calls += 1
+            if self.magnet_calls <= self.magnet_failures:
+                return self._cmd('magnet_on_failed', (True, 'magnet on (faulty: nothing happens)'))
+        return self._cmd('magnet', self.env.set_magnet(self.name, on))
+
+    def set_estimator(self, name):
+        return self._cmd('estimator ' + name, self.uav.change_estimator(name))
+
+    def set_constraints(self, name):
+        return self._cmd('constraints', self.uav.set_constraints(name))
+
+    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0):
+        self.mode = (mode, colour, channel, layer, carried)
+        self.tracked, self.eta, self._brick, self._spot = None, None, None, None
+        return True, 'mode %d' % mode
+
+    def publish(self, status, target, plan_progress, predicted):
+        self.published.append((self.world.t, status.path, target))
+        del self.published[:-1000]
+
+    # --- the detector model -------------------------------------------------------------------
+    def _detect(self):
+        mode = self.mode[0]
+        if mode == DET_OFF or (self.blind is not None and self.blind(self)):
+            return
+        if mode == DET_GRASP:
+            self._detect_brick()
+        elif mode == DET_PLACE:
+            self._detect_place()
+
+    def _gps_offset(self):
+        p, _, h = self.uav.est.pose('GPS')
+        tr = self.uav.truth
+        R = tr.rotation
+        return np.asarray(p) - tr.position, wrap(h - math.atan2(R[1, 0], R[0, 0]))
+
+    def _detect_brick(self):
+        colour = COLOURS.get(self.mode[1])
+        tr = self.uav.truth
+        up = tr.position
+        best = None
+        for bid, c, centre, heading, state in self.env.brick_poses():
+            if c != colour or state != 'RESTING':
+                continue
+            d = math.hypot(centre[0] - up[0], centre[1] - up[1])
+            if d > 1.5 * max(0.0, up[2] - centre[2]) + 0.5:
+                continue
+            if self.tracked is not None:
+                if bid == self.tracked:
+                    best = (d, bid, centre, heading)
+                continue
+            if best is None or d < best[0]:
+                best = (d, bid, centre, heading)
+        if best is None:
+            return
+        _, bid, centre, heading = best
+        self.tracked = bid
+        t = self.world.t
+        off, hoff = self._gps_offset()
+        n = self.rng.normal(0.0, SIGMA_POS, 3)
+        hn = heading + self.rng.normal(0.0, SIGMA_HEADING)
+        pos = np.asarray(centre) + off + n
+        self._brick = BrickSeen(tuple(pos.tolist()), wrap(hn + hoff), t)
+        # eq. 6: keep the brick frame's axis choice across frames
+        eta = wrap(hn)
+        if self.eta is not None and abs(wrap(self.eta - eta)) > abs(wrap(self.eta - eta - math.pi)):
+            eta = wrap(eta + math.pi)
+        self.eta = eta
+        c, s = math.cos(eta), math.sin(eta)
+        d = up - np.asarray(centre) + self.rng.normal(0.0, SIGMA_POS, 3) * 0.4
+        rel = (c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2])
+        R = tr.rotation
+        self.uav.feed_brick_measurement(t, rel, wrap(math.atan2(R[1, 0], R[0, 0]) - eta))
+
+    def _detect_place(self):
+        _, _, ch_i, layer, carried = self.mode
+        ch = self.env.channels[ch_i]
+        tr = self.uav.truth
+        up = tr.position
+        along_uav, _ = ch.local(up[0], up[1])
+        half_view = 0.95 * max(0.0, up[2] - ch.floor_z)
+        end = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
+        length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
+        spot_along = end + 0.5 * length + 0.01
+        if spot_along + 0.5 * length > ch.length + 0.02:
+            self._spot = None                 # the layer is full: no free place
+            return
+        off, _ = self._gps_offset()
+        z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
+        left_visible = along_uav + ch.half - half_view <= 0.0
+        if left_visible:
+            a = spot_along - ch.half + self.rng.normal(0.0, SIGMA_POS)
+            lat = self.rng.normal(0.0, 0.5 * SIGMA_POS)
+            complete = True
+        else:
+            a = along_uav - half_view + 0.1
+            lat, complete = 0.0, False
+        x, y = ch.point(a, lat)
+        self._spot = PlaceSpot((x + off[0], y + off[1], z), ch.heading, complete, self.world.t)
+
+
+def until(port, cond, limit):
+    """Step the plant until cond() or sim time limit [s]."""
+    while not cond():
+        assert port.world.t < limit, 'timeout at t = %.1f s' % port.world.t
+        port.sleep(0.1)
