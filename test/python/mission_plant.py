@@ -252,3 +252,41 @@ def until(port, cond, limit):
     while not cond():
         assert port.world.t < limit, 'timeout at t = %.1f s' % port.world.t
         port.sleep(0.1)
+
+
+def quiet_smach():
+    """smach logs every transition at info level: keep the test output to errors."""
+    from wall_building.mission.smach_compat import smach
+    smach.set_loggers(lambda *a: None, lambda *a: None, lambda *a: None, print)
+
+
+def make_context(port, overrides=None, **kw):
+    """MissionContext with the package parameters (+ overrides) and a log kept on the port."""
+    from wall_building.mission.base import MissionContext
+    from wall_building.mission.params import load_mission_params
+    quiet_smach()
+    port.log = []
+    ctx = MissionContext(port, load_mission_params(overrides=overrides),
+                         log=lambda level, text: port.log.append((port.now(), level, text)), **kw)
+    return ctx
+
+
+def with_plan(ctx):
+    """Give the context uav1's plan of the ground-truth map (what S6 does) and the first item."""
+    from wall_building.planning import PlanState, split_tasks
+    ctx.team_plan = split_tasks(ctx.port.map)
+    ctx.plan = ctx.team_plan.uavs[ctx.name]
+    ctx.plan_state = PlanState(ctx.plan)
+    ctx.item = ctx.plan_state.next_item(ctx.port.now())
+    return ctx
+
+
+def airborne(port):
+    ok, msg = port.takeoff()
+    assert ok, msg
+    until(port, lambda: port.uav_status().state == 'FLYING', 30.0)
+
+
+def visited(ctx):
+    """State paths in the order they were entered."""
+    return [p for _, p in ctx.status.history]

@@ -4,8 +4,8 @@
         -> ASCEND -> grasped
 
 * FLY_TO_GRASP: the mapped grasp position of the brick's colour in the UAV's stack part, at the
-  transit altitude; the detector is set to GRASP that colour.
-* ALIGN_GPS (GPS): down to ``search_height`` above the closest detected brick of the colour, body x
+  transit altitude; AREA_LOCK (coordination.py) before leaving it.
+* ALIGN_GPS (GPS): the detector set to GRASP the colour; down to ``search_height`` above the closest detected brick of the colour, body x
   along the brick, until within ``align_tolerance`` (0.2 m).
 * DESCEND_GPS (GPS): slowly to ``descend_height`` (0.8 m) following the detection.  A detection lost
   for ``lost_timeout`` or farther than ``break_distance`` breaks the alignment -> REALIGN: ascend to
@@ -70,7 +70,6 @@ class FlyToGrasp(_GraspState):
             return 'failed'
         ctx.target = (t.x, t.y, 0.0)
         port.set_constraints(p.grasp.transfer_constraints)
-        port.set_detector(DET_GRASP, colour=BRICK_TYPE[ctx.item.colour])
         goal = (t.x, t.y, ctx.transit_altitude())
         od = port.odometry()
         heading = t.heading if od is None else closest_axis_heading(t.heading, od.heading)
@@ -90,6 +89,9 @@ class AlignGps(_GraspState):
         ctx = self.ctx
         port, g = ctx.port, ctx.p.grasp
         port.set_constraints(g.transfer_constraints)
+        # (re)start the detector's tracking here, above the grasp position: it locks on the brick
+        # of the colour closest to the UAV
+        port.set_detector(DET_GRASP, colour=BRICK_TYPE[ctx.item.colour])
         z = ctx.p.altitudes.search_height
         last, t_seen = None, port.now()
         while True:

@@ -1,0 +1,110 @@
+"""The grasping sub-machine (S10, paper Fig. 16) flown on the ROS-free simulator."""
+import os
+
+import numpy as np
+import pytest
+
+from mission_plant import SimPort, airborne, make_context, visited, with_plan
+from wall_building.arena import load_arena
+from wall_building.mission.grasping import grasping_machine
+
+ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
+
+
+@pytest.fixture(scope='module')
+def arena():
+    return load_arena(ARENA)
+
+
+def grasp(arena, seed, setup=None):
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=200.0)
+    ctx = with_plan(make_context(port))
+    if setup:
+        setup(port, ctx)
+    airborne(port)
+    outcome = grasping_machine(ctx).execute()
+    return port, ctx, outcome
+
+
+def attached(port):
+    return [e for e in port.world.events if e.kind == 'BRICK_ATTACHED']
+
+
+def test_successful_grasp_uses_visual_servoing_and_ends_on_gps(arena):
+    port, ctx, outcome = grasp(arena, seed=1)
+    assert outcome == 'grasped'
+    path = visited(ctx)
+    assert path == ['S10_GRASPING/' + s for s in ('FLY_TO_GRASP', 'AREA_LOCK', 'ALIGN_GPS',
+                                                  'DESCEND_GPS', 'ALIGN_BRICK', 'DESCEND_MAGNET',
+                                                  'ASCEND')]
+    ev = attached(port)
+    assert len(ev) == 1
+    brick = port.env.brick(ev[0].other)
+    assert brick.colour == ctx.item.colour == 'RED'
+    assert ev[0].value < 0.05              # grasped within 5 cm of its centre of mass
+    assert port.gripper().gripping
+    assert port.uav_status().active_estimator == 'GPS'
+    assert port.odometry().position[2] == pytest.approx(ctx.plan.altitude, abs=0.3)
+    assert ctx.plan_state.holding and ctx.plan_state.current == ctx.item.id
+    c = ctx.status.counters
+    assert (c['grasps_tried'], c['grasped'], c['grasp_aborts']) == (1, 1, 0)
+    # the estimator was switched to BRICK for the final approach
+    assert any(w == 'estimator BRICK' and ok for _, w, ok in port.commands)
+
+
+def test_magnet_that_does_not_attach_is_detected_and_the_grasp_retried(arena):
+    def faulty(port, ctx):
+        port.magnet_failures = 1
+    port, ctx, outcome = grasp(arena, seed=2, setup=faulty)
+    assert outcome == 'grasped'
+    path = visited(ctx)
+    assert path.count('S10_GRASPING/DESCEND_MAGNET') == 2
+    assert ctx.status.counters['grasp_aborts'] == 1
+    aborts = [t for _, level, t in port.log if 'grasp aborted' in t]
+    assert len(aborts) == 1 and 'mass dropped' in aborts[0], aborts     # Sec. 6.3
+    assert len(attached(port)) == 1 and port.gripper().gripping
+
+
+def test_alignment_lost_during_the_descent_ascends_and_realigns(arena):
+    blinded = []
+
+    def blind_once(port, ctx):
+        def blind(p):
+            if ctx.status.path.endswith('DESCEND_GPS') and not blinded:
+                blinded.append(p.now())
+            return bool(blinded) and p.now() - blinded[0] < 2.0
+        port.blind = blind
+    port, ctx, outcome = grasp(arena, seed=3, setup=blind_once)
+    assert outcome == 'grasped'
+    path = visited(ctx)
+    i = path.index('S10_GRASPING/REALIGN')
+    assert path[i + 1] == 'S10_GRASPING/ALIGN_GPS' and path.count('S10_GRASPING/REALIGN') == 1
+    assert ctx.status.counters['alignment_failures'] == 1
+    assert len(attached(port)) == 1
+
+
+def test_two_broken_alignments_abandon_the_brick_and_ban_its_location(arena):
+    def always_blind_in_descent(port, ctx):
+        port.blind = lambda p: ctx.status.path.endswith('DESCEND_GPS')
+    port, ctx, outcome = grasp(arena, seed=4, setup=always_blind_in_descent)
+    assert outcome == 'abandoned'
+    assert visited(ctx).count('S10_GRASPING/REALIGN') == 2
+    assert visited(ctx)[-1] == 'S10_GRASPING/RECOVER_ABANDONED'
+    assert attached(port) == [] and not port.gripper().magnet_on
+    ps, t = ctx.plan_state, ctx.grasp_target
+    assert ps.bans[(t.colour, t.index)] > port.now()          # banned for a while
+    assert ctx.item.id in ps.deferred and ps.attempts[ctx.item.id] == 1
+    assert ps.grasp_target(ctx.item, port.now()).index != t.index
+    assert port.uav_status().active_estimator == 'GPS'
+    assert port.odometry().position[2] == pytest.approx(ctx.plan.altitude, abs=0.3)
+    assert ctx.status.counters['abandoned'] == 1
+
+
+def test_no_brick_of_the_colour_in_view_fails_the_grasp(arena):
+    def blind(port, ctx):
+        port.blind = lambda p: True
+    port, ctx, outcome = grasp(arena, seed=5, setup=blind)
+    assert outcome == 'failed'
+    assert 'S10_GRASPING/DESCEND_GPS' not in visited(ctx)
+    assert any('no RED brick seen' in t for _, _, t in port.log)
+    assert np.isfinite(ctx.plan_state.bans[(ctx.grasp_target.colour, ctx.grasp_target.index)])
