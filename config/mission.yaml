@@ -83,10 +83,17 @@ place:                       # S12, Fig. 19, Sec. 7.2
   release_gap: 0.05          # [m] brick bottom above the layer surface at release; chosen
   carried_drop: 0.526        # [m] body origin above the carried brick's bottom: 0.32 (gripper face)
                              # + 0.006 (plate) + 0.20 (brick height)
-  release_wait: 1.0          # [s] after the magnet is off; chosen
+  release_tolerance: 0.04    # [m] horizontal error to the spot at the release height: the brick (0.20 m)
+                             # has 0.095 m each side in the 0.39 m mouth; minus the grasp offset and
+                             # the GPS jitter; chosen
+  release_settle_timeout: 6.0  # [s] not within release_tolerance after this: released anyway; chosen
+  release_wait: 0.5          # [s] after the magnet is off; chosen (short: the check compares
+                             # detections in the GPS frame, which drifts ~0.06 m/s in the sim)
   check_timeout: 3.0         # [s] place detection after the release; chosen
-  moved_fraction: 0.5        # [-] the free spot must move by this x the brick length after a good
-                             # placement; chosen
+  check_frames: 3            # [-] place detections voting on "the brick stayed"; chosen
+  stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
+                             # the UAV along the channel (it begins L/2 ahead after a good placement
+                             # and L/2 behind, or out of view, after a bounce: the middle); chosen
 
 team:                        # area locks (docs/mission.md "Sharing the arena")
   lock_radius: 3.0           # [m] two UAVs never work below their transit altitude closer than

@@ -11,9 +11,11 @@ paper's measured spread (Sec. 8.2: 0.029 / 0.077 m, 0.077 rad) is of the same or
   fish-eye's view (horizontal distance < 1.5 x height above it + 0.5 m); its position in the GPS
   frame (truth + the GPS error of the UAV: the detector places it with the GPS pose) and the UAV
   pose in its frame (eq. 6-7, z above the brick centre) fed to the BRICK estimator at 20 Hz.
-* PLACE mode: the next free spot of the channel layer (after the ON_WALL bricks) when the
-  channel's left end is in the depth camera's view along the channel (0.95 x height above the
-  wall top: tan(87 deg / 2)), else the leftmost visible wall point (weight 0).
+* PLACE mode: the free wall of the channel layer begins after its ON_WALL bricks (or at the
+  channel's start end).  When that border is in the depth camera's view along the channel
+  (0.95 x height above the wall top: tan(87 deg / 2)) the spot is the carried brick's centre next
+  to it; when the free wall extends beyond the view's left edge, the leftmost visible point
+  (incomplete: move left); nothing when no free wall is in view.
 Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing), ``blind(port)``
 (no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``.
 """
@@ -225,25 +227,23 @@ class SimPort(MissionPort):
         ch = self.env.channels[ch_i]
         tr = self.uav.truth
         up = tr.position
-        along_uav, _ = ch.local(up[0], up[1])
+        a_uav = ch.local(up[0], up[1])[0] + ch.half          # [m] from the channel's start end
         half_view = 0.95 * max(0.0, up[2] - ch.floor_z)
-        end = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
+        free = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
         length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
-        spot_along = end + 0.5 * length + 0.01
-        if spot_along + 0.5 * length > ch.length + 0.02:
-            self._spot = None                 # the layer is full: no free place
+        if free + length > ch.length + 0.02 or free > a_uav + half_view:
+            self._spot = None                 # no free wall of the layer in view
             return
         off, _ = self._gps_offset()
         z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
-        left_visible = along_uav + ch.half - half_view <= 0.0
-        if left_visible:
-            a = spot_along - ch.half + self.rng.normal(0.0, SIGMA_POS)
+        if free >= a_uav - half_view:         # the free wall's left border is in view
+            a = free + 0.5 * length + 0.01 + self.rng.normal(0.0, SIGMA_POS)
             lat = self.rng.normal(0.0, 0.5 * SIGMA_POS)
             complete = True
-        else:
-            a = along_uav - half_view + 0.1
+        else:                                 # free wall beyond the view's left edge: move left
+            a = a_uav - half_view + 0.05
             lat, complete = 0.0, False
-        x, y = ch.point(a, lat)
+        x, y = ch.point(a - ch.half, lat)
         self._spot = PlaceSpot((x + off[0], y + off[1], z), ch.heading, complete, self.world.t)
 
 

@@ -39,8 +39,9 @@ SCHEMA = {
               'grasp_tilt_abort': POS, 'bottom_timeout': POS, 'max_grasp_attempts': COUNT,
               'ascend_height': POS, 'hall_confirm_time': NONNEG},
     'place': {'align_tolerance': POS, 'spot_timeout': POS, 'align_timeout': POS,
-              'release_gap': NONNEG, 'carried_drop': POS, 'release_wait': NONNEG,
-              'check_timeout': POS, 'moved_fraction': FRAC},
+              'release_gap': NONNEG, 'carried_drop': POS, 'release_tolerance': POS,
+              'release_settle_timeout': POS, 'release_wait': NONNEG, 'check_timeout': POS,
+              'check_frames': COUNT, 'stay_margin': NONNEG},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'low_margin': NONNEG},
 }
 

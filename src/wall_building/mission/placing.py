@@ -11,9 +11,9 @@
   spot is the leftmost visible wall point (move left, Sec. 7.1).  Without a complete spot for
   ``spot_timeout`` the planned place position (from the map) is used.
 * DESCEND: down to the release height (brick bottom ``release_gap`` above the layer surface)
-  aiming at the spot.
-* RELEASE: magnet off; CHECK: climb back and confirm with place detection that the free spot
-  moved on by about a brick length (the brick stayed); else it bounced: 'bad_place'.
+  aiming at the spot (low-passed detections) until within ``release_tolerance``.
+* RELEASE: magnet off; CHECK: place detection confirms that the free wall now begins after the
+  brick (it stayed), else it bounced: 'bad_place' (CheckPlace); then up to the place height.
 The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failure: the brick is
 let go at the wait position beside the wall and the UAV goes for a fresh one ('failed'; Sec. 7.2:
 "the held brick is dropped and the UAV continues above the brick area").
@@ -147,6 +147,11 @@ class AlignPlace(_PlaceState):
             ctx.tick()
 
 
+def along(heading, point, origin):
+    """Signed distance [m] of point from origin along heading."""
+    return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
+
+
 class DescendPlace(_PlaceState):
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['reached', 'dropped', 'failed'])
@@ -162,7 +167,7 @@ class DescendPlace(_PlaceState):
         goal = (spot[0], spot[1], z)
         ctx.goto(goal, h)
         t0 = port.now()
-        mean, t_last = list(spot), port.now()
+        mean, t_last, t_low = list(spot), port.now(), None
         while True:
             r = self.interrupted()
             if r:
@@ -173,13 +178,19 @@ class DescendPlace(_PlaceState):
             if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
                 t_last = s.stamp
                 for i in (0, 1):                      # low-pass: the spot is noisy frame to frame
-                    mean[i] += 0.2 * (s.position[i] - mean[i])
-                if dist2(mean, goal) > pp.align_tolerance * 0.5:
+                    mean[i] += 0.3 * (s.position[i] - mean[i])
+                if dist2(mean, goal) > 0.5 * pp.release_tolerance:
                     goal = (mean[0], mean[1], z)
                     ctx.place['spot'] = (mean[0], mean[1])
                     ctx.goto(goal, h)
-            if abs(od.position[2] - z) < 0.05 and dist2(od.position, goal) < pp.align_tolerance:
-                return 'reached'
+            if abs(od.position[2] - z) < 0.05:
+                t_low = now if t_low is None else t_low
+                if dist2(od.position, goal) < pp.release_tolerance:
+                    return 'reached'
+                if now - t_low > pp.release_settle_timeout:
+                    ctx.warn('S12: %.2f m off the spot after %.0f s: releasing anyway'
+                             % (dist2(od.position, goal), pp.release_settle_timeout))
+                    return 'reached'
             if now - t0 > ctx.flight_timeout(goal) + 10.0:
                 return 'failed'
             ctx.tick()
@@ -200,42 +211,57 @@ class Release(_PlaceState):
 
 
 class CheckPlace(_PlaceState):
+    """Did the brick stay?  Hovering at the release height, ``check_frames`` place detections
+    vote: the free wall of the layer must begin ahead of the UAV along the channel (after the
+    brick just placed), not under or behind it (the brick bounced off) and not beyond the view's
+    left edge (an incomplete spot: free wall under the UAV).  Spot and UAV position are taken at
+    the same instant, so the GPS frame's drift cancels.  No detection at all (the view is covered
+    by bricks, e.g. a long brick) counts as stayed.  Then up to ``place_height``."""
+
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['placed', 'bad_place'])
 
     def run(self):
         ctx = self.ctx
         port, pp, it = ctx.port, ctx.p.place, ctx.item
+        h = it.place_heading
+        t_rel = ctx.place['release_t'] + pp.release_wait
+        votes, t_last = [], t_rel
+
+        def enough():
+            nonlocal t_last
+            s = port.place_spot()
+            if s is not None and s.stamp > t_last:
+                t_last = s.stamp
+                od = port.odometry()
+                ahead = along(h, s.position, od.position) - 0.5 * it.length
+                votes.append(ahead if s.complete else -math.inf)
+            return len(votes) >= pp.check_frames
+        r = self.wait(enough, pp.check_timeout, 'timeout')
+        if r in (PREEMPTED, HARD):
+            return r
+        stayed = bool(not votes or sorted(votes)[len(votes) // 2] > pp.stay_margin)
+        ctx.place['check'] = votes
         od = port.odometry()
         goal = (od.position[0], od.position[1], ctx.p.altitudes.place_height)
         ctx.goto(goal, ctx.place['heading'])
-        spot, t_rel = ctx.place['spot'], ctx.place['release_t']
-        verdict = [None]
-
-        def seen():
-            s = port.place_spot()
-            if s is None or not s.complete or s.stamp <= t_rel + pp.release_wait:
-                return False
-            c, sn = math.cos(it.place_heading), math.sin(it.place_heading)
-            moved = (s.position[0] - spot[0]) * c + (s.position[1] - spot[1]) * sn
-            verdict[0] = moved >= pp.moved_fraction * it.length
-            return ctx.arrived(goal, 0.3)
-        r = self.wait(seen, pp.check_timeout + ctx.flight_timeout(goal), 'timeout')
-        if r in (PREEMPTED, HARD):
+        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+        if r:
             return r
         port.set_detector(DET_OFF)
         ctx.target = None
-        if verdict[0] is False:
+        if not stayed:
             ctx.status.count('bounced')
-            ctx.warn('S12: %s did not stay on the wall (the free spot did not move)' % it.id)
+            ctx.warn('S12: %s did not stay on the wall (free wall under the UAV: %s)'
+                     % (it.id, ', '.join('%.2f' % v for v in votes)))
             ctx.plan_state.report_place(it.id, False)
             return 'bad_place'
-        if verdict[0] is None:
-            ctx.info('S12: no place spot after the release (layer full?): %s taken as placed'
-                     % it.id)
+        if not votes:
+            ctx.info('S12: no place detection after the release: %s taken as placed' % it.id)
         ctx.status.count('placed')
         ctx.plan_state.report_place(it.id, True)
-        ctx.info('S12: placed %s' % it.id)
+        ctx.info('S12: placed %s (free wall begins %s m ahead)'
+                 % (it.id, ', '.join('%.2f' % v for v in votes)))
         return 'placed'
 
 

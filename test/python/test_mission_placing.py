@@ -1,0 +1,82 @@
+"""The placing sub-machine (S12, paper Fig. 19) and the S12 -> S11 path on the simulator."""
+import math
+import os
+
+import pytest
+
+from mission_plant import SimPort, airborne, make_context, visited, with_plan
+from wall_building.arena import load_arena
+from wall_building.mission.grasping import grasping_machine
+from wall_building.mission.placing import placing_machine, wait_position
+from wall_building.mission.top import mission_machine
+from wall_building.planning.plan_state import PLACED
+
+ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
+
+
+@pytest.fixture(scope='module')
+def arena():
+    return load_arena(ARENA)
+
+
+def held_brick(port):
+    return port.env.gripper_state(port.name).brick_id
+
+
+def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
+    port = SimPort(arena, 'uav1', seed=11, time_limit=250.0)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    assert placing_machine(ctx).execute() == 'placed'
+    assert visited(ctx)[-7:] == ['S12_PLACING/' + s for s in ('FLY_TO_WAIT', 'AREA_LOCK',
+                                                               'ABOVE_CHANNEL', 'ALIGN', 'DESCEND',
+                                                               'RELEASE', 'CHECK')]
+    b = port.env.brick(bid)
+    it = ctx.item
+    assert (b.state, b.channel, b.layer) == ('ON_WALL', it.channel, it.layer)
+    ch = arena.channels[it.channel]
+    # pattern slot 0 starts at the channel's start end: its centre half a brick from it
+    assert b.along == pytest.approx(0.5 * it.length, abs=0.08)
+    assert math.hypot(b.box.cx - it.place[0], b.box.cy - it.place[1]) < 0.1
+    assert ctx.plan_state.status[it.id] == PLACED and not ctx.plan_state.holding
+    assert ctx.status.counters['placed'] == 1 and ctx.status.counters['bounced'] == 0
+    assert not port.gripper().magnet_on
+    assert ch.index == it.channel
+
+
+def test_wait_position_is_beside_the_channel_on_the_uav_side(arena):
+    port = SimPort(arena, 'uav1', seed=0)
+    it = with_plan(make_context(port)).item
+    for uav_xy in ((10.0, 10.0), (20.0, 48.0)):
+        w = wait_position(it, uav_xy, 3.0)
+        assert math.hypot(w[0] - it.place[0], w[1] - it.place[1]) == pytest.approx(3.0)
+        n = (-math.sin(it.place_heading), math.cos(it.place_heading))
+        side = lambda p: (p[0] - it.place[0]) * n[0] + (p[1] - it.place[1]) * n[1]  # noqa: E731
+        assert side(w) * side(uav_xy) > 0
+
+
+def test_brick_dropped_on_the_way_goes_to_s11_and_the_same_brick_is_planned_again(arena):
+    port = SimPort(arena, 'uav1', seed=12, time_limit=300.0)
+    ctx = make_context(port)
+    sm = mission_machine(ctx)
+    entered = {}
+
+    def drop(p):
+        if ctx.status.path == 'S12_PLACING/FLY_TO_WAIT':
+            entered.setdefault('t', p.now())
+            return p.now() - entered['t'] > 3.0
+        return False
+    port.drop = drop
+    port.stop = lambda p: 'S11_ASSIGN_CURRENT' in visited(ctx)
+    assert sm.execute() == 'preempted'
+    path = visited(ctx)
+    i = path.index('S11_ASSIGN_CURRENT')
+    assert path[i - 1] == 'S12_PLACING/FLY_TO_WAIT' and path[i + 1] == 'S9_CHECK_UAV'
+    dropped = [e for e in port.world.events if e.kind == 'BRICK_RELEASED']
+    assert len(dropped) == 1
+    assert ctx.status.counters['dropped'] == 1 and ctx.status.counters['placed'] == 0
+    first = ctx.plan.items[0].id
+    assert ctx.plan_state.current == first and ctx.item.id == first      # the same brick again
+    assert ctx.plan_state.attempts[first] == 1

@@ -1,0 +1,94 @@
+"""The top-level mission machine S1-S12 (paper Fig. 6) flown on the simulator."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+from mission_plant import SimPort, make_context, visited
+from wall_building.arena import load_arena
+from wall_building.mission.port import Peer
+from wall_building.mission.top import mission_machine
+from wall_building.planning.plan_state import PLACED
+
+ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
+
+
+@pytest.fixture(scope='module')
+def arena():
+    return load_arena(ARENA)
+
+
+def test_failed_uav_check_lands_at_the_take_off_position(arena):
+    port = SimPort(arena, 'uav1', seed=21, time_limit=200.0)
+    port.battery = 19.5                                 # [V] below check.min_battery_voltage
+    ctx = make_context(port)
+    start = port.uav.truth.position.copy()
+    assert mission_machine(ctx).execute() == 'landed'
+    assert visited(ctx) == ['S1_PREPARE', 'S2_TAKEOFF', 'S5_SCANNING', 'S6_ASSIGN_PLAN',
+                            'S7_ASSIGN_NEXT', 'S9_CHECK_UAV', 'S8_LAND']
+    assert any('battery 19.50 V' in t for _, _, t in port.log)
+    assert port.uav_status().state == 'LANDED'
+    assert np.hypot(*(port.uav.truth.position - start)[:2]) < 1.5    # home, within the GPS drift
+    assert port.magnet_calls == 0 and not [e for e in port.world.events if e.kind == 'BRICK_ATTACHED']
+
+
+def test_one_uav_completes_a_short_plan_in_pattern_order(arena):
+    port = SimPort(arena, 'uav1', seed=22, time_limit=600.0)
+    ctx = make_context(port, overrides={'strategy': {'max_items': 3}})
+    assert mission_machine(ctx).execute() == 'landed'
+    items = ctx.plan.items
+    assert len(items) == 3
+    assert all(ctx.plan_state.status[it.id] == PLACED for it in items)
+    on_wall = [e for e in port.world.events if e.kind == 'BRICK_ON_WALL']
+    assert len(on_wall) == 3
+    bricks = [port.env.brick(e.other) for e in on_wall]
+    assert [b.colour for b in bricks] == [it.colour for it in items]          # pattern order
+    assert all(b.channel == items[0].channel and b.layer == 1 for b in bricks)
+    along = [b.along for b in bricks]
+    assert along == sorted(along)                       # filled from the channel's start end
+    for b, it in zip(bricks, items):
+        assert math.hypot(b.box.cx - it.place[0], b.box.cy - it.place[1]) < 0.15, it.id
+    c = ctx.status.counters
+    assert c['placed'] == 3 and c['grasped'] >= 3
+    assert visited(ctx)[-1] == 'S8_LAND' and port.uav_status().state == 'LANDED'
+
+
+def test_uav2_waits_for_the_others_when_the_paper_strategy_is_chosen(arena):
+    port = SimPort(arena, 'uav2', seed=23, names=['uav1', 'uav2'], time_limit=40.0)
+    ctx = make_context(port, overrides={'strategy': {'uav2_waits': True}})
+    port.peers = {'uav1': Peer('uav1', True, (14.0, 10.0, 3.0)),
+                  'uav3': Peer('uav3', True, (26.0, 10.0, 3.0))}
+
+    def others_land(p):
+        if p.now() > 20.0:
+            p.peers = {'uav1': Peer('uav1', True, landed=True), 'uav3': Peer('uav3', False)}
+        return 'S6_ASSIGN_PLAN' in visited(ctx)
+    port.stop = others_land
+    assert mission_machine(ctx).execute() == 'preempted'
+    path = visited(ctx)
+    assert path[:4] == ['S1_PREPARE', 'S3_WAIT_MAP', 'S4_WAIT_FINISH', 'S2_TAKEOFF']
+    t_takeoff = [t for t, p in ctx.status.history if p == 'S2_TAKEOFF'][0]
+    assert t_takeoff >= 20.0
+
+
+def test_all_uavs_build_at_once_by_default(arena):
+    port = SimPort(arena, 'uav2', seed=24, names=['uav1', 'uav2'], time_limit=20.0)
+    ctx = make_context(port)
+    port.peers = {'uav1': Peer('uav1', True, (14.0, 10.0, 3.0))}
+    port.stop = lambda p: 'S6_ASSIGN_PLAN' in visited(ctx)
+    assert mission_machine(ctx).execute() == 'preempted'
+    assert visited(ctx)[:3] == ['S1_PREPARE', 'S3_WAIT_MAP', 'S2_TAKEOFF']
+
+
+def test_attitude_error_beyond_the_limit_is_a_hard_failure_and_lands_in_place(arena):
+    port = SimPort(arena, 'uav1', seed=25, time_limit=200.0)
+    ctx = make_context(port)
+    real = port.tilt_error
+    port.tilt_error = lambda: 1.0 if ctx.status.path == 'S10_GRASPING/FLY_TO_GRASP' \
+        and port.now() - ctx.status.since > 2.0 else real()
+    assert mission_machine(ctx).execute() == 'elanded'
+    assert visited(ctx)[-2:] == ['S10_GRASPING/FLY_TO_GRASP', 'ELAND']
+    assert any(w == 'eland' and ok for _, w, ok in port.commands)
+    assert not any(w == 'land_home' for _, w, _ in port.commands)
+    assert port.uav_status().state == 'LANDED'
