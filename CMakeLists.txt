@@ -18,7 +18,7 @@ catkin_python_setup()
 add_message_files(FILES
   ArenaMap.msg Body.msg BrickLine.msg ControlDiagnostics.msg ControlError.msg Detection.msg
   DetectionArray.msg GripperState.msg Heartbeat.msg LockstepAck.msg MapChannel.msg MassEstimate.msg
-  PlanProgress.msg Reference.msg ReferenceStamped.msg RelayStatistics.msg RelayTopicStatistics.msg
+  MissionStatus.msg PlanProgress.msg Reference.msg ReferenceStamped.msg RelayStatistics.msg RelayTopicStatistics.msg
   SimEvent.msg TrajectoryReference.msg WorldState.msg)
 add_service_files(FILES
   GetArenaMap.srv GetClosestBrick.srv SetDetectorMode.srv SetReference.srv SetString.srv
@@ -78,7 +78,7 @@ include(cmake/vision.cmake)
 # build, test, benchmarks) that are not installed:
 #catkin_lint: ignore uninstalled_script
 catkin_install_python(PROGRAMS
-  nodes/arena_tool nodes/detection_map nodes/plan_scan nodes/relay nodes/sim_world
+  nodes/arena_tool nodes/detection_map nodes/mission nodes/plan_scan nodes/relay nodes/sim_world
   nodes/static_frames nodes/topological_mapper nodes/trial_flight
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -70,14 +70,17 @@ class MissionContext:
         self.last_odom_t = None
 
     # --- time ---------------------------------------------------------------------------------
-    def tick(self):
-        """Publish the status and let one decision period pass."""
-        port = self.port
+    def publish(self):
+        """Hand the status, target, plan progress and predicted path to the port."""
         prog = None
         if self.plan_state is not None:
             prog = dict(self.plan_state.progress(), channel=self.plan.channel)
-        port.publish(self.status, self.target, prog, self.predicted)
-        port.sleep(self.p.timing.decision_period)
+        self.port.publish(self.status, self.target, prog, self.predicted)
+
+    def tick(self):
+        """Publish and let one decision period pass."""
+        self.publish()
+        self.port.sleep(self.p.timing.decision_period)
 
     def info(self, text):
         self.status.message = text
@@ -152,6 +155,7 @@ class MissionState(smach.State):
     def execute(self, userdata):
         ctx = self.ctx
         ctx.status.enter(self.path, ctx.port.now())
+        ctx.publish()                    # every state entered is seen on mission/state
         return self.run()
 
     def run(self):

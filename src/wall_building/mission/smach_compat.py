@@ -8,6 +8,8 @@ Fixes (docs/ros_on_debian.md):
 * ``smach.Concurrence`` calls ``Thread.isAlive()``, removed in Python 3.9, and crashes with
   ``AttributeError: 'Thread' object has no attribute 'isAlive'`` (fixed upstream in 2.5.1).  The
   alias restores the old name with the new method's behaviour.
+A node started through catkin's devel-space wrapper runs under /usr/bin/python3, outside the venv:
+when ``smach`` is not importable, the site-packages of ``$VIRTUAL_ENV`` are added to the path.
 :func:`use_ros_logging` routes smach's log output to rospy and its shutdown check to
 ``rospy.is_shutdown`` (what smach_ros does), for nodes; the ROS-free tests do without it.
 """
@@ -16,8 +18,22 @@ import threading
 if not hasattr(threading.Thread, 'isAlive'):
     threading.Thread.isAlive = threading.Thread.is_alive
 
+def _venv_site_packages():
+    """site-packages of $VIRTUAL_ENV (scripts/ros_env.sh sets it): catkin's devel-space wrappers
+    run nodes with /usr/bin/python3, which does not see the venv's packages."""
+    import glob
+    import os
+    venv = os.environ.get('VIRTUAL_ENV', '')
+    return sorted(glob.glob(os.path.join(venv, 'lib', 'python3*', 'site-packages'))) if venv else []
+
+
 try:
     import smach  # noqa: E402
+except ImportError:
+    import sys
+    sys.path.extend(p for p in _venv_site_packages() if p not in sys.path)
+try:
+    import smach  # noqa: E402,F811
 except ImportError as err:   # pragma: no cover - depends on the machine
     raise ImportError('smach is missing: it lives in build/venv (make build installs it; run nodes '
                       'through scripts/ros_env.sh)') from err
