@@ -78,14 +78,22 @@ grasp:                       # S10, Fig. 16, Sec. 6.4
 place:                       # S12, Fig. 19, Sec. 7.2
   align_tolerance: 0.10      # [m] horizontal alignment with the place spot; chosen (the channel
                              # mouth is 0.39 m for a 0.20 m brick, arena constants)
+  spot_gate: 3.0              # [m] a place detection farther than this along the channel from the
+                             # planned place (beyond [-gate, length + gate]) is ignored: the map is in
+                             # the GPS frame of the scan, and the GPS error changes by up to ~2 m over
+                             # minutes (sim GPS model: 0.7 m Gauss-Markov, control.yaml); chosen
+  spot_lateral_gate: 2.5     # [m] ... or farther than this from the mapped channel line (the parallel
+                             # channel 0 / 2 of the W is > 5 m away; the perpendicular ones are
+                             # rejected by their heading); chosen
   spot_timeout: 8.0          # [s] no complete spot this long: the mapped place position is used; chosen
   align_timeout: 30.0        # [s] chosen
   release_gap: 0.05          # [m] brick bottom above the layer surface at release; chosen
   carried_drop: 0.526        # [m] body origin above the carried brick's bottom: 0.32 (gripper face)
                              # + 0.006 (plate) + 0.20 (brick height)
-  release_tolerance: 0.04    # [m] horizontal error to the spot at the release height: the brick (0.20 m)
-                             # has 0.095 m each side in the 0.39 m mouth; minus the grasp offset and
-                             # the GPS jitter; chosen
+  release_tolerance: 0.04    # [m] along-channel error to the spot at the release height; chosen
+  release_lateral_tolerance: 0.02  # [m] across the channel: the 0.20 m brick on the 0.24 m channel
+                             # floor has 0.02 m each side before a corner overhangs (arena constants;
+                             # the sim's bounce model); chosen
   release_settle_timeout: 6.0  # [s] not within release_tolerance after this: released anyway; chosen
   release_wait: 0.5          # [s] after the magnet is off; chosen (short: the check compares
                              # detections in the GPS frame, which drifts ~0.06 m/s in the sim)

@@ -17,7 +17,10 @@ paper's measured spread (Sec. 8.2: 0.029 / 0.077 m, 0.077 rad) is of the same or
   to it; when the free wall extends beyond the view's left edge, the leftmost visible point
   (incomplete: move left); nothing when no free wall is in view.
 Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing), ``blind(port)``
-(no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``.
+(no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``,
+``flip_left`` (share of place detections measured from the channel's end, heading reversed: the
+detector's left/right ambiguity when the channel lies across the camera's x axis),
+``spot_lateral_bias`` [m] (place spots shifted across the channel: the brick lands on its edge).
 """
 import math
 
@@ -60,6 +63,8 @@ class SimPort(MissionPort):
         self.blind = None
         self.drop = None
         self.battery = None
+        self.flip_left = 0.0
+        self.spot_lateral_bias = 0.0
         self.published = []
         self.commands = []
         self.magnet_calls = 0
@@ -243,8 +248,13 @@ class SimPort(MissionPort):
         else:                                 # free wall beyond the view's left edge: move left
             a = a_uav - half_view + 0.05
             lat, complete = 0.0, False
+        lat += self.spot_lateral_bias
+        heading = ch.heading
+        if self.flip_left and self.rng.random() < self.flip_left:
+            # the detector's left/right ambiguity: the free wall measured from the channel's end
+            a, heading = ch.length - a, wrap(ch.heading + math.pi)
         x, y = ch.point(a - ch.half, lat)
-        self._spot = PlaceSpot((x + off[0], y + off[1], z), ch.heading, complete, self.world.t)
+        self._spot = PlaceSpot((x + off[0], y + off[1], z), heading, complete, self.world.t)
 
 
 def until(port, cond, limit):

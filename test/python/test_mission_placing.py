@@ -46,6 +46,33 @@ def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
     assert ch.index == it.channel
 
 
+def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
+    port = SimPort(arena, 'uav1', seed=13, time_limit=250.0)
+    port.flip_left = 0.5
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    assert placing_machine(ctx).execute() == 'placed'
+    b = port.env.brick(bid)
+    assert (b.state, b.channel, b.layer) == ('ON_WALL', ctx.item.channel, 1)
+    assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
+
+
+def test_a_brick_that_bounces_off_is_detected_and_planned_again(arena):
+    port = SimPort(arena, 'uav1', seed=14, time_limit=250.0)
+    port.spot_lateral_bias = 0.25          # the brick comes down on the channel's edge
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    assert placing_machine(ctx).execute() == 'bad_place'
+    assert port.env.brick(bid).state != 'ON_WALL'
+    assert [e.other for e in port.world.events if e.kind == 'BRICK_BOUNCED'] == [bid]
+    assert ctx.status.counters['bounced'] == 1 and ctx.status.counters['placed'] == 0
+    assert ctx.plan_state.current == ctx.item.id and ctx.plan_state.status[ctx.item.id] != PLACED
+
+
 def test_wait_position_is_beside_the_channel_on_the_uav_side(arena):
     port = SimPort(arena, 'uav1', seed=0)
     it = with_plan(make_context(port)).item

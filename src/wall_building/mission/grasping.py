@@ -45,6 +45,19 @@ class _GraspState(MissionState):
             return None
         return b
 
+    def frame_is(self, frame, timeout=1.0):
+        """Wait up to timeout [s] (the odometry of a new estimator may lag its switch by a
+        message) until the odometry is in ``frame``; True when it is."""
+        port = self.ctx.port
+        t0 = port.now()
+        while True:
+            od = port.odometry()
+            if od is not None and od.frame == frame:
+                return True
+            if port.now() - t0 >= timeout or self.interrupted():
+                return False
+            self.ctx.tick()
+
     def follow(self, xy, z, heading, last):
         """goto (xy, z, heading) unless it differs from the last command by < 2 cm / 0.05 rad."""
         cmd = (float(xy[0]), float(xy[1]), float(z), float(heading))
@@ -164,6 +177,8 @@ class Realign(_GraspState):
         ctx.status.count('alignment_failures')
         if ctx.grasp['alignment_failures'] >= g.max_alignment_failures:
             return 'abandoned'
+        if not self.frame_is(GPS):
+            ctx.warn('the odometry is not in the GPS frame after the switch')
         od = port.odometry()
         goal = (od.position[0], od.position[1], ctx.p.altitudes.search_height)
         ctx.goto(goal, od.heading)
@@ -179,9 +194,10 @@ class AlignBrick(_GraspState):
         ctx = self.ctx
         port, g = ctx.port, ctx.p.grasp
         port.set_constraints(g.grasp_constraints)
-        od = port.odometry()
-        if od is None or od.frame != BRICK:
+        if not self.frame_is(BRICK):
+            ctx.warn('the odometry is not in the BRICK frame after the switch')
             return 'lost'
+        od = port.odometry()
         z = max(od.position[2], g.touch_height + 0.2)
         h = closest_axis_heading(0.0, od.heading)
         t0 = port.now()
@@ -227,13 +243,15 @@ class DescendMagnet(_GraspState):
                 port.set_magnet(False)
                 return r
             od, gr, now = port.odometry(), port.gripper(), port.now()
-            if od.frame != BRICK:
-                why = 'lost'
-                break
             if gr is not None and any(gr.hall):
+                # the held brick hides its plate from the camera: the BRICK estimator may time out
+                # now, which is no reason to let go
                 t_hall = now if t_hall is None else t_hall
                 if now - t_hall >= g.hall_confirm_time:
                     return 'gripped'
+            elif od.frame != BRICK:
+                why = 'lost'
+                break
             else:
                 t_hall = None
                 m = port.mass()
@@ -282,6 +300,8 @@ class Ascend(_GraspState):
                 return r
         port.set_estimator(GPS)
         port.set_constraints(g.transfer_constraints)
+        if not self.frame_is(GPS):
+            ctx.warn('the odometry is not in the GPS frame after the switch')
         od = port.odometry()
         goal = (od.position[0], od.position[1], ctx.transit_altitude())
         ctx.goto(goal, od.heading)
@@ -321,6 +341,7 @@ class Recover(_GraspState):
         if t is not None:
             ctx.plan_state.report_grasp(ctx.item.id, False, port.now(), t.index)
         ctx.warn('S10: grasp of %s %s' % (ctx.item.id, self.outcome))
+        self.frame_is(GPS)
         od = port.odometry()
         goal = (od.position[0], od.position[1], ctx.transit_altitude())
         ctx.goto(goal, od.heading)

@@ -11,7 +11,8 @@
   spot is the leftmost visible wall point (move left, Sec. 7.1).  Without a complete spot for
   ``spot_timeout`` the planned place position (from the map) is used.
 * DESCEND: down to the release height (brick bottom ``release_gap`` above the layer surface)
-  aiming at the spot (low-passed detections) until within ``release_tolerance``.
+  aiming at the spot (low-passed detections) until within ``release_tolerance`` along and
+  ``release_lateral_tolerance`` across the channel.
 * RELEASE: magnet off; CHECK: place detection confirms that the free wall now begins after the
   brick (it stayed), else it bounced: 'bad_place' (CheckPlace); then up to the place height.
 The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failure: the brick is
@@ -40,6 +41,28 @@ class _PlaceState(MissionState):
         ctx.port.set_magnet(False)
         ctx.plan_state.report_place(ctx.item.id, False)
         return 'dropped'
+
+    def spot(self):
+        """The latest place detection if it can belong to this brick's channel, else None.
+
+        The detector measures the free wall from the image's left (``PlaceSpot.heading`` points
+        to the image's right); the spot is used only when that direction runs along the mapped
+        channel from its start end (cos > 0.5: the detector's "left" is the channel's start;
+        its sign is ill-defined when the channel lies across the camera's x axis) and when it
+        lies within ``spot_gate`` of the planned place and ``spot_lateral_gate`` of the mapped
+        channel line (GPS drift since the scan is allowed for; another channel is not)."""
+        ctx = self.ctx
+        s = ctx.port.place_spot()
+        if s is None:
+            return None
+        it, pp = ctx.item, ctx.p.place
+        if math.cos(s.heading - it.place_heading) < 0.5:
+            return None
+        a = along(it.place_heading, s.position, it.place)
+        lat = along(it.place_heading + 0.5 * math.pi, s.position, it.place)
+        if abs(lat) > pp.spot_lateral_gate or not -pp.spot_gate <= a <= it.length + pp.spot_gate:
+            return None
+        return s
 
     def fly(self, goal, heading, tol=None, watch=True):
         """goto and wait for arrival; None, 'dropped', 'failed' or PREEMPTED / HARD."""
@@ -122,7 +145,7 @@ class AlignPlace(_PlaceState):
                 return r
             if not self.holding():
                 return self.dropped()
-            od, s, now = port.odometry(), port.place_spot(), port.now()
+            od, s, now = port.odometry(), self.spot(), port.now()
             fresh = s is not None and now - s.stamp < 1.0
             if fresh and s.complete:
                 t_complete = now
@@ -174,18 +197,20 @@ class DescendPlace(_PlaceState):
                 return r
             if not self.holding():
                 return self.dropped()
-            s, od, now = port.place_spot(), port.odometry(), port.now()
+            s, od, now = self.spot(), port.odometry(), port.now()
             if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
                 t_last = s.stamp
                 for i in (0, 1):                      # low-pass: the spot is noisy frame to frame
                     mean[i] += 0.3 * (s.position[i] - mean[i])
-                if dist2(mean, goal) > 0.5 * pp.release_tolerance:
+                if dist2(mean, goal) > 0.5 * pp.release_lateral_tolerance:
                     goal = (mean[0], mean[1], z)
                     ctx.place['spot'] = (mean[0], mean[1])
                     ctx.goto(goal, h)
             if abs(od.position[2] - z) < 0.05:
                 t_low = now if t_low is None else t_low
-                if dist2(od.position, goal) < pp.release_tolerance:
+                e_along = along(it.place_heading, od.position, goal)
+                e_lat = along(it.place_heading + 0.5 * math.pi, od.position, goal)
+                if abs(e_along) < pp.release_tolerance and abs(e_lat) < pp.release_lateral_tolerance:
                     return 'reached'
                 if now - t_low > pp.release_settle_timeout:
                     ctx.warn('S12: %.2f m off the spot after %.0f s: releasing anyway'
@@ -230,7 +255,7 @@ class CheckPlace(_PlaceState):
 
         def enough():
             nonlocal t_last
-            s = port.place_spot()
+            s = self.spot()
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 od = port.odometry()

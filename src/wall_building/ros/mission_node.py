@@ -220,8 +220,12 @@ class RosPort(P.MissionPort):
             return None
         p, q = m.pose.pose.position, m.pose.pose.orientation
         h = _yaw(q)
-        frame = P.BRICK if m.header.frame_id.endswith('brick_origin') else (
-            self._get('diag').active_estimator if self._get('diag') is not None else P.GPS)
+        diag = self._get('diag')
+        if m.header.frame_id.endswith('brick_origin'):
+            frame = P.BRICK
+        else:                         # GPS or OPTFLOW (both in 'world'); diagnostics may lag
+            frame = diag.active_estimator if diag is not None and \
+                diag.active_estimator != P.BRICK else P.GPS
         v = m.twist.twist.linear
         c, s = math.cos(h), math.sin(h)            # body -> frame, heading only (level flight)
         return P.Odom((p.x, p.y, p.z), (c * v.x - s * v.y, s * v.x + c * v.y, v.z), h, frame,
