@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from wall_building.arena import constants as K
-from wall_building.mission.port import (BRICK, DET_GRASP, DET_OFF, DET_PLACE, BrickSeen, Gripper,
+from wall_building.mission.port import (DET_GRASP, DET_OFF, DET_PLACE, BrickSeen, Gripper,
                                         Health, MissionPort, Odom, PlaceSpot, UavStatus)
 from wall_building.planning.task_split import map_from_arena
 from wall_building.sim.world import World

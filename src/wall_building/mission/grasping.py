@@ -5,8 +5,9 @@
 
 * FLY_TO_GRASP: the mapped grasp position of the brick's colour in the UAV's stack part, at the
   transit altitude; AREA_LOCK (coordination.py) before leaving it.
-* ALIGN_GPS (GPS): the detector set to GRASP the colour; down to ``search_height`` above the closest detected brick of the colour, body x
-  along the brick, until within ``align_tolerance`` (0.2 m).
+* ALIGN_GPS (GPS): the detector set to GRASP the colour; down to ``search_height`` above the
+  closest detected brick of the colour, body x along the brick, until within ``align_tolerance``
+  (0.2 m).
 * DESCEND_GPS (GPS): slowly to ``descend_height`` (0.8 m) following the detection.  A detection lost
   for ``lost_timeout`` or farther than ``break_distance`` breaks the alignment -> REALIGN: ascend to
   the search height and align again; after ``max_alignment_failures`` (2) broken alignments the

@@ -56,13 +56,21 @@ class _PlaceState(MissionState):
         if s is None:
             return None
         it, pp = ctx.item, ctx.p.place
+        rejected = ctx.place.setdefault('rejected', {'heading': set(), 'distance': set()})
         if math.cos(s.heading - it.place_heading) < 0.5:
+            rejected['heading'].add(s.stamp)
             return None
         a = along(it.place_heading, s.position, it.place)
         lat = along(it.place_heading + 0.5 * math.pi, s.position, it.place)
         if abs(lat) > pp.spot_lateral_gate or not -pp.spot_gate <= a <= it.length + pp.spot_gate:
+            rejected['distance'].add(s.stamp)
             return None
         return s
+
+    def rejections(self):
+        r = self.ctx.place.get('rejected', {})
+        return '%d place detections with the wrong heading, %d too far from the plan' % (
+            len(r.get('heading', ())), len(r.get('distance', ())))
 
     def fly(self, goal, heading, tol=None, watch=True):
         """goto and wait for arrival; None, 'dropped', 'failed' or PREEMPTED / HARD."""
@@ -156,7 +164,8 @@ class AlignPlace(_PlaceState):
             elif fresh:
                 goal = (s.position[0], s.position[1], z)     # the left end is not in view
             elif now - t_complete > pp.spot_timeout:
-                ctx.warn('S12: no place spot for %.0f s: the mapped place is used' % pp.spot_timeout)
+                ctx.warn('S12: no place spot for %.0f s (%s): the mapped place is used'
+                         % (pp.spot_timeout, self.rejections()))
                 ctx.place['spot'] = (it.place[0], it.place[1])
                 return 'aligned'
             else:
@@ -282,7 +291,8 @@ class CheckPlace(_PlaceState):
             ctx.plan_state.report_place(it.id, False)
             return 'bad_place'
         if not votes:
-            ctx.info('S12: no place detection after the release: %s taken as placed' % it.id)
+            ctx.warn('S12: no usable place detection after the release (%s): %s taken as placed, '
+                     'unconfirmed' % (self.rejections(), it.id))
         ctx.status.count('placed')
         ctx.plan_state.report_place(it.id, True)
         ctx.info('S12: placed %s (free wall begins %s m ahead)'

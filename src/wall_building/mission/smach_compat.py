@@ -28,12 +28,13 @@ def _venv_site_packages():
 
 
 try:
-    import smach  # noqa: E402
+    import importlib
+    importlib.import_module('smach')
 except ImportError:
     import sys
     sys.path.extend(p for p in _venv_site_packages() if p not in sys.path)
 try:
-    import smach  # noqa: E402,F811
+    import smach  # noqa: E402
 except ImportError as err:   # pragma: no cover - depends on the machine
     raise ImportError('smach is missing: it lives in build/venv (make build installs it; run nodes '
                       'through scripts/ros_env.sh)') from err
