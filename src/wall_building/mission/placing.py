@@ -1,0 +1,348 @@
+"""The placing sub-machine, state S12 of the mission (paper Sec. 7.2, Fig. 19), ROS-free.
+
+    FLY_TO_WAIT -> AREA_LOCK -> ABOVE_CHANNEL -> ALIGN -> DESCEND -> RELEASE -> CHECK -> placed
+
+* FLY_TO_WAIT: at the transit altitude, heading along the flight direction (the brick, held with
+  its long axis along body x, then meets the air end-on: the least drag), to the wait position
+  ``wait_offset`` beside the brick's place on the channel, on the side of the UAV.
+* ABOVE_CHANNEL: to ``place_height`` above the planned place, heading along the channel (the
+  brick's long axis along the channel); the detector is set to PLACE (channel, layer, carried).
+* ALIGN: move to the place spot of the detector; while the channel's left end is not in view the
+  spot is the leftmost visible wall point (move left, Sec. 7.1).  Without a complete spot for
+  ``spot_timeout`` the planned place position (from the map) is used.
+* DESCEND: down to the release height (brick bottom ``release_gap`` above the layer surface)
+  aiming at the spot (low-passed detections) until within ``release_tolerance`` along and
+  ``release_lateral_tolerance`` across the channel.
+* RELEASE: magnet off; CHECK: place detection confirms that the free wall now begins after the
+  brick (it stayed), else it bounced: 'bad_place' (CheckPlace); then up to the place height.
+The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failure: the brick is
+let go at the wait position beside the wall and the UAV goes for a fresh one ('failed'; Sec. 7.2:
+"the held brick is dropped and the UAV continues above the brick area").
+"""
+import math
+
+from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2
+from .common_states import AreaLock
+from .grasping import BRICK_TYPE
+from .port import DET_OFF, DET_PLACE
+from .smach_compat import smach
+
+
+class _PlaceState(MissionState):
+    def holding(self):
+        g = self.ctx.port.gripper()
+        return g is not None and any(g.hall)
+
+    def dropped(self):
+        """Count and report a brick lost before its release; returns 'dropped'."""
+        ctx = self.ctx
+        ctx.status.count('dropped')
+        ctx.warn('S12: %s dropped before its release' % ctx.item.id)
+        ctx.port.set_magnet(False)
+        ctx.plan_state.report_place(ctx.item.id, False)
+        return 'dropped'
+
+    def spot(self):
+        """The latest place detection if it can belong to this brick's channel, else None.
+
+        The detector measures the free wall from the image's left (``PlaceSpot.heading`` points
+        to the image's right); the spot is used only when that direction runs along the mapped
+        channel from its start end (cos > 0.5: the detector's "left" is the channel's start;
+        its sign is ill-defined when the channel lies across the camera's x axis) and when it
+        lies within ``spot_gate`` of the planned place and ``spot_lateral_gate`` of the mapped
+        channel line (GPS drift since the scan is allowed for; another channel is not)."""
+        ctx = self.ctx
+        s = ctx.port.place_spot()
+        if s is None:
+            return None
+        it, pp = ctx.item, ctx.p.place
+        rejected = ctx.place.setdefault('rejected', {'heading': set(), 'distance': set()})
+        if math.cos(s.heading - it.place_heading) < 0.5:
+            rejected['heading'].add(s.stamp)
+            return None
+        a = along(it.place_heading, s.position, it.place)
+        lat = along(it.place_heading + 0.5 * math.pi, s.position, it.place)
+        if abs(lat) > pp.spot_lateral_gate or not -pp.spot_gate <= a <= it.length + pp.spot_gate:
+            rejected['distance'].add(s.stamp)
+            return None
+        return s
+
+    def rejections(self):
+        r = self.ctx.place.get('rejected', {})
+        return '%d place detections with the wrong heading, %d too far from the plan' % (
+            len(r.get('heading', ())), len(r.get('distance', ())))
+
+    def fly(self, goal, heading, tol=None, watch=True):
+        """goto and wait for arrival; None, 'dropped', 'failed' or PREEMPTED / HARD."""
+        ctx = self.ctx
+        ok, _ = ctx.goto(goal, heading)
+        if not ok:
+            return 'failed'
+        t0, timeout = ctx.port.now(), ctx.flight_timeout(goal)
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if watch and not self.holding():
+                return self.dropped()
+            if ctx.arrived(goal, tol):
+                return None
+            if ctx.port.now() - t0 > timeout:
+                return 'failed'
+            ctx.tick()
+
+
+def wait_position(item, uav_xy, offset):
+    """(x, y) ``offset`` [m] beside the item's place, perpendicular to the channel, on the side of
+    ``uav_xy``."""
+    c, s = math.cos(item.place_heading), math.sin(item.place_heading)
+    nx, ny = -s, c
+    side = 1.0 if (uav_xy[0] - item.place[0]) * nx + (uav_xy[1] - item.place[1]) * ny >= 0 else -1.0
+    return (item.place[0] + side * offset * nx, item.place[1] + side * offset * ny)
+
+
+class FlyToWait(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['arrived', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, it = ctx.port, ctx.item
+        port.set_constraints(ctx.p.grasp.transfer_constraints)
+        od = port.odometry()
+        w = wait_position(it, od.position, ctx.p.altitudes.wait_offset)
+        ctx.place = {'wait': w}
+        ctx.target = (it.place[0], it.place[1], it.place[2])
+        goal = (w[0], w[1], ctx.transit_altitude())
+        heading = math.atan2(w[1] - od.position[1], w[0] - od.position[0]) \
+            if dist2(w, od.position) > 1.0 else od.heading
+        ctx.info('S12: %s to the wait position (%.1f, %.1f)' % (it.id, w[0], w[1]))
+        return self.fly(goal, heading) or 'arrived'
+
+
+class AboveChannel(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['above', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, it = ctx.port, ctx.item
+        port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer,
+                          carried=BRICK_TYPE[it.colour])
+        port.set_constraints(ctx.p.grasp.grasp_constraints)
+        od = port.odometry()
+        h = closest_axis_heading(it.place_heading, od.heading)
+        ctx.place['heading'] = h
+        goal = (it.place[0], it.place[1], ctx.p.altitudes.place_height)
+        return self.fly(goal, h) or 'above'
+
+
+class AlignPlace(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['aligned', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        z, h = ctx.p.altitudes.place_height, ctx.place['heading']
+        t0 = t_complete = port.now()
+        last = None
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if not self.holding():
+                return self.dropped()
+            od, s, now = port.odometry(), self.spot(), port.now()
+            fresh = s is not None and now - s.stamp < 1.0
+            if fresh and s.complete:
+                t_complete = now
+                goal = (s.position[0], s.position[1], z)
+                if dist2(od.position, goal) < pp.align_tolerance:
+                    ctx.place['spot'] = (s.position[0], s.position[1])
+                    return 'aligned'
+            elif fresh:
+                goal = (s.position[0], s.position[1], z)     # the left end is not in view
+            elif now - t_complete > pp.spot_timeout:
+                ctx.warn('S12: no place spot for %.0f s (%s): the mapped place is used'
+                         % (pp.spot_timeout, self.rejections()))
+                ctx.place['spot'] = (it.place[0], it.place[1])
+                return 'aligned'
+            else:
+                goal = last
+            if goal is not None and (last is None or dist2(goal, last) > 0.03):
+                if ctx.goto(goal, h)[0]:
+                    last = goal
+            if now - t0 > pp.align_timeout:
+                ctx.warn('S12: alignment with the channel not reached in %.0f s' % pp.align_timeout)
+                return 'failed'
+            ctx.tick()
+
+
+def along(heading, point, origin):
+    """Signed distance [m] of point from origin along heading."""
+    return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
+
+
+class DescendPlace(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['reached', 'dropped', 'failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        surface = it.place[2] - 0.1                   # layer surface: place z is the brick centre
+        z = surface + pp.release_gap + pp.carried_drop
+        ctx.place['release_z'] = z
+        spot = ctx.place['spot']
+        h = ctx.place['heading']
+        goal = (spot[0], spot[1], z)
+        ctx.goto(goal, h)
+        t0 = port.now()
+        mean, t_last, t_low = list(spot), port.now(), None
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            if not self.holding():
+                return self.dropped()
+            s, od, now = self.spot(), port.odometry(), port.now()
+            if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
+                t_last = s.stamp
+                for i in (0, 1):                      # low-pass: the spot is noisy frame to frame
+                    mean[i] += 0.3 * (s.position[i] - mean[i])
+                if dist2(mean, goal) > 0.5 * pp.release_lateral_tolerance:
+                    goal = (mean[0], mean[1], z)
+                    ctx.place['spot'] = (mean[0], mean[1])
+                    ctx.goto(goal, h)
+            if abs(od.position[2] - z) < 0.05:
+                t_low = now if t_low is None else t_low
+                e_along = along(it.place_heading, od.position, goal)
+                e_lat = along(it.place_heading + 0.5 * math.pi, od.position, goal)
+                if abs(e_along) < pp.release_tolerance and abs(e_lat) < pp.release_lateral_tolerance:
+                    return 'reached'
+                if now - t_low > pp.release_settle_timeout:
+                    ctx.warn('S12: %.2f m off the spot after %.0f s: releasing anyway'
+                             % (dist2(od.position, goal), pp.release_settle_timeout))
+                    return 'reached'
+            if now - t0 > ctx.flight_timeout(goal) + 10.0:
+                return 'failed'
+            ctx.tick()
+
+
+class Release(_PlaceState):
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['released'])
+
+    def run(self):
+        ctx = self.ctx
+        port = ctx.port
+        port.set_magnet(False)
+        t0 = port.now()
+        ctx.place['release_t'] = t0
+        r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
+        return r or 'released'
+
+
+class CheckPlace(_PlaceState):
+    """Did the brick stay?  Hovering at the release height, ``check_frames`` place detections
+    vote: the free wall of the layer must begin ahead of the UAV along the channel (after the
+    brick just placed), not under or behind it (the brick bounced off) and not beyond the view's
+    left edge (an incomplete spot: free wall under the UAV).  Spot and UAV position are taken at
+    the same instant, so the GPS frame's drift cancels.  No detection at all (the view is covered
+    by bricks, e.g. a long brick) counts as stayed.  Then up to ``place_height``."""
+
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['placed', 'bad_place'])
+
+    def run(self):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        h = it.place_heading
+        t_rel = ctx.place['release_t'] + pp.release_wait
+        votes, t_last = [], t_rel
+
+        def enough():
+            nonlocal t_last
+            s = self.spot()
+            if s is not None and s.stamp > t_last:
+                t_last = s.stamp
+                od = port.odometry()
+                ahead = along(h, s.position, od.position) - 0.5 * it.length
+                votes.append(ahead if s.complete else -math.inf)
+            return len(votes) >= pp.check_frames
+        r = self.wait(enough, pp.check_timeout, 'timeout')
+        if r in (PREEMPTED, HARD):
+            return r
+        stayed = bool(not votes or sorted(votes)[len(votes) // 2] > pp.stay_margin)
+        ctx.place['check'] = votes
+        od = port.odometry()
+        goal = (od.position[0], od.position[1], ctx.p.altitudes.place_height)
+        ctx.goto(goal, ctx.place['heading'])
+        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+        if r:
+            return r
+        port.set_detector(DET_OFF)
+        ctx.target = None
+        if not stayed:
+            ctx.status.count('bounced')
+            ctx.warn('S12: %s did not stay on the wall (free wall under the UAV: %s)'
+                     % (it.id, ', '.join('%.2f' % v for v in votes)))
+            ctx.plan_state.report_place(it.id, False)
+            return 'bad_place'
+        if not votes:
+            ctx.warn('S12: no usable place detection after the release (%s): %s taken as placed, '
+                     'unconfirmed' % (self.rejections(), it.id))
+        ctx.status.count('placed')
+        ctx.plan_state.report_place(it.id, True)
+        ctx.info('S12: placed %s (free wall begins %s m ahead)'
+                 % (it.id, ', '.join('%.2f' % v for v in votes)))
+        return 'placed'
+
+
+class Discard(_PlaceState):
+    """A placing failure with the brick still held: let it go at the wait position beside the
+    wall (not over the channel), report the brick to be planned again."""
+
+    def __init__(self, ctx):
+        MissionState.__init__(self, ctx, ['failed'])
+
+    def run(self):
+        ctx = self.ctx
+        port = ctx.port
+        w = ctx.place.get('wait') if getattr(ctx, 'place', None) else None
+        if w is not None and self.holding():
+            od = port.odometry()
+            r = self.fly((w[0], w[1], ctx.transit_altitude()), od.heading, watch=False)
+            if r in (PREEMPTED, HARD):
+                return r
+        port.set_magnet(False)
+        port.set_detector(DET_OFF)
+        ctx.target = None
+        ctx.plan_state.report_place(ctx.item.id, False)
+        ctx.status.count('dropped')
+        ctx.warn('S12: placing %s failed: brick let go beside the wall' % ctx.item.id)
+        return 'failed'
+
+
+def placing_machine(ctx, prefix='S12_PLACING'):
+    """The S12 StateMachine: outcomes placed, dropped, bad_place, failed, hard_failure,
+    preempted."""
+    sm = smach.StateMachine(outcomes=['placed', 'dropped', 'bad_place', 'failed', HARD, PREEMPTED])
+    end = {HARD: HARD, PREEMPTED: PREEMPTED, 'dropped': 'dropped', 'failed': 'DISCARD'}
+
+    def add(label, state, transitions):
+        state.path = '%s/%s' % (prefix, label)
+        trans = dict(end, **transitions)
+        own = state.get_registered_outcomes()
+        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    with sm:
+        add('FLY_TO_WAIT', FlyToWait(ctx), {'arrived': 'AREA_LOCK'})
+        add('AREA_LOCK', AreaLock(ctx), {'free': 'ABOVE_CHANNEL'})
+        add('ABOVE_CHANNEL', AboveChannel(ctx), {'above': 'ALIGN'})
+        add('ALIGN', AlignPlace(ctx), {'aligned': 'DESCEND'})
+        add('DESCEND', DescendPlace(ctx), {'reached': 'RELEASE'})
+        add('RELEASE', Release(ctx), {'released': 'CHECK'})
+        add('CHECK', CheckPlace(ctx), {'placed': 'placed', 'bad_place': 'bad_place'})
+        add('DISCARD', Discard(ctx), {'failed': 'failed'})
+    return sm
