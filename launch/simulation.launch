@@ -9,13 +9,13 @@
   <arg name="lockstep_wait_for" default="" doc="space-separated node names the world waits for at t=0"/>
   <arg name="cameras" default="true" doc="simulated depth and fish-eye cameras per UAV (sim_cameras.launch)"/>
   <arg name="detectors" default="$(arg cameras)" doc="detector nodelets per UAV (they load into the cameras' manager)"/>
-  <arg name="mapping" default="false" doc="detection map + topological mapper per UAV (they subscribe to the detectors, so the cameras render all the time: on for the mission, evaluate_mapping and the mapping tests)"/>
+  <arg name="mission" default="false" doc="the mission state machine per UAV (uav.launch -> mission.launch, issue 7; run_trial sets it)"/>
+  <arg name="mapping" default="$(arg mission)" doc="detection map + topological mapper per UAV (they subscribe to the detectors, so the cameras render all the time): on with the mission, for evaluate_mapping and the mapping tests"/>
   <arg name="relay" default="true" doc="one relay per UAV: the UAVs talk only through it, over loopback"/>
   <arg name="relay_key_file" default="$(optenv ROS_HOME /tmp)/wall_building_sim_team.key" doc="created with a random key when missing (simulation only)"/>
   <arg name="relay_port_base" default="$(eval 20000 + 3 * (hash(anon('relay_ports')) % 2900))"
        doc="loopback port of uav1's relay (uav2: +1, uav3: +2); default a random block in [20000, 28700) per launch, so simulations running side by side (parallel rostests) never share one"/>
   <arg name="team" value="$(eval ' '.join(['uav1', 'uav2', 'uav3'][:int(num_uavs)]))"/>
-  <arg name="mission" default="false" doc="launch/mission.launch per UAV (issue 7; run_trial sets it when the file exists)"/>
   <arg name="resume_dir" default="" doc="mission: report folder of the trial to continue (docs/trial.md)"/>
   <arg name="uav2_waits" default="false" doc="mission: UAV2 waits until the others land (paper strategy)"/>
   <arg name="wall_bricks" default="" doc="YAML of bricks already in the wall at t = 0 (a restarted trial)"/>
@@ -34,6 +34,11 @@
   <include file="$(find wall_building)/launch/uav.launch">
     <arg name="UAV_NAME" value="uav1"/>
     <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="mission" value="$(arg mission)"/>
+    <arg name="mission_lockstep" value="true"/>
+    <arg name="mission_autostart" value="true"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="mapping" value="$(arg mapping)"/>
@@ -45,6 +50,11 @@
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 2)">
     <arg name="UAV_NAME" value="uav2"/>
     <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="mission" value="$(arg mission)"/>
+    <arg name="mission_lockstep" value="true"/>
+    <arg name="mission_autostart" value="true"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="mapping" value="$(arg mapping)"/>
@@ -56,6 +66,11 @@
   <include file="$(find wall_building)/launch/uav.launch" if="$(eval int(num_uavs) >= 3)">
     <arg name="UAV_NAME" value="uav3"/>
     <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="mission" value="$(arg mission)"/>
+    <arg name="mission_lockstep" value="true"/>
+    <arg name="mission_autostart" value="true"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="mapping" value="$(arg mapping)"/>
@@ -79,29 +94,4 @@
     <arg name="seed" value="$(arg seed)"/>
   </include>
 
-  <!-- The mission (issue 7), one per UAV; contract of its args: docs/trial.md. -->
-  <include file="$(find wall_building)/launch/mission.launch" if="$(arg mission)">
-    <arg name="UAV_NAME" value="uav1"/>
-    <arg name="arena" value="$(arg arena)"/>
-    <arg name="lockstep" value="true"/>
-    <arg name="autostart" value="true"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
-    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-  </include>
-  <include file="$(find wall_building)/launch/mission.launch" if="$(eval arg('mission') and int(num_uavs) >= 2)">
-    <arg name="UAV_NAME" value="uav2"/>
-    <arg name="arena" value="$(arg arena)"/>
-    <arg name="lockstep" value="true"/>
-    <arg name="autostart" value="true"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
-    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-  </include>
-  <include file="$(find wall_building)/launch/mission.launch" if="$(eval arg('mission') and int(num_uavs) >= 3)">
-    <arg name="UAV_NAME" value="uav3"/>
-    <arg name="arena" value="$(arg arena)"/>
-    <arg name="lockstep" value="true"/>
-    <arg name="autostart" value="true"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
-    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-  </include>
 </launch>

@@ -14,6 +14,11 @@
   <arg name="relay_key_file" default="" doc="team key file of the relay (required with relay)"/>
   <arg name="relay_create_key" default="false" doc="create relay_key_file when missing (simulation only)"/>
   <arg name="relay_port_base" default="" doc="'' = the team addresses of config/relay.yaml; else loopback ports (simulation)"/>
+  <arg name="mission" default="true" doc="the mission state machine (mission.launch, issue 7)"/>
+  <arg name="mission_lockstep" default="false" doc="simulation: the world waits for the mission's decisions (repeatable runs)"/>
+  <arg name="mission_autostart" default="false" doc="start without waiting for the mission/start service"/>
+  <arg name="uav2_waits" default="false" doc="the paper's strategy: UAV2 waits until UAV1 and UAV3 have landed"/>
+  <arg name="resume_dir" default="" doc="folder of an interrupted trial: the mission resumes its plan from it ('' = fresh start)"/>
   <group ns="$(arg UAV_NAME)">
     <node pkg="wall_building" type="static_frames" name="static_frames" output="log">
       <param name="uav_name" value="$(arg UAV_NAME)"/>
@@ -39,5 +44,14 @@
     <arg name="key_file" value="$(arg relay_key_file)"/>
     <arg name="create_key" value="$(arg relay_create_key)"/>
     <arg name="port_base" value="$(arg relay_port_base)"/>
+  </include>
+  <!-- Mission (issue 7): the state machine of this UAV. -->
+  <include file="$(find wall_building)/launch/mission.launch" if="$(arg mission)">
+    <arg name="UAV_NAME" value="$(arg UAV_NAME)"/>
+    <arg name="arena" value="$(arg arena)"/>
+    <arg name="lockstep" value="$(arg mission_lockstep)"/>
+    <arg name="autostart" value="$(arg mission_autostart)"/>
+    <arg name="uav2_waits" value="$(arg uav2_waits)"/>
+    <arg name="resume_dir" value="$(arg resume_dir)"/>
   </include>
 </launch>

@@ -9,8 +9,13 @@ if [ ! -f "$_wb_root/build/ws/devel/setup.bash" ]; then
   return 1 2>/dev/null || exit 1
 fi
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+# setup.bash reads the positional parameters (--help, --extend, --local): hide ours from it
+_wb_args=("$@")
+set --
 # shellcheck disable=SC1091
 source "$_wb_root/build/ws/devel/setup.bash"
+set -- "${_wb_args[@]}"
+unset _wb_args
 if [ -x "$_wb_root/build/venv/bin/python3" ]; then
   export VIRTUAL_ENV="$_wb_root/build/venv"
   export PATH="$VIRTUAL_ENV/bin:$PATH"
