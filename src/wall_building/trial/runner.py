@@ -18,6 +18,7 @@ import datetime
 import json
 import os
 import shutil
+import signal
 import sys
 import time
 
@@ -40,6 +41,14 @@ OUTPUTS = ('report.json', 'record.json', 'trial_flight.json', 'trial.bag', 'tria
            'scan_path.png', 'topological_map.png', 'trajectories.png', 'wall_bricks.yaml',
            'arena_map.yaml', 'plan_progress.yaml', 'launch.log')
 STALL_S = 90.0                   # [s wall] without sim time progress = the simulator stalled
+
+
+class Interrupted(Exception):
+    """SIGINT / SIGTERM: stop the trial, still write the report."""
+
+
+def _on_signal(signum, frame):
+    raise Interrupted(signal.Signals(signum).name)
 
 
 class TrialError(RuntimeError):
@@ -186,15 +195,17 @@ def run(a):
     session = LaunchSession(os.path.join(package_path(), 'launch', 'trial.launch'),
                             launch_args(a, arena_copy, out, mission, resume, walls),
                             os.path.join(out, 'launch.log'))
-    wall0 = time.monotonic()
-    session.start()
-    say('ROS master %s (simulator log %s)' % (session.uri, session.log_path))
     meta = {'seed': a.seed, 'arena_file': source, 'mission': bool(mission), 'report_dir': out,
             'resumed_from': resume, 'duration_s': a.duration, 'cameras': not a.no_cameras,
             'uav2_waits': a.uav2_waits, 'notes': notes, 'kept_wall_bricks': kept}
     rec = TrialRecord(uavs, meta)
     failure, recorder, reason, interrupted = None, None, None, False
+    wall0 = time.monotonic()
+    for sig in (signal.SIGINT, signal.SIGTERM):    # also when started in the background
+        signal.signal(sig, _on_signal)
     try:
+        session.start()
+        say('ROS master %s (simulator log %s)' % (session.uri, session.log_path))
         if not session.wait_master():
             raise RuntimeError('the simulation did not start:\n' + session.log_tail())
         os.environ['ROS_MASTER_URI'] = session.uri
@@ -238,10 +249,12 @@ def run(a):
             reason = tracker.stop_reason()
             if reason:
                 break
-    except KeyboardInterrupt:
-        interrupted, reason = True, 'interrupted (Ctrl-C)'
+    except Interrupted as e:
+        interrupted, reason = True, 'interrupted (%s)' % e
     except RuntimeError as e:
         failure = str(e)
+    for sig in (signal.SIGINT, signal.SIGTERM):    # the shutdown below runs to its end
+        signal.signal(sig, signal.SIG_IGN)
     if recorder is not None:
         recorder.sample_world()
         recorder.close()
