@@ -85,6 +85,10 @@ def test_map_error(arena):
     assert e['channels'][2]['center_m'] == pytest.approx(0.3)
     assert e['channel_length_m']['max'] == pytest.approx(0.2)
     assert e['stack_heading_deg'] == pytest.approx(5.0, abs=1e-3)
+    m['uav_stack']['heading'] += math.pi                               # rows reversed
+    e = map_error(m, arena)
+    assert e['stack_heading_deg'] == pytest.approx(5.0, abs=1e-3)
+    assert e['stack_heading_oriented_deg'] == pytest.approx(175.0, abs=1e-3)
     assert 'problem' in map_error({'uav_wall': []}, arena)
 
 

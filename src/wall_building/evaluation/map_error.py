@@ -4,14 +4,14 @@ The map is a dict in the format of wall_building.mapping.arena_map_io.map_to_dic
 uav_stack, channel_lengths, brick_lines); the truth is the wall_building.arena.Arena the simulator
 was built from.  Channels are compared index by index (the W numbering is part of the map, so a
 wrong numbering shows as large errors); headings of channels and of the stack compare as lines
-(mod pi); a brick line is compared with the mean position of that colour's bricks in the arena's
+(mod pi; the stack's also oriented, since its heading fixes the row order); a brick line is compared with the mean position of that colour's bricks in the arena's
 UAV stack.  Metres and degrees.
 """
 import math
 
 import numpy as np
 
-from wall_building.arena.geometry import line_angle_diff
+from wall_building.arena.geometry import line_angle_diff, wrap_angle
 
 
 def _stats(values):
@@ -51,7 +51,10 @@ def map_error(amap, arena):
            'stack_center_m': round(float(np.linalg.norm(np.asarray(stack['center'], float)[:2]
                                                         - np.asarray(st.center, float)[:2])), 4),
            'stack_heading_deg': round(math.degrees(line_angle_diff(float(stack['heading']),
-                                                                   float(st.heading))), 3)}
+                                                                   float(st.heading))), 3),
+           # oriented (the row order): 180 deg = the colour rows mapped in reverse
+           'stack_heading_oriented_deg': round(abs(math.degrees(wrap_angle(
+               float(stack['heading']) - float(st.heading)))), 3)}
     truth = {}
     for b in arena.uav_bricks():
         truth.setdefault(b.colour, []).append(np.asarray(b.center, float)[:2])
