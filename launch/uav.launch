@@ -19,6 +19,7 @@
   <arg name="mission_autostart" default="false" doc="start without waiting for the mission/start service"/>
   <arg name="uav2_waits" default="false" doc="the paper's strategy: UAV2 waits until UAV1 and UAV3 have landed"/>
   <arg name="resume_dir" default="" doc="folder of an interrupted trial: the mission resumes its plan from it ('' = fresh start)"/>
+  <arg name="mission_map_from_arena" default="false" doc="simulation tests only: the mission plans on the arena file's ground-truth map instead of the scanned one"/>
   <group ns="$(arg UAV_NAME)">
     <node pkg="wall_building" type="static_frames" name="static_frames" output="log">
       <param name="uav_name" value="$(arg UAV_NAME)"/>
@@ -53,5 +54,6 @@
     <arg name="autostart" value="$(arg mission_autostart)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="map_from_arena" value="$(arg mission_map_from_arena)"/>
   </include>
 </launch>
