@@ -66,30 +66,32 @@ def test_format_progress():
 
 
 def _perfect_map(arena):
-    return {'source_uav': 'uav1', 'stamp': 100.0,
-            'uav_wall': [{'center': list(c.center), 'heading': c.heading + (math.pi if i == 1 else 0)}
-                         for i, c in enumerate(arena.channels)],
-            'uav_stack': {'center': list(arena.uav_stack.center), 'heading': arena.uav_stack.heading},
-            'uav_stack_size': [8.0, 4.0], 'channel_lengths': [4.0] * 4,
-            'brick_lines': {}}
+    """The arena's truth as a map file dict (mapping.arena_map_io format)."""
+    from wall_building.mapping import ArenaMap, BrickLine, MapChannel, StackMap
+    from wall_building.mapping.arena_map_io import map_to_dict
+    from wall_building.mapping.evaluation import truth_lines
+    st = arena.uav_stack
+    amap = ArenaMap([MapChannel(c.index, c.center.copy(), c.heading, c.length, 1.7, 30.0) for c in arena.channels],
+                    [BrickLine(col, xy.copy(), st.heading, 6.0, 6) for col, xy in truth_lines(arena).items()],
+                    StackMap(st.center.copy(), st.heading, np.array([8.0, 4.0])), 'uav1')
+    return map_to_dict(amap)
 
 
-def test_map_error(arena):
+def test_map_error_is_the_mapping_evaluation_of_the_map_file(arena):
     m = _perfect_map(arena)
     e = map_error(m, arena)
-    assert e['channel_center_m']['max'] < 1e-6 and e['channel_heading_deg']['max'] < 1e-6
+    assert e['map_ok'] and e['w_order_correct'] and e['uav_stack_correct'] and e['source_uav'] == 'uav1'
+    assert max(e['channel_center_error_m']) < 1e-6 and max(e['channel_heading_error_rad']) < 1e-6
     m['uav_wall'][2]['center'][0] += 0.3
-    m['channel_lengths'][3] = 3.8
-    m['uav_stack']['heading'] += math.radians(5)
+    m['channel_lengths'][3] -= 0.2
     e = map_error(m, arena)
-    assert e['channels'][2]['center_m'] == pytest.approx(0.3)
-    assert e['channel_length_m']['max'] == pytest.approx(0.2)
-    assert e['stack_heading_deg'] == pytest.approx(5.0, abs=1e-3)
-    m['uav_stack']['heading'] += math.pi                               # rows reversed
+    assert e['channel_center_error_m'][2] == pytest.approx(0.3)
+    assert e['channel_length_error_m'][3] == pytest.approx(0.2)
+    m['uav_wall'][1]['heading'] += math.pi                             # channel 1 reversed
     e = map_error(m, arena)
-    assert e['stack_heading_deg'] == pytest.approx(5.0, abs=1e-3)
-    assert e['stack_heading_oriented_deg'] == pytest.approx(175.0, abs=1e-3)
-    assert 'problem' in map_error({'uav_wall': []}, arena)
+    assert not e['w_order_correct'] and e['channel_heading_error_rad'][1] == pytest.approx(math.pi)
+    bad = map_error({'uav_wall': []}, arena)
+    assert not bad['map_ok'] and 'malformed map' in bad['failure']
 
 
 def _plot_record(arena):

@@ -49,7 +49,7 @@ def test_map_dict_is_a_valid_map_file_and_scores_zero_error():
     parsed = map_from_dict(d)                                           # the arena_map_io format
     assert len(parsed.channels) == 4
     e = map_error(d, arena)
-    assert e['channel_center_m']['max'] < 1e-6 and e['stack_center_m'] < 1e-6
+    assert e['map_ok'] and max(e['channel_center_error_m']) < 1e-6 and e['uav_stack_center_error_m'] < 1e-6
 
 
 def test_counters_of_any_message():
