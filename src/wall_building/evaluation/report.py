@@ -230,6 +230,7 @@ def build_report(rec, arena, meta=None):
         'seed': meta.get('seed'),
         'arena_file': meta.get('arena_file'),
         'mission': meta.get('mission'),
+        'map_source': meta.get('map_source', 'scan'),
         'sim_duration_s': round(t_end, 3),
         'wall_time_s': meta.get('wall_time_s'),
         'real_time_factor': (round(t_end / meta['wall_time_s'], 3)

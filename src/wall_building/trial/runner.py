@@ -67,6 +67,9 @@ def parse_args(argv):
     p.add_argument('--no-cameras', action='store_true', help='no simulated cameras / detectors')
     p.add_argument('--bag-cameras', action='store_true', help='record camera topics in the bag')
     p.add_argument('--no-bag', action='store_true', help='no rosbag')
+    p.add_argument('--map-from-arena', action='store_true',
+                   help='diagnostic: the missions plan on the arena file\'s ground-truth map (no scan); '
+                        'the report says so (map_source: ground_truth)')
     p.add_argument('--num-uavs', type=int, default=3, choices=(1, 2, 3))
     p.add_argument('--rtf', type=float, default=0.0, help='max real-time factor, 0 = fastest')
     p.add_argument('--lockstep-wait-for', default=None,
@@ -163,7 +166,8 @@ def launch_args(a, arena_file, out, mission, resume, walls):
             'resume_dir': resume or '', 'uav2_waits': str(a.uav2_waits).lower(),
             'wall_bricks': walls, 'report_dir': out, 'duration': a.duration,
             'bag': str(not a.no_bag).lower(), 'bag_exclude': "'%s'" % exclude,
-            'lockstep_wait_for': wait}
+            'lockstep_wait_for': wait,
+            'mission_map_from_arena': str(bool(a.map_from_arena and mission)).lower()}
 
 
 def progress_line(rec_snapshot, arena, duration, rtf, uavs, use_mission):
@@ -186,6 +190,8 @@ def run(a):
     if not mission:
         notes.append('the mission is not available (no launch/mission.launch): the UAVs fly the '
                      'take-off / square / landing check of trial_flight and build nothing')
+    if a.map_from_arena:
+        notes.append('diagnostic run: the missions plan on the ground-truth map of the arena, no scan')
     if resume:
         notes.append('resumed from %s with %d bricks kept in the wall' % (resume, len(kept)))
     say = lambda s: print('[trial] ' + s, flush=True)   # noqa: E731
@@ -197,7 +203,8 @@ def run(a):
                             os.path.join(out, 'launch.log'))
     meta = {'seed': a.seed, 'arena_file': source, 'mission': bool(mission), 'report_dir': out,
             'resumed_from': resume, 'duration_s': a.duration, 'cameras': not a.no_cameras,
-            'uav2_waits': a.uav2_waits, 'notes': notes, 'kept_wall_bricks': kept}
+            'uav2_waits': a.uav2_waits, 'notes': notes, 'kept_wall_bricks': kept,
+            'map_source': 'ground_truth' if a.map_from_arena else 'scan'}
     rec = TrialRecord(uavs, meta)
     failure, recorder, reason, interrupted = None, None, None, False
     wall0 = time.monotonic()
