@@ -85,6 +85,9 @@ place:                       # S12, Fig. 19, Sec. 7.2
   spot_lateral_gate: 2.5     # [m] ... or farther than this from the mapped channel line (the parallel
                              # channel 0 / 2 of the W is > 5 m away; the perpendicular ones are
                              # rejected by their heading); chosen
+  turn_after: 10             # [-] place detections in a row measured from the channel's end (heading
+                             # reversed): the UAV turns by pi so the detector's left is the channel's
+                             # start (docs/mission.md "Place detections"); chosen
   spot_timeout: 8.0          # [s] no complete spot this long: the mapped place position is used; chosen
   align_timeout: 30.0        # [s] chosen
   release_gap: 0.05          # [m] brick bottom above the layer surface at release; chosen

@@ -20,7 +20,10 @@ Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing
 (no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``,
 ``flip_left`` (share of place detections measured from the channel's end, heading reversed: the
 detector's left/right ambiguity when the channel lies across the camera's x axis),
-``spot_lateral_bias`` [m] (place spots shifted across the channel: the brick lands on its edge).
+``spot_lateral_bias`` [m] (place spots shifted across the channel: the brick lands on its edge),
+``right_is_front`` (as the real detector was seen to do with this D435 mount: its image right is
+the UAV's front, so the free wall is measured from the channel's end while the UAV faces the
+channel's start).
 """
 import math
 
@@ -65,6 +68,7 @@ class SimPort(MissionPort):
         self.battery = None
         self.flip_left = 0.0
         self.spot_lateral_bias = 0.0
+        self.right_is_front = False
         self.published = []
         self.commands = []
         self.magnet_calls = 0
@@ -250,7 +254,10 @@ class SimPort(MissionPort):
             lat, complete = 0.0, False
         lat += self.spot_lateral_bias
         heading = ch.heading
-        if self.flip_left and self.rng.random() < self.flip_left:
+        R = tr.rotation
+        uav_heading = math.atan2(R[1, 0], R[0, 0])
+        backwards = self.right_is_front and math.cos(uav_heading - ch.heading) < 0.0
+        if backwards or (self.flip_left and self.rng.random() < self.flip_left):
             # the detector's left/right ambiguity: the free wall measured from the channel's end
             a, heading = ch.length - a, wrap(ch.heading + math.pi)
         x, y = ch.point(a - ch.half, lat)

@@ -59,6 +59,22 @@ def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
     assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
 
 
+def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):
+    port = SimPort(arena, 'uav1', seed=15, time_limit=250.0)
+    port.right_is_front = True
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    placing_machine(ctx).execute()
+    assert any('turning to heading' in t for _, _, t in port.log)
+    assert not any('the mapped place is used' in t for _, _, t in port.log)
+    assert math.cos(ctx.place['heading'] - ctx.item.place_heading) > 0.9    # facing the end
+    b = port.env.brick(bid)
+    assert (b.state, b.channel) == ('ON_WALL', ctx.item.channel)
+    assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
+
+
 def test_a_brick_that_bounces_off_is_detected_and_planned_again(arena):
     port = SimPort(arena, 'uav1', seed=14, time_limit=250.0)
     port.spot_lateral_bias = 0.25          # the brick comes down on the channel's edge

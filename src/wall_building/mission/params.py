@@ -38,7 +38,7 @@ SCHEMA = {
               'grasp_constraints': STR, 'transfer_constraints': STR, 'mass_drop_factor': FRAC,
               'grasp_tilt_abort': POS, 'bottom_timeout': POS, 'max_grasp_attempts': COUNT,
               'ascend_height': POS, 'hall_confirm_time': NONNEG},
-    'place': {'align_tolerance': POS, 'spot_gate': POS, 'spot_lateral_gate': POS,
+    'place': {'align_tolerance': POS, 'spot_gate': POS, 'spot_lateral_gate': POS, 'turn_after': COUNT,
               'spot_timeout': POS, 'align_timeout': POS, 'release_gap': NONNEG,
               'carried_drop': POS, 'release_tolerance': POS,
               'release_lateral_tolerance': POS,

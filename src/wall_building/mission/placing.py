@@ -146,7 +146,7 @@ class AlignPlace(_PlaceState):
         port, pp, it = ctx.port, ctx.p.place, ctx.item
         z, h = ctx.p.altitudes.place_height, ctx.place['heading']
         t0 = t_complete = port.now()
-        last = None
+        last, turns, wrong0 = None, 0, 0
         while True:
             r = self.interrupted()
             if r:
@@ -155,6 +155,17 @@ class AlignPlace(_PlaceState):
                 return self.dropped()
             od, s, now = port.odometry(), self.spot(), port.now()
             fresh = s is not None and now - s.stamp < 1.0
+            wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
+            if abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2:
+                wrong0, t_complete = wrong, now        # still turning: count from the new heading
+            elif not fresh and wrong - wrong0 >= pp.turn_after and turns < 2:
+                # the detector measures from the channel's end at this heading: turn around
+                turns, wrong0, t_complete = turns + 1, wrong, now
+                h = ctx.place['heading'] = math.remainder(h + math.pi, 2.0 * math.pi)
+                ctx.info('S12: place detections run the wrong way: turning to heading %.2f' % h)
+                g = last or (od.position[0], od.position[1], z)
+                ctx.goto(g, h)
+                last = g
             if fresh and s.complete:
                 t_complete = now
                 goal = (s.position[0], s.position[1], z)
