@@ -32,6 +32,8 @@ check:                       # S9 check UAV (Sec. 4.1: sensors connected, batter
 safety:                      # hard failures: emergency landing where the UAV is (Sec. 4.1)
   hard_tilt_error: 0.6       # [rad] attitude control error beyond which the UAV elands; chosen
                              # (well above the 0.25 rad grasp abort)
+  hard_tilt_time: 0.5        # [s] ... for this long: the jerk of a brick coming loose is no failure
+                             # (seen in simulation: 0.62 rad for a moment); chosen
 
 altitudes:
   search_height: 2.0         # [m] GPS z of the first alignment above the stack (the detector's
@@ -90,7 +92,12 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # start (docs/mission.md "Place detections"); chosen
   spot_timeout: 8.0          # [s] no complete spot this long: the mapped place position is used; chosen
   align_timeout: 30.0        # [s] chosen
-  release_gap: 0.05          # [m] brick bottom above the layer surface at release; chosen
+  release_gap: 0.25          # [m] brick bottom above the layer surface at release: 0.05 m above the
+                             # tops of the neighbouring bricks (0.20 m) and the 0.10 m wings, so the
+                             # carried brick never touches the wall before it is let go (paper
+                             # Sec. 8.3: "dropping the brick from a higher height without any
+                             # physical interaction with the wall"; a 0.05 m gap hit the brick
+                             # placed before it in simulation)
   carried_drop: 0.526        # [m] body origin above the carried brick's bottom: 0.32 (gripper face)
                              # + 0.006 (plate) + 0.20 (brick height)
   release_tolerance: 0.04    # [m] along-channel error to the spot at the release height; chosen

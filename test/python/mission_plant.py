@@ -47,10 +47,10 @@ def wrap(a):
 
 class SimPort(MissionPort):
     def __init__(self, arena, name='uav1', seed=1, names=None, given_map=True, stop=None,
-                 time_limit=600.0):
+                 time_limit=600.0, world=None):
         names = names or [name]
         self.arena = arena
-        self.world = World(arena, names, seed=seed)
+        self.world = world or World(arena, names, seed=seed)
         self.name = name
         self.uav = self.world.uavs[name]
         self.env = self.world.env

@@ -87,8 +87,33 @@ def test_attitude_error_beyond_the_limit_is_a_hard_failure_and_lands_in_place(ar
     real = port.tilt_error
     port.tilt_error = lambda: 1.0 if ctx.status.path == 'S10_GRASPING/FLY_TO_GRASP' \
         and port.now() - ctx.status.since > 2.0 else real()
+    blip = []                       # a short spike (a brick coming loose) is no hard failure
+    orig = port.tilt_error
+    port.tilt_error = lambda: (blip.append(port.now()) or 1.0) if ctx.status.path == \
+        'S7_ASSIGN_NEXT' else orig()
     assert mission_machine(ctx).execute() == 'elanded'
-    assert visited(ctx)[-2:] == ['S10_GRASPING/FLY_TO_GRASP', 'ELAND']
+    assert blip and visited(ctx)[-2:] == ['S10_GRASPING/FLY_TO_GRASP', 'ELAND']
     assert any(w == 'eland' and ok for _, w, ok in port.commands)
     assert not any(w == 'land_home' for _, w, _ in port.commands)
     assert port.uav_status().state == 'LANDED'
+
+
+def test_three_uavs_build_at_once_without_meeting(arena):
+    from mission_team_plant import Team
+    team = Team(arena, ['uav1', 'uav2', 'uav3'], seed=31, overrides={'strategy': {'max_items': 2}})
+    outcomes = team.run()
+    assert team.errors == [] and outcomes == {n: 'landed' for n in ('uav1', 'uav2', 'uav3')}
+    events = team.world.events
+    assert not [e for e in events if e.kind in ('CRASH', 'BORDER')]
+    on_wall = [team.world.env.brick(e.other) for e in events if e.kind == 'BRICK_ON_WALL']
+    for name, ctx in team.ctx.items():
+        assert all(ctx.plan_state.status[it.id] == PLACED for it in ctx.plan.items), name
+        assert sum(1 for b in on_wall if b.channel == ctx.plan.channel) >= 2, name
+    # they worked at the same time: every pair's grasping phases overlap
+    spans = {}
+    for name, ctx in team.ctx.items():
+        ts = [t for t, p in ctx.status.history if p.startswith('S10_')]
+        spans[name] = (min(ts), max(ts))
+    for a in spans:
+        for b in spans:
+            assert spans[a][0] < spans[b][1], (a, b, spans)

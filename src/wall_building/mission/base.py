@@ -68,6 +68,7 @@ class MissionContext:
         self.log = log or (lambda level, text: None)
         self.home = None             # (3,) GPS frame: where the UAV took off
         self.last_odom_t = None
+        self._tilt_since = None      # [s] since when the attitude error is beyond the limit
 
     # --- time ---------------------------------------------------------------------------------
     def publish(self):
@@ -107,7 +108,12 @@ class MissionContext:
                 return 'lost estimator: no odometry for %.1f s' % age
         tilt = port.tilt_error()
         if tilt is not None and tilt > p.safety.hard_tilt_error:
-            return 'attitude error %.2f rad > %.2f rad' % (tilt, p.safety.hard_tilt_error)
+            self._tilt_since = now if self._tilt_since is None else self._tilt_since
+            if now - self._tilt_since >= p.safety.hard_tilt_time:
+                return 'attitude error %.2f rad > %.2f rad for %.1f s' % (
+                    tilt, p.safety.hard_tilt_error, now - self._tilt_since)
+        else:
+            self._tilt_since = None
         return None
 
     def goto(self, position, heading):

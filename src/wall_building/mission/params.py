@@ -27,7 +27,7 @@ SCHEMA = {
                'goto_margin': NONNEG, 'land_timeout': POS, 'odom_timeout': POS,
                'map_timeout': NONNEG},
     'check': {'min_battery_voltage': NONNEG, 'stream_timeout': POS},
-    'safety': {'hard_tilt_error': POS},
+    'safety': {'hard_tilt_error': POS, 'hard_tilt_time': NONNEG},
     'altitudes': {'search_height': POS, 'place_height': POS, 'wait_offset': NONNEG,
                   'arrive_tolerance': POS},
     'grasp': {'align_tolerance': POS, 'align_heading_tolerance': POS, 'descend_height': POS,

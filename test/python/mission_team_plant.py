@@ -1,0 +1,100 @@
+"""Test helper (not shipped): several UAVs' missions on one ROS-free World, one thread each.
+
+Every mission blocks in ``port.sleep``; when all running missions are waiting, the last one to
+arrive steps the shared world by the decision period (and runs every UAV's detector model), then
+all continue: the UAVs decide in lockstep, like the ROS nodes with ``~lockstep``.  Each port's
+``team()`` is what the relay would deliver: the peers' estimated positions, their current targets,
+their mission state, whether their mission has ended, and the channels they finished.
+"""
+import threading
+
+from mission_plant import DETECT_PERIOD, SimPort, make_context
+from wall_building.mission.port import Peer
+from wall_building.mission.top import mission_machine
+from wall_building.sim.world import World
+
+
+class TeamPort(SimPort):
+    def __init__(self, team, arena, name, seed, time_limit):
+        SimPort.__init__(self, arena, name, seed=seed, world=team.world, time_limit=time_limit)
+        self.team_plant = team
+
+    def sleep(self, dt):
+        self.team_plant.sleep(self, dt)
+
+    def team(self):
+        return self.team_plant.peers_of(self.name)
+
+
+class Team:
+    def __init__(self, arena, names, seed, time_limit=900.0, overrides=None):
+        self.world = World(arena, names, seed=seed)
+        self.ports = {n: TeamPort(self, arena, n, seed + 17 * i, time_limit)
+                      for i, n in enumerate(names)}
+        self.ctx = {n: make_context(p, overrides) for n, p in self.ports.items()}
+        self.cv = threading.Condition()
+        self.active, self.arrived, self.done = set(names), set(), set()
+        self.generation = 0
+        self.outcomes = {}
+        self.errors = []
+
+    def sleep(self, port, dt):
+        with self.cv:
+            gen = self.generation
+            self.arrived.add(port.name)
+            if self.arrived >= self.active:
+                self._step(dt)
+                return
+            while self.generation == gen:
+                if not self.cv.wait(timeout=60.0):
+                    raise RuntimeError('team plant: a mission stopped ticking')
+
+    def _step(self, dt):
+        w = self.world
+        end = w.t + dt
+        while w.t < end - 1e-9:
+            w.step()
+            for p in self.ports.values():
+                if w.t - p._t_det >= DETECT_PERIOD - 1e-9:
+                    p._t_det = w.t
+                    p._detect()
+        self.arrived.clear()
+        self.generation += 1
+        self.cv.notify_all()
+
+    def _finish(self, name):
+        with self.cv:
+            self.active.discard(name)
+            self.done.add(name)
+            self.arrived.discard(name)
+            if self.active and self.arrived >= self.active:
+                self._step(self.ctx[name].p.timing.decision_period)
+
+    def peers_of(self, name):
+        out = {}
+        for n, p in self.ports.items():
+            if n == name:
+                continue
+            ctx = self.ctx[n]
+            ps = ctx.plan_state
+            fin = (ctx.plan.channel,) if ps is not None and ps.done else ()
+            out[n] = Peer(n, p.uav.diagnostics()['state'] != 'CRASHED',
+                          tuple(p.uav.estimate()['position'].tolist()), ctx.target,
+                          ctx.status.path, n in self.done, fin)
+        return out
+
+    def run(self, timeout=600.0):
+        """Run every UAV's mission to its end; returns {name: outcome}."""
+        def one(name):
+            try:
+                self.outcomes[name] = mission_machine(self.ctx[name]).execute()
+            except Exception as err:          # reported by the test
+                self.errors.append((name, repr(err)))
+            finally:
+                self._finish(name)
+        threads = [threading.Thread(target=one, args=(n,), daemon=True) for n in self.ports]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(timeout)
+        return self.outcomes
