@@ -37,6 +37,8 @@ class Team:
         self.generation = 0
         self.outcomes = {}
         self.errors = []
+        self.snap = {}
+        self._snapshot()
 
     def sleep(self, port, dt):
         with self.cv:
@@ -58,6 +60,7 @@ class Team:
                 if w.t - p._t_det >= DETECT_PERIOD - 1e-9:
                     p._t_det = w.t
                     p._detect()
+        self._snapshot()
         self.arrived.clear()
         self.generation += 1
         self.cv.notify_all()
@@ -70,18 +73,21 @@ class Team:
             if self.active and self.arrived >= self.active:
                 self._step(self.ctx[name].p.timing.decision_period)
 
-    def peers_of(self, name):
-        out = {}
+    def _snapshot(self):
+        """What the relay would have delivered by now: taken once per step, so every mission reads
+        the same team picture whatever the order the threads run in (a repeatable run)."""
+        snap = {}
         for n, p in self.ports.items():
-            if n == name:
-                continue
             ctx = self.ctx[n]
             ps = ctx.plan_state
             fin = (ctx.plan.channel,) if ps is not None and ps.done else ()
-            out[n] = Peer(n, p.uav.diagnostics()['state'] != 'CRASHED',
-                          tuple(p.uav.estimate()['position'].tolist()), ctx.target,
-                          ctx.status.path, n in self.done, fin)
-        return out
+            snap[n] = Peer(n, p.uav.diagnostics()['state'] != 'CRASHED',
+                           tuple(p.uav.estimate()['position'].tolist()), ctx.target,
+                           ctx.status.path, n in self.done, fin)
+        self.snap = snap
+
+    def peers_of(self, name):
+        return {n: peer for n, peer in self.snap.items() if n != name}
 
     def run(self, timeout=600.0):
         """Run every UAV's mission to its end; returns {name: outcome}."""
