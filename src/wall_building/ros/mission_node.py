@@ -402,6 +402,7 @@ def _overrides():
 
 def main():
     rospy.init_node('mission')
+    use_ros_logging()                 # before building: smach logs every state it adds
     try:
         ns_name = rospy.get_namespace().strip('/').split('/')[-1]
         name = rospy.get_param('~uav_name', ns_name) or ns_name
@@ -433,7 +434,6 @@ def main():
     except (ValueError, OSError, KeyError) as err:
         rospy.logfatal('mission: %s' % err)
         raise SystemExit(2)
-    use_ros_logging()
     rospy.loginfo('%s: mission starting (uav2_waits=%s, lockstep=%s)' % (
         name, params.strategy.uav2_waits, bool(period)))
     port.start_lockstep()
