@@ -12,7 +12,9 @@ wall at 4.5 m along each channel; placing above each channel's left end with a c
 empty and with bricks already in layer 1.
 Figures: detect_scan_ms, detect_brick_ms, detect_place_ms (medians over >= 200 frames) and an
 accuracy table (recall, false positives per frame, position / heading errors) next to the targets.
-Usage: bench_detect.py [--quick]
+Usage: bench_detect.py [--quick] [--only PREFIX] [--list-fp]
+  --only PREFIX  only the views whose label starts with PREFIX (diagnosis; figures not recorded)
+  --list-fp      print every scanning false positive and missed brick (diagnosis)
 """
 import argparse
 import math
@@ -131,13 +133,15 @@ def hdiff(a, b):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--quick', action='store_true', help='fewer frames (not for the recorded figures)')
+    ap.add_argument('--only', default='', help='views whose label starts with this (not recorded)')
+    ap.add_argument('--list-fp', action='store_true', help='print scanning false positives and misses')
     args = ap.parse_args()
     if not os.path.exists(EXE):
         print('vision_bench not built: run make build', file=sys.stderr)
         return 1
     arena = load_arena(os.path.join(CONFIG, 'arenas', 'default.yaml'))
     static = static_lines(arena)
-    vs = views(arena, args.quick)
+    vs = [v for v in views(arena, args.quick) if v[0].startswith(args.only)]
     out_text = []
     for label, mode, colour, layer, carried, rep, extra, uav_line, _ in vs:
         with tempfile.NamedTemporaryFile('w', suffix='.scene', delete=False) as f:
@@ -156,7 +160,7 @@ def main():
     # ---- latency ----
     def med(prefixes, col):
         xs = [fr[2] + fr[3] if col == 'both' else fr[2] for fr in frames if fr[0].startswith(prefixes)]
-        return statistics.median(xs), len(xs)
+        return (statistics.median(xs) if xs else float('nan')), len(xs)
     scan_ms, n_scan = med(('scan', 'wall'), 'both')
     brick_ms, n_brick = med(('grasp',), 'both')
     place_ms, n_place = med(('place',), 'depth')
@@ -181,6 +185,8 @@ def main():
             if g[6] and math.hypot(g[2] - ux, g[3] - uy) <= SWATH:
                 if best is None:
                     fn += 1
+                    if args.list_fp:
+                        print('miss %s %d: type %d at (%.2f, %.2f, %.2f)' % (label, r, g[1], g[2], g[3], g[4]))
                 else:
                     tp += 1
                     perr.append(bd)
@@ -190,6 +196,8 @@ def main():
             if i not in used:
                 near = any(math.hypot(d[1] - g[2], d[2] - g[3]) < MATCH for g in gt)
                 fp += 0 if near else 1
+                if args.list_fp and not near:
+                    print('fp %s %d: type %d at (%.2f, %.2f) source %d weight %.2f' % (label, r, d[0], d[1], d[2], d[6], d[5]))
     recall = tp / max(1, tp + fn)
     rows.append(('scan 4.5 m: recall (plate fully in view)', '%.1f %% (%d/%d)' % (100 * recall, tp, tp + fn), '>= 90 %'))
     rows.append(('scan 4.5 m: false positives / frame', '%.1f %% (%d in %d frames)' % (100 * fp / max(1, nfr), fp, nfr), '<= 2 %'))
@@ -250,6 +258,10 @@ def main():
     for r in rows:
         print('%-48s %-28s %s' % r)
     print()
+    if args.only:
+        print('latency (not recorded: --only): scan %.3f ms (%d), brick %.3f ms (%d), place %.3f ms (%d)' % (
+            scan_ms, n_scan, brick_ms, n_brick, place_ms, n_place))
+        return 0
     record('detect_scan_ms', scan_ms, 'ms/frame (depth walls + colour all bricks, median of %d)' % n_scan,
            'target <= 3 ms; paper 15 ms on i7-8559U')
     record('detect_brick_ms', brick_ms, 'ms/frame (one colour + depth bricks + fusion, median of %d)' % n_brick,

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
@@ -65,6 +67,77 @@ void PlateDetector::colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& ca
       if (std::abs(b) > half_w + 0.01 && std::abs(a) < half_w)
         ++far[t][1];
     }
+}
+
+int PlateDetector::layerFromColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                                   const Plate& pl, uint8_t type, double plane_z)
+{
+  const PlateHeightParams& hp = p_.height;
+  const double H = cam.z(), ground = plane_z - p_.plate_height;
+  if (H - plane_z - BRICK_HEIGHT * (hp.max_layers - 1) < 0.3)
+    return 1;
+  // Across the brick (width 0.2 m for every type), towards the nadir: offset of the nadir from the
+  // brick's axis on the plane.
+  const Eigen::Vector2d u(std::cos(pl.heading), std::sin(pl.heading));
+  Eigen::Vector2d n(-u.y(), u.x());
+  double off = n.dot(cam.head<2>() - pl.centre);
+  if (off < 0)
+  {
+    n = -n;
+    off = -off;
+  }
+  if (off < hp.min_offset)
+    return 1;
+  // Predicted reach of the colour from the plate along n for each layer: the top (half width),
+  // then the near long side face down to the ground.  A point at height z and offset x from the
+  // nadir lands at x (H - z0) / (H - z) on the plane z0.
+  const double q = (H - plane_z) / (H - ground);
+  double reach[8] = { 0 };
+  const int layers = std::min(7, hp.max_layers);
+  for (int k = 1; k <= layers; ++k)
+  {
+    const double s = (H - plane_z) / (H - plane_z - BRICK_HEIGHT * (k - 1));
+    reach[k] = off - (off / s - 0.5 * BRICK_WIDTH) * q;
+  }
+  // Measured reach: consecutive samples of the brick's colour (or the plate's white).
+  double measured = 0;
+  int misses = 0;
+  for (double d = hp.step; d <= reach[layers] + 0.15 && d < off; d += hp.step)
+  {
+    const Eigen::Vector2d w = pl.centre + d * n;
+    double row, col;
+    if (!model_.rayToPixel(cam_T_world * Eigen::Vector3d(w.x(), w.y(), plane_z), row, col))
+      break;
+    const int ri = int(std::lround(row)), ci = int(std::lround(col));
+    if (ri < 0 || ci < 0 || ri >= bgr.rows || ci >= bgr.cols)
+      break;
+    if (classifyPixel(p_.colours, bgr.ptr<uint8_t>(ri) + 3 * ci) == type || mask_.at<uint8_t>(ri, ci))
+    {
+      measured = d + 0.5 * hp.step;  // the edge lies between this sample and the next
+      misses = 0;
+    }
+    else if (++misses > hp.max_gap)
+      break;
+  }
+  int best = 1;
+  for (int k = 2; k <= layers; ++k)
+    if (std::abs(measured - reach[k]) < std::abs(measured - reach[best]))
+      best = k;
+  if (getenv("PH_DEBUG"))
+    fprintf(stderr, "ph %.2f %.2f type %d off %.2f meas %.2f reach %.2f %.2f %.2f %.2f -> %d\n", pl.centre.x(), pl.centre.y(), type, off, measured,
+            reach[1], reach[2], reach[3], reach[4], best);
+  return best;
+}
+
+int PlateDetector::typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,
+                              int counts[5], int far[5][2])
+{
+  colourAround(bgr, cam_T_world, pl.centre, pl.heading, top_z, counts, far);
+  int best = 0;
+  for (int t = 1; t <= 4; ++t)
+    if (counts[t] > counts[best])
+      best = t;
+  return best == 0 || counts[best] < p_.min_colour_samples ? int(TYPE_UNKNOWN) : best;
 }
 
 bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen::Isometry3d& T, double plane_z,
@@ -157,12 +230,24 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     if (!findPlate(c, T, plane_z, low, pl))
       continue;
     int counts[5], far[5][2];
-    colourAround(bgr, cam_T_world, pl.centre, pl.heading, top_z, counts, far);
-    int best = 0;
-    for (int t = 1; t <= 4; ++t)
-      if (counts[t] > counts[best])
-        best = t;
-    if (best == 0 || counts[best] < p_.min_colour_samples)
+    int best = typeAround(bgr, cam_T_world, pl, top_z, counts, far);
+    if (best != TYPE_UNKNOWN && p_.height.enabled)
+    {
+      // A plate on a taller stack (UGV pillar): its layer from how far the brick's colour reaches
+      // towards the nadir (its side face), then the plate and its colour again on that plane.
+      const int layer = layerFromColour(bgr, cam_T_world, T.translation(), pl, uint8_t(best), plane_z);
+      if (layer > 1)
+      {
+        const double lift = BRICK_HEIGHT * (layer - 1);
+        Plate hi;
+        hi.layer = layer;
+        if (!findPlate(c, T, plane_z + lift, low, hi))
+          continue;
+        best = typeAround(bgr, cam_T_world, hi, top_z + lift, counts, far);
+        pl = hi;
+      }
+    }
+    if (best == TYPE_UNKNOWN)
       continue;
     pl.colour = uint8_t(best);
     // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
@@ -176,7 +261,7 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
       continue;
     Detection d;
     d.type = pl.colour;
-    d.position = Eigen::Vector3d(pl.centre.x(), pl.centre.y(), ground_z + 0.5 * BRICK_HEIGHT);
+    d.position = Eigen::Vector3d(pl.centre.x(), pl.centre.y(), ground_z + (pl.layer - 0.5) * BRICK_HEIGHT);
     d.heading = pl.heading;
     d.length = brickLength(pl.colour);
     d.weight = outlineWeight(pl.outline);
@@ -184,81 +269,9 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     out.push_back(d);
   }
   if (wanted == TYPE_UNKNOWN || wanted == TYPE_ORANGE)
-    orangeBricks(bgr, cam_T_world, plates, ground_z, out);
+    orangeBricks(cam_T_world, plates, ground_z, out);
   if (plates_out)
     *plates_out = std::move(plates);
-}
-
-void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates,
-                                 double ground_z, std::vector<Detection>& out)
-{
-  // ORANGE layout: plates at -s, 0, +s along the brick.  A middle plate has orange brick on both
-  // sides along one axis, an end plate on one side: its brick centre is s further that way.
-  const double s = p_.orange_spacing, top_z = ground_z + BRICK_HEIGHT;
-  std::vector<Detection> found;
-  for (const Plate& pl : plates)
-  {
-    if (pl.colour != TYPE_ORANGE)
-      continue;
-    // Orange brick along a direction: continuous from just beyond the plate (0.13 m from its
-    // centre: the plate is 0.19 m long) -- the next brick of a stack is 0.2 m away.
-    bool dir_ok[4];
-    int ndir = 0;
-    for (int k = 0; k < 4; ++k)
-    {
-      const double a = pl.heading + k * M_PI / 2;
-      const Eigen::Vector2d u(std::cos(a), std::sin(a));
-      int hits = 0;
-      bool near_ok = true;
-      for (double r : { 0.13, 0.2, 0.3, 0.4, 0.5 })
-      {
-        const Eigen::Vector2d q = pl.centre + r * u;
-        const bool o = sampleType(bgr, cam_T_world, Eigen::Vector3d(q.x(), q.y(), top_z)) == TYPE_ORANGE;
-        hits += o;
-        if (r < 0.25 && !o)
-          near_ok = false;
-      }
-      dir_ok[k] = near_ok && hits >= 4;
-      ndir += dir_ok[k];
-    }
-    Detection d;
-    d.type = TYPE_ORANGE;
-    d.length = brickLength(TYPE_ORANGE);
-    d.source = SOURCE_COLOUR;
-    d.weight = outlineWeight(pl.outline);
-    bool ok = false;
-    for (int k = 0; k < 2 && !ok; ++k)
-      if (ndir == 2 && dir_ok[k] && dir_ok[k + 2])
-      {
-        d.position.head<2>() = pl.centre;
-        d.heading = wrapHalf(pl.heading + k * M_PI / 2);
-        ok = true;
-      }
-    for (int k = 0; k < 4 && !ok; ++k)
-      if (ndir == 1 && dir_ok[k])
-      {
-        const double a = pl.heading + k * M_PI / 2;
-        d.position.head<2>() = pl.centre + s * Eigen::Vector2d(std::cos(a), std::sin(a));
-        d.heading = wrapHalf(a);
-        ok = true;
-      }
-    if (!ok)
-      continue;
-    d.position.z() = ground_z + 0.5 * BRICK_HEIGHT;
-    // Plates of one brick give one detection (weights add up to at most 1).
-    bool merged = false;
-    for (Detection& f : found)
-      if ((f.position - d.position).head<2>().norm() < 0.3)
-      {
-        const double w = f.weight + d.weight;
-        f.position = (f.weight * f.position + d.weight * d.position) / w;
-        f.weight = std::min(1.0, w);
-        merged = true;
-      }
-    if (!merged)
-      found.push_back(d);
-  }
-  out.insert(out.end(), found.begin(), found.end());
 }
 
 }  // namespace vision

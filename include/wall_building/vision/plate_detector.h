@@ -22,6 +22,16 @@ namespace wall_building
 {
 namespace vision
 {
+/// The layer of a plate from the colour image (plates on the UGV pillars, 0.6-0.8 m, Sec. 5.2).
+struct PlateHeightParams
+{
+  bool enabled = true;
+  int max_layers = 4;        ///< [bricks] highest stack considered (UGV pillars: 4 x 0.2 m)
+  double min_offset = 1.0;   ///< [m] plates nearer the nadir stay on layer 1 (parallax < 0.1 m)
+  double step = 0.03;        ///< [m] sample step towards the nadir
+  int max_gap = 1;           ///< samples of another colour tolerated inside the reach
+};
+
 struct PlateParams
 {
   ColourTable colours;
@@ -41,6 +51,7 @@ struct PlateParams
   double colour_radius = 0.20;   ///< [m] half size of the sampled window
   int min_colour_samples = 3;    ///< fewest samples of one colour to type a brick
   double orange_spacing = 0.805; ///< [m] between ORANGE plates (arena constants)
+  PlateHeightParams height;      ///< plate layer from the side face's colour (UGV pillars)
 };
 
 /// A white plate before typing.
@@ -49,6 +60,7 @@ struct Plate
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< [m] world
   double heading = 0;  ///< [rad]
   double length = 0, width = 0;  ///< [m] minimal rectangle (0 for U shapes)
+  int layer = 1;       ///< bricks below the plate's top (1: a brick on the ground)
   Outline outline = Outline::WHOLE;
   uint8_t colour = TYPE_UNKNOWN;
 };
@@ -73,7 +85,8 @@ public:
 
   /// Bricks in `bgr` (CV_8UC3 of the model size) seen from `world_T_cam` with the ground at
   /// ground_z.  `wanted` = one type (grasping) or TYPE_UNKNOWN (all types, scanning).  Positions
-  /// are brick centres (z = ground_z + 0.1).  `plates` (optional) receives every accepted plate.
+  /// are brick centres (z = ground_z + 0.1 on layer 1, higher on a stack).  `plates` (optional)
+  /// receives every accepted plate.
   void detect(const cv::Mat& bgr, const Eigen::Isometry3d& world_T_cam, double ground_z, uint8_t wanted,
               std::vector<Detection>& out, std::vector<Plate>* plates = nullptr);
 
@@ -90,9 +103,21 @@ private:
   /// far[t][k]: samples of type t beyond the brick's half width along axis k (0 heading, 1 across).
   void colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector2d& c, double heading,
                     double z, int counts[5], int far[5][2]);
+  /// Layer (1 = a brick on the ground) of a plate of `type` found on the layer-1 plane z0:
+  /// the brick's colour reaches towards the nadir over its top and then its near side face, whose
+  /// projection on z0 grows with the brick's height; the layer whose predicted reach is nearest
+  /// the measured one wins.
+  int layerFromColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                      const Plate& pl, uint8_t type, double plane_z);
+  /// The brick type around a plate (TYPE_UNKNOWN: too few coloured samples).
+  int typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z, int counts[5],
+                 int far[5][2]);
   uint8_t sampleType(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p);
-  void orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates,
-                    double ground_z, std::vector<Detection>& out);
+  /// 1 when the closed white mask is white around world point w, 0 when not, -1 out of view.
+  int whiteAt(const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& w) const;
+  /// ORANGE bricks from the layout of their three plates (src/vision/plate_orange.cpp).
+  void orangeBricks(const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates, double ground_z,
+                    std::vector<Detection>& out) const;
 
   render::OcamModel model_;
   PlateParams p_;

@@ -20,6 +20,8 @@
 #include <map>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "wall_building/render/depth_camera.h"
 #include "wall_building/render/fisheye_renderer.h"
 #include "wall_building/vision/pipeline.h"
@@ -264,6 +266,8 @@ int main(int argc, char** argv)
     {
       depth.render(scene, Td, mm);
       fish.render(scene, Tc, bgr);
+      if (rep == 0 && getenv("VB_DUMP"))
+        cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + ".png", bgr);
       const double t = rep * 0.05;
       const double t0 = cpuMs();
       const vision::DepthResult dr = pipe.processDepth(mm, Td, t, Td.translation().z());
