@@ -239,6 +239,10 @@ def main():
                 d = min(ds, key=lambda d: math.hypot(d[1] - g[2], d[2] - g[3]))
                 ce.append(math.hypot(d[1] - g[2], d[2] - g[3]))
                 hw.append(hdiff(d[4], g[5]))
+            if args.list_fp and (not ds or ce[-1] > 0.3):
+                print('wall %s %d: %s at (%.2f, %.2f) %.2f rad: %s' % (fr[0], fr[1], g[0], g[2], g[3], g[5], ' '.join(
+                    '(%.2f, %.2f) %.2f rad %.2f m' % (d[1], d[2], d[4], d[5]) for d in dets.get((fr[0], fr[1]), [])
+                    if d[0] == 10)))
     rows.append(('walls 4.5 m: fully visible channels found', '%d/%d' % (wfound, wtotal), 'all'))
     rows.append(('walls 4.5 m: max centre error', '%.3f m' % (max(ce) if ce else float('nan')), '<= 0.3 m'))
     rows.append(('walls 4.5 m: max heading error', '%.3f rad' % (max(hw) if hw else float('nan')), '<= 0.05 rad'))

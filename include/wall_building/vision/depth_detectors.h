@@ -39,9 +39,12 @@ struct Region
   double top_z = 0;                 ///< [m] world: median altitude of the contour pixels
 };
 
-/// Pixels more than `above` [m] above the ground, closed with a close_px square, their external
-/// contours.  `binary` (optional) receives the closed mask.
-void extractRegions(const DepthFrame& f, double above, int close_px, std::vector<Region>& out, cv::Mat* binary = nullptr);
+/// Pixels more than `above` [m] and at most `max_above` [m] above the ground, opened with an
+/// open_px square (removes isolated noise; 1 = none), closed with a close_px square, their
+/// external contours.  Contour points next to invalid or too high pixels are `at_border`.
+/// `binary` (optional) receives the mask.
+void extractRegions(const DepthFrame& f, double above, int close_px, std::vector<Region>& out, cv::Mat* binary = nullptr,
+                    int open_px = 1, double max_above = INFINITY);
 
 /// World points (x, y) of the runs of non-border contour points on the plane z = plane_z.
 void regionRuns(const ReducedGeometry& geo, const DepthFrame& f, const Region& r, double plane_z,
@@ -50,6 +53,7 @@ void regionRuns(const ReducedGeometry& geo, const DepthFrame& f, const Region& r
 struct WallParams
 {
   double above_ground = 1.0;   ///< [m] threshold (Sec. 5.2)
+  int open_px = 3;             ///< [px] opening kernel (reduced image): ground noise at 4.5 m
   int close_px = 3;            ///< [px] closing kernel (reduced image)
   double poly_eps = 0.06;      ///< [m] approxPolyDP tolerance
   double min_line = 0.4;       ///< [m] shortest line used
@@ -57,6 +61,10 @@ struct WallParams
   double min_height = 1.0;     ///< [m] accepted wall top heights above ground (Sec. 5.4)
   double max_height = 2.3;     ///< [m]
   double nms_distance = 0.6;   ///< [m] duplicates of one segment are merged
+  double merge_gap = 1.0;      ///< [m] collinear pieces this far apart are one wall (occlusions)
+  double merge_across = 0.15;  ///< [m] largest offset across the line between joined pieces
+  double extent_step = 0.05;   ///< [m] step of the walk along a wall's top measuring its extent (0: off)
+  int extent_ground_px = 2;    ///< ground samples in a row that end the wall
 };
 
 /// Alg. 1: wall segments (type WALL, position = top centre, heading, visible length).

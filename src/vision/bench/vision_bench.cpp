@@ -270,7 +270,11 @@ int main(int argc, char** argv)
         cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + ".png", bgr);
       const double t = rep * 0.05;
       const double t0 = cpuMs();
-      const vision::DepthResult dr = pipe.processDepth(mm, Td, t, Td.translation().z());
+      cv::Mat dbg;
+      const bool dump = rep == 0 && getenv("VB_DUMP");
+      const vision::DepthResult dr = pipe.processDepth(mm, Td, t, Td.translation().z(), dump ? &dbg : nullptr);
+      if (dump && !dbg.empty())
+        cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + "_depth.png", dbg);
       const double t1 = cpuMs();
       vision::ColourResult cr;
       if (req.mode != vision::Mode::PLACE)
