@@ -135,6 +135,39 @@ void wallExtent(const ReducedGeometry& geo, const DepthFrame& f, const cv::Mat& 
   lo = -ends[0];
   hi = ends[1];
 }
+/// The axis of a wall from all mask pixels of its top band (principal direction of their world
+/// points within half the detection's length and `across` of its line): the band's many pixels
+/// average the edge noise that the two lines keep.
+void refineAxis(const ReducedGeometry& geo, const DepthFrame& f, const cv::Mat& bin, const WallParams& p, Detection& d)
+{
+  const Eigen::Vector2d ax(std::cos(d.heading), std::sin(d.heading)), c = d.position.head<2>();
+  const double half = 0.5 * d.length - 0.3, across = 0.5 * p.pair.max_width;
+  if (half <= 0.3)
+    return;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
+  int n = 0;
+  for (int y = 0; y < bin.rows; ++y)
+    for (int x = 0; x < bin.cols; ++x)
+    {
+      Eigen::Vector2d w;
+      if (!bin.at<uint8_t>(y, x) || !geo.onPlane(x, y, f.world_T_cam, d.position.z(), w))
+        continue;
+      const Eigen::Vector2d q = w - c;
+      if (std::abs(ax.dot(q)) > half || std::abs(ax.x() * q.y() - ax.y() * q.x()) > across)
+        continue;
+      mean += q;
+      m2 += q * q.transpose();
+      ++n;
+    }
+  if (n < 20)
+    return;
+  mean /= n;
+  const Eigen::Matrix2d cov = m2 / n - mean * mean.transpose();
+  const double a = 0.5 * std::atan2(2 * cov(0, 1), cov(0, 0) - cov(1, 1));
+  if (halfAngleDiff(a, d.heading) < p.pair.max_angle)
+    d.heading = wrapHalf(a);
+}
 }  // namespace
 
 void detectWalls(const ReducedGeometry& geo, const DepthFrame& f, const WallParams& p, std::vector<Detection>& out,
@@ -185,6 +218,7 @@ void detectWalls(const ReducedGeometry& geo, const DepthFrame& f, const WallPara
             d.position += 0.5 * (lo + hi) * Eigen::Vector3d(std::cos(d.heading), std::sin(d.heading), 0);
             d.length = hi - lo;
           }
+          refineAxis(geo, f, bin, p, d);
         }
         d.weight = 1.0;
         d.source = SOURCE_DEPTH;
