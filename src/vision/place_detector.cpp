@@ -51,6 +51,29 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     return res;
   cv::Mat region(H, W, CV_8UC1, cv::Scalar(0));
   cv::drawContours(region, contours, best, cv::Scalar(255), cv::FILLED);
+  // The carried brick's mask can cut the channel in two: the other pieces on the line of the
+  // largest one belong to the same wall (the channel's left end may lie in one of them).
+  {
+    std::vector<cv::Point> pts;
+    cv::findNonZero(region, pts);
+    cv::Vec4f line;
+    cv::fitLine(pts, line, cv::DIST_L2, 0, 0.01, 0.01);
+    const cv::Point2f d(line[0], line[1]), o(line[2], line[3]);
+    cv::RotatedRect rr = cv::minAreaRect(contours[best]);
+    const double tol = 0.5 * std::min(rr.size.width, rr.size.height) + 1.0;
+    for (size_t i = 0; i < contours.size(); ++i)
+    {
+      if (int(i) == best || cv::contourArea(contours[i]) < 2)
+        continue;
+      const cv::Moments m = cv::moments(contours[i]);
+      if (!(m.m00 > 0))
+        continue;
+      const cv::Point2f r(float(m.m10 / m.m00) - o.x, float(m.m01 / m.m00) - o.y);
+      const bool on = std::abs(d.x * r.y - d.y * r.x) <= tol;
+      if (on)
+        cv::drawContours(region, contours, int(i), cv::Scalar(255), cv::FILLED);
+    }
+  }
   region &= bin;
   // World points of the region on the channel floor plane, their heights.
   const double base_z = f.ground.ground_z + p.wall_height + p.layer_height * (layer - 1);

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
@@ -123,9 +121,6 @@ int PlateDetector::layerFromColour(const cv::Mat& bgr, const Eigen::Isometry3d& 
   for (int k = 2; k <= layers; ++k)
     if (std::abs(measured - reach[k]) < std::abs(measured - reach[best]))
       best = k;
-  if (getenv("PH_DEBUG"))
-    fprintf(stderr, "ph %.2f %.2f type %d off %.2f meas %.2f reach %.2f %.2f %.2f %.2f -> %d\n", pl.centre.x(), pl.centre.y(), type, off, measured,
-            reach[1], reach[2], reach[3], reach[4], best);
   return best;
 }
 
