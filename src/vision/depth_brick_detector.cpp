@@ -14,7 +14,7 @@ void detectDepthBricks(const ReducedGeometry& geo, const DepthFrame& f, const De
   if (!f.ground.valid)
     return;
   std::vector<Region> regions;
-  extractRegions(f, p.above_ground, p.close_px, regions, binary);
+  extractRegions(f, p.above_ground, p.close_px, regions, binary, p.open_px);
   const uint8_t all[] = { TYPE_RED, TYPE_GREEN, TYPE_BLUE, TYPE_ORANGE };
   std::vector<std::vector<cv::Point2f>> runs;
   std::vector<Segment> segs;

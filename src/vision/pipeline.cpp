@@ -82,7 +82,12 @@ ColourResult Pipeline::processColour(const cv::Mat& bgr, const Eigen::Isometry3d
     return r;
   const uint8_t wanted = mode_.mode == Mode::GRASP ? mode_.colour : uint8_t(TYPE_UNKNOWN);
   std::vector<Detection> colour;
-  plates_.detect(bgr, T, p_.ground_z, wanted, colour);
+  // Grasping a tracked brick: only the image around it (roi_margin beyond its plate's reach).
+  cv::Rect roi;
+  const bool use_roi = mode_.mode == Mode::GRASP && tracker_.tracking() &&
+                       plates_.regionOf(T, tracker_.brick() + Eigen::Vector3d(0, 0, 0.5 * BRICK_HEIGHT + p_.plate.plate_height - BRICK_HEIGHT),
+                                        0.5 * brickLength(wanted) + p_.roi_margin, roi);
+  plates_.detect(bgr, T, p_.ground_z, wanted, colour, nullptr, use_roi ? &roi : nullptr);
   if (debug)
     *debug = plates_.mask();
   if (mode_.mode == Mode::SCAN)

@@ -138,7 +138,7 @@ int PlateDetector::typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T
 bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen::Isometry3d& T, double plane_z,
                               bool low, Plate& out)
 {
-  const int W = model_.params().width, H = model_.params().height, b = p_.border_px;
+  const int W = model_.params().width, b = p_.border_px;
   std::vector<uint8_t> border(contour.size(), 0);
   std::vector<cv::Point2f> world(contour.size());
   const Eigen::Matrix3d& R = T.linear();
@@ -147,7 +147,8 @@ bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen
   for (size_t i = 0; i < contour.size(); ++i)
   {
     const cv::Point q = contour[i];
-    bool at = q.x <= b || q.y <= b || q.x >= W - 1 - b || q.y >= H - 1 - b || !in_lens_[size_t(q.y) * W + q.x];
+    bool at = q.x <= roi_.x + b || q.y <= roi_.y + b || q.x >= roi_.x + roi_.width - 1 - b ||
+              q.y >= roi_.y + roi_.height - 1 - b || !in_lens_[size_t(q.y) * W + q.x];
     // One step: undistort (OCam cam2world) and rotate to the world, then meet the plate plane.
     const Eigen::Vector3d w = R * model_.pixelToRay(q.y, q.x);
     if (w.z() > -1e-3)
@@ -197,17 +198,28 @@ bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen
 }
 
 void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, double ground_z, uint8_t wanted,
-                           std::vector<Detection>& out, std::vector<Plate>* plates_out)
+                           std::vector<Detection>& out, std::vector<Plate>* plates_out, const cv::Rect* roi)
 {
-  whiteMask(bgr, p_.colours.white, mask_);
+  // Only the region of interest (a tracked brick) is segmented; what it cuts counts as cut by
+  // the image border.
+  roi_ = cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (roi)
+    roi_ &= *roi;
+  if (roi_.area() == 0)
+    return;
+  mask_.create(bgr.size(), CV_8UC1);
+  if (roi_.area() < bgr.cols * bgr.rows)
+    mask_.setTo(0);
+  cv::Mat sub = mask_(roi_);
+  whiteMask(bgr(roi_), p_.colours.white, sub);
   if (p_.close_px > 1)
   {
     if (kernel_.rows != p_.close_px)
       kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p_.close_px, p_.close_px));
-    cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, kernel_);
+    cv::morphologyEx(sub, sub, cv::MORPH_CLOSE, kernel_);
   }
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(sub, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, roi_.tl());
   const double plane_z = ground_z + p_.plate_height, top_z = ground_z + BRICK_HEIGHT;
   const double h = T.translation().z() - plane_z;
   if (!(h > 0.05))
@@ -267,6 +279,28 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     orangeBricks(cam_T_world, plates, ground_z, out);
   if (plates_out)
     *plates_out = std::move(plates);
+}
+
+bool PlateDetector::regionOf(const Eigen::Isometry3d& world_T_cam, const Eigen::Vector3d& c, double half, cv::Rect& roi) const
+{
+  const Eigen::Isometry3d cam_T_world = world_T_cam.inverse();
+  double r0 = INFINITY, r1 = -INFINITY, c0 = INFINITY, c1 = -INFINITY;
+  // The square's outline every quarter side (the fish-eye bends straight edges).
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+    {
+      if (std::abs(i) != 2 && std::abs(j) != 2)
+        continue;
+      double row, col;
+      if (!model_.rayToPixel(cam_T_world * (c + Eigen::Vector3d(0.5 * i * half, 0.5 * j * half, 0)), row, col))
+        return false;
+      r0 = std::min(r0, row);
+      r1 = std::max(r1, row);
+      c0 = std::min(c0, col);
+      c1 = std::max(c1, col);
+    }
+  roi = cv::Rect(cv::Point(int(std::floor(c0)) - 2, int(std::floor(r0)) - 2), cv::Point(int(std::ceil(c1)) + 3, int(std::ceil(r1)) + 3));
+  return true;
 }
 
 }  // namespace vision

@@ -113,3 +113,88 @@ TEST(RenderedDepth, WallBlockAndPlaceSpot)
   const Eigen::Vector2d gt = -2.0 * dir + (0.05 + 0.15) * dir;
   EXPECT_LT(std::abs(dir.dot(pr.place.position.head<2>() - gt)), 0.05);
 }
+
+// A RED brick on top of a three-brick pillar (UGV stack, 0.6 m), seen from the 4.5 m scanning
+// altitude 2.5 m to its side: Alg. 2's 0.2 m plane alone would put it ~0.25 m off; the side
+// face's colour puts it on layer 3.
+TEST(RenderedPlates, PlateOnAPillarAtItsLayer)
+{
+  const rd::OcamModel model(bluefox());
+  rd::FisheyeRenderer r(model, rd::FisheyeParams(), 3);
+  vn::PlateDetector det(model, vn::PlateParams());
+  cv::Mat img(480, 752, CV_8UC3);
+  std::vector<rd::Body> pillar;
+  for (int k = 0; k < 3; ++k)
+    pillar.push_back(brick(rd::BodyType::BRICK_RED, { 0.0, 0.0, 0.1 + 0.2 * k }, 0.0));
+  const rd::Scene s = rd::buildScene(pillar, "", rd::SceneConfig());
+  const Eigen::Isometry3d T = cam(Eigen::Vector3d(0.2, -2.5, 4.5), 0.0);
+  r.render(s, T, img);
+  std::vector<vn::Detection> out;
+  det.detect(img, T, 0.0, vn::TYPE_UNKNOWN, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].type, vn::TYPE_RED);
+  EXPECT_NEAR(out[0].position.z(), 0.5, 1e-9);
+  EXPECT_LT(out[0].position.head<2>().norm(), 0.1);
+  // Without the layer test the plate lands beside the pillar.
+  vn::PlateParams flat;
+  flat.height.enabled = false;
+  vn::PlateDetector det_flat(model, flat);
+  out.clear();
+  det_flat.detect(img, T, 0.0, vn::TYPE_UNKNOWN, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_GT(out[0].position.head<2>().norm(), 0.2);
+}
+
+// Two ORANGE bricks end to end (0.2 m apart, as in the UAV stack's row) seen obliquely: the side
+// face of one hides the gap, so only the plate layout (0.805 m) tells the six plates apart.
+TEST(RenderedPlates, OrangeBricksFromTheirPlateLayout)
+{
+  const rd::OcamModel model(bluefox());
+  rd::FisheyeRenderer r(model, rd::FisheyeParams(), 5);
+  vn::PlateDetector det(model, vn::PlateParams());
+  cv::Mat img(480, 752, CV_8UC3);
+  const rd::Scene s = rd::buildScene({ brick(rd::BodyType::BRICK_ORANGE, { 0.0, 0.0, 0.1 }, 0.0),
+                                       brick(rd::BodyType::BRICK_ORANGE, { 2.0, 0.0, 0.1 }, 0.0) },
+                                     "", rd::SceneConfig());
+  const Eigen::Isometry3d T = cam(Eigen::Vector3d(-2.0, 0.5, 4.5), 0.3);
+  r.render(s, T, img);
+  std::vector<vn::Detection> out;
+  det.detect(img, T, 0.0, vn::TYPE_ORANGE, out);
+  ASSERT_EQ(out.size(), 2u);
+  for (const vn::Detection& d : out)
+  {
+    const double gx = d.position.x() > 1.0 ? 2.0 : 0.0;
+    EXPECT_LT((d.position.head<2>() - Eigen::Vector2d(gx, 0.0)).norm(), 0.05);
+    EXPECT_LT(vn::halfAngleDiff(d.heading, 0.0), 0.05);
+  }
+}
+
+// A wall block under the paper's 0.6 m RMS depth noise at 4.5 m (Sec. 5.2, seeded): found whole,
+// centre within 0.3 m, heading within 0.05 rad.
+TEST(RenderedDepth, WallUnderScanningNoise)
+{
+  rd::DepthNoiseParams np;  // defaults: the paper's outdoor error
+  rd::DepthCameraSim sim(d435(), np, 0.5, 11);
+  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+  vn::ModeRequest m;
+  m.mode = vn::Mode::SCAN;
+  pipe.setMode(m);
+  const double yaw = -0.6;
+  const rd::Body wall = body(uint8_t(rd::BodyType::UAV_WALL), "wall", { 1.0, 2.0, 0.85 }, { 4.0, 0.3, 1.7 }, yaw);
+  const rd::Scene s = rd::buildScene({ wall }, "", rd::SceneConfig());
+  cv::Mat mm(480, 848, CV_16UC1);
+  int found = 0;
+  for (int i = 0; i < 10; ++i)
+  {
+    const Eigen::Isometry3d T = cam(Eigen::Vector3d(1.0 + 0.05 * i, 2.1, 4.5), yaw);
+    sim.render(s, T, mm);
+    const vn::DepthResult r = pipe.processDepth(mm, T, 0.1 * i);
+    for (const vn::Detection& d : r.walls)
+      if ((d.position.head<2>() - Eigen::Vector2d(1.0, 2.0)).norm() < 0.3 && vn::halfAngleDiff(d.heading, yaw) < 0.05)
+      {
+        ++found;
+        break;
+      }
+  }
+  EXPECT_GE(found, 9);
+}

@@ -74,6 +74,7 @@ void detectWalls(const ReducedGeometry& geo, const DepthFrame& f, const WallPara
 struct DepthBrickParams
 {
   double above_ground = 0.15;  ///< [m] threshold (Sec. 6.1)
+  int open_px = 3;             ///< [px] opening: isolated noisy ground pixels (min-reduction bias)
   int close_px = 3;            ///< [px]
   double poly_eps = 0.02;      ///< [m]
   double min_line = 0.06;      ///< [m]

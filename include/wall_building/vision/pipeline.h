@@ -49,6 +49,7 @@ struct PipelineParams
   PlaceParams place;
   double ground_z = 0.0;        ///< [m] world z of the arena ground for the colour camera
   double track_gate = 0.5;      ///< [m] the tracked brick may move this much between frames
+  double roi_margin = 0.25;     ///< [m] GRASP colour search beyond the tracked brick's half length
   double depth_max_age = 0.2;   ///< [s] depth bricks older than this are not fused
 };
 

@@ -86,9 +86,12 @@ public:
   /// Bricks in `bgr` (CV_8UC3 of the model size) seen from `world_T_cam` with the ground at
   /// ground_z.  `wanted` = one type (grasping) or TYPE_UNKNOWN (all types, scanning).  Positions
   /// are brick centres (z = ground_z + 0.1 on layer 1, higher on a stack).  `plates` (optional)
-  /// receives every accepted plate.
+  /// receives every accepted plate.  `roi` (optional): only that part of the image is searched.
   void detect(const cv::Mat& bgr, const Eigen::Isometry3d& world_T_cam, double ground_z, uint8_t wanted,
-              std::vector<Detection>& out, std::vector<Plate>* plates = nullptr);
+              std::vector<Detection>& out, std::vector<Plate>* plates = nullptr, const cv::Rect* roi = nullptr);
+  /// Image rectangle [px] around a square of half side `half` [m] centred at world point `c`
+  /// (horizontal), seen from world_T_cam; false when part of it is not in front of the lens.
+  bool regionOf(const Eigen::Isometry3d& world_T_cam, const Eigen::Vector3d& c, double half, cv::Rect& roi) const;
 
   /// Closed white mask of the last frame (debug image).
   const cv::Mat& mask() const
@@ -122,6 +125,7 @@ private:
   render::OcamModel model_;
   PlateParams p_;
   cv::Mat mask_, kernel_;
+  cv::Rect roi_;                  ///< searched part of the last image
   std::vector<uint8_t> in_lens_;  ///< 1 where a pixel is well inside the lens circle
   double plate_len_ = 0;          ///< [m] plate length of the wanted type (U shapes), 0 unknown
 };
