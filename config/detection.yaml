@@ -23,9 +23,13 @@ wall:
   min_height: 1.0            # [m] Sec. 5.4: wall segments outside [1.0, 2.3] m are excluded
   max_height: 2.3            # [m]
   min_line: 0.4              # [m] project choice
+  open_px: 3                 # [px] opening of the reduced mask: isolated ground pixels that the 0.6 m RMS
+                             #      noise at 4.5 m (Sec. 5.2) lifts above 1 m; walls are >= 5 px wide
+  merge_gap: 1.0             # [m] collinear wall pieces this far apart are one wall (the own leg, dropouts)
 depth_brick:
   above_ground: 0.15         # [m] Sec. 6.1: "threshold value of 0.15 m"
   size_tol: 0.06             # [m] project choice
+  open_px: 3                 # [px] as wall.open_px (ground speckle above 0.15 m at 2 m)
 plate:
   plate_height: 0.206        # [m] Sec. 5.3: brick height 0.2 m (+ 6 mm plate, MBZIRC rules)
   min_length: 0.12           # [m] minimal rectangle of a whole plate (plates 0.19-0.30 x 0.15 m)
@@ -33,9 +37,14 @@ plate:
   min_width: 0.09            # [m]
   max_width: 0.21            # [m]
   u_max_height: 1.5          # [m] Alg. 2: U shapes "only for detection from distance less than 1.5 m"
+  layer_check: true          # plates on taller stacks (UGV pillars 0.6-0.8 m, Sec. 5.2) at their layer,
+                             # from the reach of the brick's colour over its side face
+  max_layers: 4              # [bricks] highest stack considered (0.8 m pillars)
 fusion:
   match_distance: 0.25       # [m] project choice
 track_gate: 0.5              # [m] the tracked brick may move this much between frames
+roi_margin: 0.25             # [m] GRASP: colour searched this far beyond the tracked brick (project choice;
+                             #     5x the 0.05 m a 1 m/s approach moves in one 20 Hz frame)
 place:
   close_px: 5                # [px] Sec. 7.1: closing against the tiled top
   erode_px: 3                # [px] Sec. 7.1: erosion removes the acrylic wings

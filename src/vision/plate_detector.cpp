@@ -276,7 +276,7 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     out.push_back(d);
   }
   if (wanted == TYPE_UNKNOWN || wanted == TYPE_ORANGE)
-    orangeBricks(cam_T_world, plates, ground_z, out);
+    orangeBricks(bgr, cam_T_world, T.translation(), plates, ground_z, wanted == TYPE_ORANGE, out);
   if (plates_out)
     *plates_out = std::move(plates);
 }

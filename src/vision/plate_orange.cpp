@@ -3,7 +3,9 @@
 // plate with a partner plate on both sides along one axis is the middle one; a plate with two
 // plates on one side and brick top without a plate on the other is an end plate, the brick's
 // centre one spacing further.  The colour around the plates cannot tell: seen obliquely, the side
-// face of the next brick of a row hides the 0.2 m gap between the bricks.
+// face of the next brick of a row hides the 0.2 m gap between the bricks.  Only when partner
+// plates are out of view and the plate is seen steeper than 45 deg (the gaps visible) does the
+// colour around the plate decide.
 #include <cmath>
 
 #include "wall_building/vision/plate_detector.h"
@@ -34,8 +36,50 @@ int PlateDetector::whiteAt(const Eigen::Isometry3d& cam_T_world, const Eigen::Ve
   return 2 * white >= seen ? 1 : 0;
 }
 
-void PlateDetector::orangeBricks(const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates, double ground_z,
-                                 std::vector<Detection>& out) const
+bool PlateDetector::orangeByColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,
+                                   Detection& d)
+{
+  // Orange brick along a direction: continuous from just beyond the plate (0.13 m from its centre:
+  // the plate is 0.19 m long) -- the next brick of a row starts 0.2 m beyond an end plate.
+  bool dir_ok[4];
+  int ndir = 0;
+  for (int k = 0; k < 4; ++k)
+  {
+    const double a = pl.heading + k * M_PI / 2;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    int hits = 0;
+    bool near_ok = true;
+    for (double r : { 0.13, 0.2, 0.3, 0.4, 0.5 })
+    {
+      const Eigen::Vector2d q = pl.centre + r * u;
+      const bool o = sampleType(bgr, cam_T_world, Eigen::Vector3d(q.x(), q.y(), top_z)) == TYPE_ORANGE;
+      hits += o;
+      if (r < 0.25 && !o)
+        near_ok = false;
+    }
+    dir_ok[k] = near_ok && hits >= 4;
+    ndir += dir_ok[k];
+  }
+  for (int k = 0; k < 2; ++k)
+    if (ndir == 2 && dir_ok[k] && dir_ok[k + 2])
+    {
+      d.position.head<2>() = pl.centre;
+      d.heading = wrapHalf(pl.heading + k * M_PI / 2);
+      return true;
+    }
+  for (int k = 0; k < 4; ++k)
+    if (ndir == 1 && dir_ok[k])
+    {
+      const double a = pl.heading + k * M_PI / 2;
+      d.position.head<2>() = pl.centre + p_.orange_spacing * Eigen::Vector2d(std::cos(a), std::sin(a));
+      d.heading = wrapHalf(a);
+      return true;
+    }
+  return false;
+}
+
+void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                                 const std::vector<Plate>& plates, double ground_z, bool grasp, std::vector<Detection>& out)
 {
   const double s = p_.orange_spacing;
   std::vector<Detection> found;
@@ -72,6 +116,11 @@ void PlateDetector::orangeBricks(const Eigen::Isometry3d& cam_T_world, const std
         }
       }
     }
+    // Grasping, partner plates out of view (or under the gripper): seen steeper than 45 deg the 0.2 m gaps
+    // between bricks are visible, so the colour around the plate tells.
+    const double top = z - p_.plate_height + BRICK_HEIGHT;
+    if (!ok && grasp && (cam.head<2>() - pl.centre).norm() < cam.z() - top)
+      ok = orangeByColour(bgr, cam_T_world, pl, top, d);
     if (!ok)
       continue;
     d.type = TYPE_ORANGE;

@@ -119,8 +119,10 @@ private:
   /// 1 when the closed white mask is white around world point w, 0 when not, -1 out of view.
   int whiteAt(const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& w) const;
   /// ORANGE bricks from the layout of their three plates (src/vision/plate_orange.cpp).
-  void orangeBricks(const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates, double ground_z,
-                    std::vector<Detection>& out) const;
+  void orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                    const std::vector<Plate>& plates, double ground_z, bool grasp, std::vector<Detection>& out);
+  /// ORANGE brick of an orange plate from the colour continuing beyond it (middle or end plate).
+  bool orangeByColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z, Detection& d);
 
   render::OcamModel model_;
   PlateParams p_;

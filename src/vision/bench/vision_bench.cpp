@@ -3,7 +3,7 @@
  * @brief Latency and accuracy of the detectors on rendered images with ground truth
  *        (scripts/bench/bench_detect.py writes the scene file, runs this, evaluates and records).
  *
- * Usage: vision_bench SCENE_FILE
+ * Usage: vision_bench SCENE_FILE   (VB_DUMP=DIR/ writes the first colour image and depth mask of each view)
  * Scene file: the records of render_bench (depth, noise, ocam, mount, leg, body) plus
  *   view label uav_name mode colour layer carried repeats   (mode: scan | grasp | place)
  * Output, one record per line:
