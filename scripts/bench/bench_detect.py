@@ -173,12 +173,14 @@ def main():
     for (label, r), _ in [((fr[0], fr[1]), None) for fr in frames if fr[0].startswith('scan')]:
         nfr += 1
         ds = [d for d in dets.get((label, r), []) if d[0] != 10]
-        gt = [g for g in gts.get(label, []) if g[1] in (1, 2, 3, 4)]
+        # Bricks with visible plates first: the hidden bricks of a pillar lie under the visible top
+        # one and must not take its detection.  Distances in 3-D (a pillar's bricks differ in z).
+        gt = sorted((g for g in gts.get(label, []) if g[1] in (1, 2, 3, 4)), key=lambda g: -g[6])
         used = set()
         for g in gt:
             best, bd = None, MATCH
             for i, d in enumerate(ds):
-                e = math.hypot(d[1] - g[2], d[2] - g[3])
+                e = math.sqrt((d[1] - g[2]) ** 2 + (d[2] - g[3]) ** 2 + (d[3] - g[4]) ** 2)
                 if d[0] == g[1] and e < bd and i not in used:
                     best, bd = i, e
             ux, uy = map(float, info[label][7].split()[3:5])
@@ -194,7 +196,7 @@ def main():
                 used.add(best)
         for i, d in enumerate(ds):
             if i not in used:
-                near = any(math.hypot(d[1] - g[2], d[2] - g[3]) < MATCH for g in gt)
+                near = any(math.sqrt((d[1] - g[2]) ** 2 + (d[2] - g[3]) ** 2 + (d[3] - g[4]) ** 2) < MATCH for g in gt)
                 fp += 0 if near else 1
                 if args.list_fp and not near:
                     print('fp %s %d: type %d at (%.2f, %.2f) source %d weight %.2f' % (label, r, d[0], d[1], d[2], d[6], d[5]))
