@@ -67,10 +67,78 @@ void PlateDetector::colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     }
 }
 
+int PlateDetector::layerFromColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                                   const Plate& pl, uint8_t type, double plane_z)
+{
+  const PlateHeightParams& hp = p_.height;
+  const double H = cam.z(), ground = plane_z - p_.plate_height;
+  if (H - plane_z - BRICK_HEIGHT * (hp.max_layers - 1) < 0.3)
+    return 1;
+  // Across the brick (width 0.2 m for every type), towards the nadir: offset of the nadir from the
+  // brick's axis on the plane.
+  const Eigen::Vector2d u(std::cos(pl.heading), std::sin(pl.heading));
+  Eigen::Vector2d n(-u.y(), u.x());
+  double off = n.dot(cam.head<2>() - pl.centre);
+  if (off < 0)
+  {
+    n = -n;
+    off = -off;
+  }
+  if (off < hp.min_offset)
+    return 1;
+  // Predicted reach of the colour from the plate along n for each layer: the top (half width),
+  // then the near long side face down to the ground.  A point at height z and offset x from the
+  // nadir lands at x (H - z0) / (H - z) on the plane z0.
+  const double q = (H - plane_z) / (H - ground);
+  double reach[8] = { 0 };
+  const int layers = std::min(7, hp.max_layers);
+  for (int k = 1; k <= layers; ++k)
+  {
+    const double s = (H - plane_z) / (H - plane_z - BRICK_HEIGHT * (k - 1));
+    reach[k] = off - (off / s - 0.5 * BRICK_WIDTH) * q;
+  }
+  // Measured reach: consecutive samples of the brick's colour (or the plate's white).
+  double measured = 0;
+  int misses = 0;
+  for (double d = hp.step; d <= reach[layers] + 0.15 && d < off; d += hp.step)
+  {
+    const Eigen::Vector2d w = pl.centre + d * n;
+    double row, col;
+    if (!model_.rayToPixel(cam_T_world * Eigen::Vector3d(w.x(), w.y(), plane_z), row, col))
+      break;
+    const int ri = int(std::lround(row)), ci = int(std::lround(col));
+    if (ri < 0 || ci < 0 || ri >= bgr.rows || ci >= bgr.cols)
+      break;
+    if (classifyPixel(p_.colours, bgr.ptr<uint8_t>(ri) + 3 * ci) == type || mask_.at<uint8_t>(ri, ci))
+    {
+      measured = d + 0.5 * hp.step;  // the edge lies between this sample and the next
+      misses = 0;
+    }
+    else if (++misses > hp.max_gap)
+      break;
+  }
+  int best = 1;
+  for (int k = 2; k <= layers; ++k)
+    if (std::abs(measured - reach[k]) < std::abs(measured - reach[best]))
+      best = k;
+  return best;
+}
+
+int PlateDetector::typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,
+                              int counts[5], int far[5][2])
+{
+  colourAround(bgr, cam_T_world, pl.centre, pl.heading, top_z, counts, far);
+  int best = 0;
+  for (int t = 1; t <= 4; ++t)
+    if (counts[t] > counts[best])
+      best = t;
+  return best == 0 || counts[best] < p_.min_colour_samples ? int(TYPE_UNKNOWN) : best;
+}
+
 bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen::Isometry3d& T, double plane_z,
                               bool low, Plate& out)
 {
-  const int W = model_.params().width, H = model_.params().height, b = p_.border_px;
+  const int W = model_.params().width, b = p_.border_px;
   std::vector<uint8_t> border(contour.size(), 0);
   std::vector<cv::Point2f> world(contour.size());
   const Eigen::Matrix3d& R = T.linear();
@@ -79,7 +147,8 @@ bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen
   for (size_t i = 0; i < contour.size(); ++i)
   {
     const cv::Point q = contour[i];
-    bool at = q.x <= b || q.y <= b || q.x >= W - 1 - b || q.y >= H - 1 - b || !in_lens_[size_t(q.y) * W + q.x];
+    bool at = q.x <= roi_.x + b || q.y <= roi_.y + b || q.x >= roi_.x + roi_.width - 1 - b ||
+              q.y >= roi_.y + roi_.height - 1 - b || !in_lens_[size_t(q.y) * W + q.x];
     // One step: undistort (OCam cam2world) and rotate to the world, then meet the plate plane.
     const Eigen::Vector3d w = R * model_.pixelToRay(q.y, q.x);
     if (w.z() > -1e-3)
@@ -129,17 +198,28 @@ bool PlateDetector::findPlate(const std::vector<cv::Point>& contour, const Eigen
 }
 
 void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, double ground_z, uint8_t wanted,
-                           std::vector<Detection>& out, std::vector<Plate>* plates_out)
+                           std::vector<Detection>& out, std::vector<Plate>* plates_out, const cv::Rect* roi)
 {
-  whiteMask(bgr, p_.colours.white, mask_);
+  // Only the region of interest (a tracked brick) is segmented; what it cuts counts as cut by
+  // the image border.
+  roi_ = cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (roi)
+    roi_ &= *roi;
+  if (roi_.area() == 0)
+    return;
+  mask_.create(bgr.size(), CV_8UC1);
+  if (roi_.area() < bgr.cols * bgr.rows)
+    mask_.setTo(0);
+  cv::Mat sub = mask_(roi_);
+  whiteMask(bgr(roi_), p_.colours.white, sub);
   if (p_.close_px > 1)
   {
     if (kernel_.rows != p_.close_px)
       kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p_.close_px, p_.close_px));
-    cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, kernel_);
+    cv::morphologyEx(sub, sub, cv::MORPH_CLOSE, kernel_);
   }
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(sub, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, roi_.tl());
   const double plane_z = ground_z + p_.plate_height, top_z = ground_z + BRICK_HEIGHT;
   const double h = T.translation().z() - plane_z;
   if (!(h > 0.05))
@@ -157,12 +237,24 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     if (!findPlate(c, T, plane_z, low, pl))
       continue;
     int counts[5], far[5][2];
-    colourAround(bgr, cam_T_world, pl.centre, pl.heading, top_z, counts, far);
-    int best = 0;
-    for (int t = 1; t <= 4; ++t)
-      if (counts[t] > counts[best])
-        best = t;
-    if (best == 0 || counts[best] < p_.min_colour_samples)
+    int best = typeAround(bgr, cam_T_world, pl, top_z, counts, far);
+    if (best != TYPE_UNKNOWN && p_.height.enabled)
+    {
+      // A plate on a taller stack (UGV pillar): its layer from how far the brick's colour reaches
+      // towards the nadir (its side face), then the plate and its colour again on that plane.
+      const int layer = layerFromColour(bgr, cam_T_world, T.translation(), pl, uint8_t(best), plane_z);
+      if (layer > 1)
+      {
+        const double lift = BRICK_HEIGHT * (layer - 1);
+        Plate hi;
+        hi.layer = layer;
+        if (!findPlate(c, T, plane_z + lift, low, hi))
+          continue;
+        best = typeAround(bgr, cam_T_world, hi, top_z + lift, counts, far);
+        pl = hi;
+      }
+    }
+    if (best == TYPE_UNKNOWN)
       continue;
     pl.colour = uint8_t(best);
     // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
@@ -176,7 +268,7 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
       continue;
     Detection d;
     d.type = pl.colour;
-    d.position = Eigen::Vector3d(pl.centre.x(), pl.centre.y(), ground_z + 0.5 * BRICK_HEIGHT);
+    d.position = Eigen::Vector3d(pl.centre.x(), pl.centre.y(), ground_z + (pl.layer - 0.5) * BRICK_HEIGHT);
     d.heading = pl.heading;
     d.length = brickLength(pl.colour);
     d.weight = outlineWeight(pl.outline);
@@ -184,81 +276,31 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     out.push_back(d);
   }
   if (wanted == TYPE_UNKNOWN || wanted == TYPE_ORANGE)
-    orangeBricks(bgr, cam_T_world, plates, ground_z, out);
+    orangeBricks(bgr, cam_T_world, T.translation(), plates, ground_z, wanted == TYPE_ORANGE, out);
   if (plates_out)
     *plates_out = std::move(plates);
 }
 
-void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const std::vector<Plate>& plates,
-                                 double ground_z, std::vector<Detection>& out)
+bool PlateDetector::regionOf(const Eigen::Isometry3d& world_T_cam, const Eigen::Vector3d& c, double half, cv::Rect& roi) const
 {
-  // ORANGE layout: plates at -s, 0, +s along the brick.  A middle plate has orange brick on both
-  // sides along one axis, an end plate on one side: its brick centre is s further that way.
-  const double s = p_.orange_spacing, top_z = ground_z + BRICK_HEIGHT;
-  std::vector<Detection> found;
-  for (const Plate& pl : plates)
-  {
-    if (pl.colour != TYPE_ORANGE)
-      continue;
-    // Orange brick along a direction: continuous from just beyond the plate (0.13 m from its
-    // centre: the plate is 0.19 m long) -- the next brick of a stack is 0.2 m away.
-    bool dir_ok[4];
-    int ndir = 0;
-    for (int k = 0; k < 4; ++k)
+  const Eigen::Isometry3d cam_T_world = world_T_cam.inverse();
+  double r0 = INFINITY, r1 = -INFINITY, c0 = INFINITY, c1 = -INFINITY;
+  // The square's outline every quarter side (the fish-eye bends straight edges).
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
     {
-      const double a = pl.heading + k * M_PI / 2;
-      const Eigen::Vector2d u(std::cos(a), std::sin(a));
-      int hits = 0;
-      bool near_ok = true;
-      for (double r : { 0.13, 0.2, 0.3, 0.4, 0.5 })
-      {
-        const Eigen::Vector2d q = pl.centre + r * u;
-        const bool o = sampleType(bgr, cam_T_world, Eigen::Vector3d(q.x(), q.y(), top_z)) == TYPE_ORANGE;
-        hits += o;
-        if (r < 0.25 && !o)
-          near_ok = false;
-      }
-      dir_ok[k] = near_ok && hits >= 4;
-      ndir += dir_ok[k];
+      if (std::abs(i) != 2 && std::abs(j) != 2)
+        continue;
+      double row, col;
+      if (!model_.rayToPixel(cam_T_world * (c + Eigen::Vector3d(0.5 * i * half, 0.5 * j * half, 0)), row, col))
+        return false;
+      r0 = std::min(r0, row);
+      r1 = std::max(r1, row);
+      c0 = std::min(c0, col);
+      c1 = std::max(c1, col);
     }
-    Detection d;
-    d.type = TYPE_ORANGE;
-    d.length = brickLength(TYPE_ORANGE);
-    d.source = SOURCE_COLOUR;
-    d.weight = outlineWeight(pl.outline);
-    bool ok = false;
-    for (int k = 0; k < 2 && !ok; ++k)
-      if (ndir == 2 && dir_ok[k] && dir_ok[k + 2])
-      {
-        d.position.head<2>() = pl.centre;
-        d.heading = wrapHalf(pl.heading + k * M_PI / 2);
-        ok = true;
-      }
-    for (int k = 0; k < 4 && !ok; ++k)
-      if (ndir == 1 && dir_ok[k])
-      {
-        const double a = pl.heading + k * M_PI / 2;
-        d.position.head<2>() = pl.centre + s * Eigen::Vector2d(std::cos(a), std::sin(a));
-        d.heading = wrapHalf(a);
-        ok = true;
-      }
-    if (!ok)
-      continue;
-    d.position.z() = ground_z + 0.5 * BRICK_HEIGHT;
-    // Plates of one brick give one detection (weights add up to at most 1).
-    bool merged = false;
-    for (Detection& f : found)
-      if ((f.position - d.position).head<2>().norm() < 0.3)
-      {
-        const double w = f.weight + d.weight;
-        f.position = (f.weight * f.position + d.weight * d.position) / w;
-        f.weight = std::min(1.0, w);
-        merged = true;
-      }
-    if (!merged)
-      found.push_back(d);
-  }
-  out.insert(out.end(), found.begin(), found.end());
+  roi = cv::Rect(cv::Point(int(std::floor(c0)) - 2, int(std::floor(r0)) - 2), cv::Point(int(std::ceil(c1)) + 3, int(std::ceil(r1)) + 3));
+  return true;
 }
 
 }  // namespace vision

@@ -3,7 +3,7 @@
  * @brief Latency and accuracy of the detectors on rendered images with ground truth
  *        (scripts/bench/bench_detect.py writes the scene file, runs this, evaluates and records).
  *
- * Usage: vision_bench SCENE_FILE
+ * Usage: vision_bench SCENE_FILE   (VB_DUMP=DIR/ writes the first colour image and depth mask of each view)
  * Scene file: the records of render_bench (depth, noise, ocam, mount, leg, body) plus
  *   view label uav_name mode colour layer carried repeats   (mode: scan | grasp | place)
  * Output, one record per line:
@@ -19,6 +19,8 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "wall_building/render/depth_camera.h"
 #include "wall_building/render/fisheye_renderer.h"
@@ -264,9 +266,15 @@ int main(int argc, char** argv)
     {
       depth.render(scene, Td, mm);
       fish.render(scene, Tc, bgr);
+      if (rep == 0 && getenv("VB_DUMP"))
+        cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + ".png", bgr);
       const double t = rep * 0.05;
       const double t0 = cpuMs();
-      const vision::DepthResult dr = pipe.processDepth(mm, Td, t, Td.translation().z());
+      cv::Mat dbg;
+      const bool dump = rep == 0 && getenv("VB_DUMP");
+      const vision::DepthResult dr = pipe.processDepth(mm, Td, t, Td.translation().z(), dump ? &dbg : nullptr);
+      if (dump && !dbg.empty())
+        cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + "_depth.png", dbg);
       const double t1 = cpuMs();
       vision::ColourResult cr;
       if (req.mode != vision::Mode::PLACE)

@@ -1,0 +1,148 @@
+// ORANGE bricks (no Table 1 row, paper Sec. 5.3: "ORANGE by its length/plate layout"): three
+// white plates 0.805 m apart along the 1.8 m brick (src/wall_building/arena/constants.py).  A
+// plate with a partner plate on both sides along one axis is the middle one; a plate with two
+// plates on one side and brick top without a plate on the other is an end plate, the brick's
+// centre one spacing further.  The colour around the plates cannot tell: seen obliquely, the side
+// face of the next brick of a row hides the 0.2 m gap between the bricks.  Only when partner
+// plates are out of view and the plate is seen steeper than 45 deg (the gaps visible) does the
+// colour around the plate decide.
+#include <cmath>
+
+#include "wall_building/vision/plate_detector.h"
+#include "wall_building/vision/shapes.h"
+
+namespace wall_building
+{
+namespace vision
+{
+int PlateDetector::whiteAt(const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& w) const
+{
+  // The plate's middle and four points 3 cm from it (plates are 0.19 x 0.15 m).
+  static const double off[5][2] = { { 0, 0 }, { 0.03, 0 }, { -0.03, 0 }, { 0, 0.03 }, { 0, -0.03 } };
+  int seen = 0, white = 0;
+  for (const auto& o : off)
+  {
+    double row, col;
+    if (!model_.rayToPixel(cam_T_world * (w + Eigen::Vector3d(o[0], o[1], 0)), row, col))
+      continue;
+    const int r = int(std::lround(row)), c = int(std::lround(col));
+    if (r < 0 || c < 0 || r >= mask_.rows || c >= mask_.cols || !in_lens_[size_t(r) * mask_.cols + c])
+      continue;
+    ++seen;
+    white += mask_.at<uint8_t>(r, c) != 0;
+  }
+  if (seen < 3)
+    return -1;
+  return 2 * white >= seen ? 1 : 0;
+}
+
+bool PlateDetector::orangeByColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,
+                                   Detection& d)
+{
+  // Orange brick along a direction: continuous from just beyond the plate (0.13 m from its centre:
+  // the plate is 0.19 m long) -- the next brick of a row starts 0.2 m beyond an end plate.
+  bool dir_ok[4];
+  int ndir = 0;
+  for (int k = 0; k < 4; ++k)
+  {
+    const double a = pl.heading + k * M_PI / 2;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    int hits = 0;
+    bool near_ok = true;
+    for (double r : { 0.13, 0.2, 0.3, 0.4, 0.5 })
+    {
+      const Eigen::Vector2d q = pl.centre + r * u;
+      const bool o = sampleType(bgr, cam_T_world, Eigen::Vector3d(q.x(), q.y(), top_z)) == TYPE_ORANGE;
+      hits += o;
+      if (r < 0.25 && !o)
+        near_ok = false;
+    }
+    dir_ok[k] = near_ok && hits >= 4;
+    ndir += dir_ok[k];
+  }
+  for (int k = 0; k < 2; ++k)
+    if (ndir == 2 && dir_ok[k] && dir_ok[k + 2])
+    {
+      d.position.head<2>() = pl.centre;
+      d.heading = wrapHalf(pl.heading + k * M_PI / 2);
+      return true;
+    }
+  for (int k = 0; k < 4; ++k)
+    if (ndir == 1 && dir_ok[k])
+    {
+      const double a = pl.heading + k * M_PI / 2;
+      d.position.head<2>() = pl.centre + p_.orange_spacing * Eigen::Vector2d(std::cos(a), std::sin(a));
+      d.heading = wrapHalf(a);
+      return true;
+    }
+  return false;
+}
+
+void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                                 const std::vector<Plate>& plates, double ground_z, bool grasp, std::vector<Detection>& out)
+{
+  const double s = p_.orange_spacing;
+  std::vector<Detection> found;
+  for (const Plate& pl : plates)
+  {
+    if (pl.colour != TYPE_ORANGE)
+      continue;
+    const double z = ground_z + p_.plate_height + BRICK_HEIGHT * (pl.layer - 1);
+    const Eigen::Vector3d c(pl.centre.x(), pl.centre.y(), z);
+    Detection d;
+    bool ok = false;
+    // Orange plates are nearly square: try both axes of the plate.
+    for (int k = 0; k < 2 && !ok; ++k)
+    {
+      const double a = pl.heading + k * M_PI / 2;
+      const Eigen::Vector3d u(std::cos(a), std::sin(a), 0);
+      const int plus = whiteAt(cam_T_world, c + s * u), minus = whiteAt(cam_T_world, c - s * u);
+      if (plus == 1 && minus == 1)
+      {
+        d.position = c;
+        d.heading = wrapHalf(a);
+        ok = true;
+        continue;
+      }
+      for (int sign = -1; sign <= 1 && !ok; sign += 2)
+      {
+        const Eigen::Vector3d dir = double(sign) * u;
+        if (whiteAt(cam_T_world, c + s * dir) == 1 && whiteAt(cam_T_world, c + 2 * s * dir) == 1 &&
+            whiteAt(cam_T_world, c - s * dir) == 0)
+        {
+          d.position = c + s * dir;
+          d.heading = wrapHalf(a);
+          ok = true;
+        }
+      }
+    }
+    // Grasping, partner plates out of view (or under the gripper): seen steeper than 45 deg the 0.2 m gaps
+    // between bricks are visible, so the colour around the plate tells.
+    const double top = z - p_.plate_height + BRICK_HEIGHT;
+    if (!ok && grasp && (cam.head<2>() - pl.centre).norm() < cam.z() - top)
+      ok = orangeByColour(bgr, cam_T_world, pl, top, d);
+    if (!ok)
+      continue;
+    d.type = TYPE_ORANGE;
+    d.length = brickLength(TYPE_ORANGE);
+    d.source = SOURCE_COLOUR;
+    d.weight = outlineWeight(pl.outline);
+    d.position.z() = ground_z + (pl.layer - 0.5) * BRICK_HEIGHT;
+    // The plates of one brick give one detection (weights add up to at most 1).
+    bool merged = false;
+    for (Detection& f : found)
+      if ((f.position - d.position).head<2>().norm() < 0.3)
+      {
+        const double w = f.weight + d.weight;
+        f.position = (f.weight * f.position + d.weight * d.position) / w;
+        f.weight = std::min(1.0, w);
+        merged = true;
+      }
+    if (!merged)
+      found.push_back(d);
+  }
+  out.insert(out.end(), found.begin(), found.end());
+}
+
+}  // namespace vision
+}  // namespace wall_building
