@@ -6,6 +6,11 @@ rtf 0, lockstep cameras, an ImageSink nodelet per UAV manager consuming both ima
 copies), lets it warm up, then measures sim time over MEASURE wall seconds and the frames each
 camera delivered.  Figure: sim_rtf_cameras (target >= 2x real time on 2 cores, never below 1x).
 The UAVs stand on the ground; rendering costs about the same as in flight (bench_render.py).
+
+The machine may be shared: alongside the RTF it prints the load average and the CPU seconds each
+process of the launch spent per simulated second (from /proc), so that the figure can be
+interpreted under load: the simulator can reach an RTF of about 2 cores / (total CPU s per sim s)
+on an otherwise idle machine.
 """
 import os
 import signal
@@ -16,6 +21,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results import record  # noqa: E402
+import proc_cpu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 WARMUP_TIMEOUT = 90.0   # [s] wall
@@ -56,15 +62,25 @@ def main():
         while time.monotonic() < t_end and not (sim_time() > 2.0 and all(v[0] > 0 for v in frames().values())):
             time.sleep(0.5)
         time.sleep(1.1)   # the sinks write their counts every second
-        f0, s0, w0 = frames(), sim_time(), time.monotonic()
+        load0 = proc_cpu.load_average()
+        c0, f0, s0, w0 = proc_cpu.cpu(proc.pid), frames(), sim_time(), time.monotonic()
         if not all(v[0] > 0 for v in f0.values()):
             print('cameras did not stream within %.0f s: %s (log: build/bench/sim_rtf_cameras.log)'
                   % (WARMUP_TIMEOUT, f0), file=sys.stderr)
             return 1
         time.sleep(MEASURE)
         f1, s1, w1 = frames(), sim_time(), time.monotonic()
+        c1, load1 = proc_cpu.cpu(proc.pid), proc_cpu.load_average()
         rtf = (s1 - s0) / (w1 - w0)
         sim = s1 - s0
+        rows = proc_cpu.per_sim_second(c0, c1, sim)
+        print('CPU s per sim s (wall %.1f s, sim %.1f s):' % (w1 - w0, sim))
+        for name, v in rows:
+            if v >= 0.002:
+                print('  %-40s %.3f' % (name, v))
+        total = sum(v for _, v in rows)
+        print('  %-40s %.3f  -> at most %.2fx on 2 idle cores' % ('total', total, 2.0 / max(total, 1e-9)))
+        print('load average (1 min) %.2f before, %.2f after' % (load0[0], load1[0]))
         for k in keys:
             topic = list(RATES)[int(k[-1])]
             (n0, t0), (n1, t1) = f0[k], f1[k]
