@@ -20,3 +20,8 @@ rates:
 # last stamp that consumer acknowledged on /sim/lockstep/ack; a consumer silent for this long (real
 # time) is dropped with an error and a LOCKSTEP event, since the run is then no longer repeatable.
 lockstep_timeout: 20.0       # [s] real time
+# /clock, /tf, /sim/world_state and the 100 Hz UAV topics are written directly from the stepping
+# thread (ros/direct_publisher.py), so a subscriber that stops reading (a stopped process) stalls
+# the simulation once its socket buffer is full; a publication slower than this is warned about.
+# Chosen: a normal step publishes in well under 1 ms.
+publish_stall_warning: 2.0   # [s] real time

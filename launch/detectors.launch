@@ -20,6 +20,7 @@
       <param name="body_frame" value="$(arg UAV_NAME)/fcu"/>
       <param name="initial_mode" value="$(arg initial_mode)"/>
       <param name="odom_to_tf" value="$(arg odom_to_tf)"/>
+      <remap from="/clock" to="clock_unused"/>  <!-- the loader process only holds the bond: spare it the 200 Hz /clock -->
     </node>
   </group>
 </launch>

@@ -10,16 +10,19 @@
   <group ns="uav1">
     <node pkg="nodelet" type="nodelet" name="image_sink" args="load wall_building/ImageSink nodelet_manager">
       <rosparam param="topics">[rgbd/depth/image_rect_raw, bluefox/image_raw]</rosparam>
+      <remap from="/clock" to="clock_unused"/>  <!-- the loader only holds the bond -->
     </node>
   </group>
   <group ns="uav2" if="$(eval int(num_uavs) >= 2)">
     <node pkg="nodelet" type="nodelet" name="image_sink" args="load wall_building/ImageSink nodelet_manager">
       <rosparam param="topics">[rgbd/depth/image_rect_raw, bluefox/image_raw]</rosparam>
+      <remap from="/clock" to="clock_unused"/>  <!-- the loader only holds the bond -->
     </node>
   </group>
   <group ns="uav3" if="$(eval int(num_uavs) >= 3)">
     <node pkg="nodelet" type="nodelet" name="image_sink" args="load wall_building/ImageSink nodelet_manager">
       <rosparam param="topics">[rgbd/depth/image_rect_raw, bluefox/image_raw]</rosparam>
+      <remap from="/clock" to="clock_unused"/>  <!-- the loader only holds the bond -->
     </node>
   </group>
 </launch>

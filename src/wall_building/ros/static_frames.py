@@ -3,6 +3,8 @@
 Runs on a real UAV as in simulation (launch/uav.launch).  Parameters:
   ~uav_name (str, required): frame prefix, e.g. uav1 -> uav1/fcu -> uav1/rgbd, ...
   ~frames_file (str, default: the package's config/uav_frames.yaml)
+It does not need time (the transforms are static, stamp 0), so in simulation it leaves the 200 Hz
+/clock (own_clock.py).
 """
 import os
 
@@ -13,6 +15,7 @@ from geometry_msgs.msg import TransformStamped
 from wall_building.sim.config import CONFIG_DIR, load_yaml
 
 from .conversions import matrix_from_rpy, quaternion_from_matrix
+from .own_clock import drop_clock_subscription
 
 
 def transforms(uav_name, frames_cfg, stamp):
@@ -33,6 +36,7 @@ def transforms(uav_name, frames_cfg, stamp):
 
 def main():
     rospy.init_node('static_frames')
+    drop_clock_subscription()
     name = rospy.get_param('~uav_name', '')
     path = rospy.get_param('~frames_file', os.path.join(CONFIG_DIR, 'uav_frames.yaml'))
     if not name:

@@ -29,7 +29,8 @@ from wall_building.msg import ControlDiagnostics, ControlError, GripperState, Ma
 from wall_building.srv import (SetReference, SetReferenceResponse, SetString, SetStringResponse,
                                SetTrajectory, SetTrajectoryResponse)
 
-from .conversions import finite, pose_msg, quaternion_from_matrix, vector3
+from .conversions import finite, pose_msg, quaternion_from_rows, rotate_about_z, vector3, yaw_of_rows
+from .direct_publisher import direct_publisher
 
 GARMIN_FOV = 0.008   # [rad] LIDAR-Lite v3 beam divergence (datasheet: 8 mrad)
 
@@ -47,10 +48,20 @@ class UavRosInterface:
         self.uav = world.uavs[name]
         ns = name + '/'
         pub = rospy.Publisher
-        self.pub_odom = pub(ns + 'estimation_manager/odom_main', Odometry, queue_size=10)
-        self.pub_truth = pub('sim/' + ns + 'ground_truth', Odometry, queue_size=10)
-        self.pub_imu = pub(ns + 'imu', Imu, queue_size=10)
-        self.pub_garmin = pub(ns + 'garmin/range', Range, queue_size=10)
+        # the 100 Hz topics are written directly (direct_publisher.py), the others queued
+        self.pub_odom = direct_publisher(ns + 'estimation_manager/odom_main', Odometry)
+        self.pub_truth = direct_publisher('sim/' + ns + 'ground_truth', Odometry)
+        self.pub_imu = direct_publisher(ns + 'imu', Imu)
+        self.pub_garmin = direct_publisher(ns + 'garmin/range', Range)
+        self._msg_odom = _odometry('world', name + '/fcu')
+        self._msg_truth = _odometry('world', name + '/fcu_truth')
+        self._msg_imu = Imu()
+        self._msg_imu.header.frame_id = name + '/fcu'
+        self._msg_garmin = Range(radiation_type=Range.INFRARED, field_of_view=GARMIN_FOV, min_range=0.1,
+                                 max_range=36.0)
+        self._msg_garmin.header.frame_id = name + '/garmin'
+        #: world -> <uav>/fcu (estimate) and world -> <uav>/fcu_truth, kept current by update_tf()
+        self.transforms = (_transform('world', name + '/fcu'), _transform('world', name + '/fcu_truth'))
         self.pub_battery = pub(ns + 'battery/state', BatteryState, queue_size=2)
         self.pub_diag = pub(ns + 'control_manager/diagnostics', ControlDiagnostics, queue_size=5)
         self.pub_mass = pub(ns + 'control_manager/mass_estimate', MassEstimate, queue_size=5)
@@ -125,41 +136,48 @@ class UavRosInterface:
         return True, ''
 
     # --- publishing (called by the world node with the lock held) --------------------------
+    # One message object per topic, updated in place: rospy serialises it inside publish(), so it
+    # can be reused at once.  A topic without subscribers costs one connection count; sensors with
+    # noise are still sampled at their rate, so that the noise streams do not depend on who listens.
     def publish_odom(self, stamp):
+        if not self.pub_odom.get_num_connections():
+            return
         est = self.uav.estimate()
         # GPS and OPTFLOW estimate in the world frame (with their drift); BRICK in the frame of the
         # brick being approached (MRS: each estimator has its own origin frame)
-        frame = self.name + '/brick_origin' if est['frame'] == 'BRICK' else 'world'
-        self.pub_odom.publish(self._odom(stamp, frame, est['position'], est['rotation'],
-                                         est['velocity'], est['omega']))
+        m = self._msg_odom
+        m.header.frame_id = self.name + '/brick_origin' if est['frame'] == 'BRICK' else 'world'
+        r = est['rotation']
+        _fill_odom(m, stamp, est['position'], quaternion_from_rows(r.ravel().tolist()), r,
+                   est['velocity'], est['omega'])
+        self.pub_odom.publish(m)
 
     def publish_truth(self, stamp):
-        s = self.uav.truth
-        self.pub_truth.publish(self._odom(stamp, 'world', s.position, s.rotation, s.velocity, s.omega,
-                                          child=self.name + '/fcu_truth'))
-
-    def _odom(self, stamp, frame, position, rotation, velocity, omega, child=None):
-        m = Odometry()
-        m.header.stamp, m.header.frame_id = stamp, frame
-        m.child_frame_id = child or self.name + '/fcu'
-        m.pose.pose = pose_msg(position, quaternion_from_matrix(rotation))
-        # twist in the child (body) frame, as nav_msgs/Odometry specifies
-        m.twist.twist.linear = vector3(np.asarray(rotation).T @ np.asarray(velocity))
-        m.twist.twist.angular = vector3(omega)
-        return m
+        if not self.pub_truth.get_num_connections():
+            return
+        af = self.uav.af
+        _fill_odom(self._msg_truth, stamp, (af.px, af.py, af.pz), (af.qx, af.qy, af.qz, af.qw),
+                   af.rotation(), (af.vx, af.vy, af.vz), (af.wx, af.wy, af.wz))
+        self.pub_truth.publish(self._msg_truth)
 
     def publish_imu(self, stamp):
-        quat, gyro, acc = self.uav.imu()
-        m = Imu()
-        m.header.stamp, m.header.frame_id = stamp, self.name + '/fcu'
-        m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w = map(float, quat)
-        m.angular_velocity, m.linear_acceleration = vector3(gyro), vector3(acc)
+        quat, gyro, acc = self.uav.imu()   # sampled even when unheard: the noise stream advances
+        if not self.pub_imu.get_num_connections():
+            return
+        m = self._msg_imu
+        m.header.stamp = stamp
+        o, w, a = m.orientation, m.angular_velocity, m.linear_acceleration
+        o.x, o.y, o.z, o.w = quat.tolist()
+        w.x, w.y, w.z = gyro.tolist()
+        a.x, a.y, a.z = acc.tolist()
         self.pub_imu.publish(m)
 
     def publish_garmin(self, stamp):
+        if not self.pub_garmin.get_num_connections():
+            return
         r = self.uav.garmin()
-        m = Range(radiation_type=Range.INFRARED, field_of_view=GARMIN_FOV, min_range=0.1, max_range=36.0)
-        m.header.stamp, m.header.frame_id = stamp, self.name + '/garmin'
+        m = self._msg_garmin
+        m.header.stamp = stamp
         # REP 117: +inf = nothing within range
         m.range = float('inf') if r is None else float(r)
         self.pub_garmin.publish(m)
@@ -197,27 +215,47 @@ class UavRosInterface:
         m.header.stamp = stamp
         self.pub_gripper.publish(m)
 
-    def tf_transforms(self, stamp):
-        """world -> <uav>/fcu from the GPS estimate (it runs whichever estimator is flown, so the
-        world frame stays defined during visual servoing) and world -> <uav>/fcu_truth."""
-        out = []
-        pos_w, _, heading = self.uav.est.pose('GPS')
-        rot = _rotation_with_heading(self.uav.estimate()['rotation'], heading)
-        for child, pos, rot in ((self.name + '/fcu', pos_w, rot),
-                                (self.name + '/fcu_truth', self.uav.truth.position, self.uav.truth.rotation)):
-            t = TransformStamped()
-            t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, 'world', child
-            t.transform.translation = vector3(pos)
-            q = quaternion_from_matrix(rot)
-            t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
-            out.append(t)
-        return out
+    def update_tf(self, stamp):
+        """Update :attr:`transforms` to ``stamp``: world -> <uav>/fcu from the GPS estimate (it runs
+        whichever estimator is flown, so the world frame stays defined during visual servoing) with
+        the attitude of the active estimate, and world -> <uav>/fcu_truth."""
+        pos, _, heading = self.uav.est.pose('GPS')
+        q = fcu_quaternion(self.uav.estimate()['rotation'].ravel().tolist(), heading)
+        af = self.uav.af
+        for t, p, r in ((self.transforms[0], pos, q),
+                        (self.transforms[1], (af.px, af.py, af.pz), (af.qx, af.qy, af.qz, af.qw))):
+            t.header.stamp = stamp
+            v, o = t.transform.translation, t.transform.rotation
+            v.x, v.y, v.z = p
+            o.x, o.y, o.z, o.w = r
 
 
-def _rotation_with_heading(rotation, heading):
-    """The rotation ``rotation`` with its heading (yaw of the body x axis) replaced by ``heading``."""
-    r = np.asarray(rotation, dtype=float)
-    current = math.atan2(r[1, 0], r[0, 0])
-    d = heading - current
-    c, s = math.cos(d), math.sin(d)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ r
+def fcu_quaternion(rows, heading):
+    """Quaternion (x, y, z, w) of the rotation ``rows`` (row-major 9) with its heading (yaw of the
+    body x axis) replaced by ``heading`` [rad]: the attitude of world -> <uav>/fcu."""
+    return rotate_about_z(quaternion_from_rows(rows), heading - yaw_of_rows(rows))
+
+
+def _fill_odom(m, stamp, position, quat, rotation, velocity, omega):
+    """Odometry ``m`` in place: pose, and the twist in the child (body) frame, as nav_msgs/Odometry
+    specifies (``rotation`` body -> frame, 3x3 or row-major 9)."""
+    m.header.stamp = stamp
+    p, o = m.pose.pose.position, m.pose.pose.orientation
+    p.x, p.y, p.z = map(float, position)
+    o.x, o.y, o.z, o.w = quat
+    r = np.asarray(rotation, dtype=float).reshape(3, 3)
+    lin, ang = m.twist.twist.linear, m.twist.twist.angular
+    lin.x, lin.y, lin.z = (r.T @ np.asarray(velocity, dtype=float)).tolist()
+    ang.x, ang.y, ang.z = map(float, omega)
+
+
+def _odometry(frame, child):
+    m = Odometry()
+    m.header.frame_id, m.child_frame_id = frame, child
+    return m
+
+
+def _transform(frame, child):
+    t = TransformStamped()
+    t.header.frame_id, t.child_frame_id = frame, child
+    return t

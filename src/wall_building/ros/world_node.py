@@ -4,7 +4,11 @@
 Parameters (private, defaults in config/sim.yaml, loaded by launch/simulation.launch):
   ~arena (str, required): arena YAML file;  ~seed (int, default 0);  ~physics_dt [s];
   ~max_real_time_factor [-] (0 = as fast as possible);  ~uav_names (list);  ~rates/* [Hz];
-  ~lockstep_timeout [s real time].
+  ~lockstep_timeout [s real time];  ~publish_stall_warning [s real time].
+
+/clock, /tf, sim/world_state and the 100 Hz UAV topics are written directly from the stepping
+thread (direct_publisher.py): in order, never dropped, without a thread hand-over per subscriber.
+The node is its own clock: it sets its rospy time each step instead of receiving /clock.
 """
 import threading
 import time
@@ -21,7 +25,9 @@ from wall_building.sim.config import load_yaml, validate_sim_params
 from wall_building.sim.lockstep import Lockstep
 from wall_building.sim.world import World
 
-from .conversions import quaternion_from_matrix, quaternion_from_yaw, stamp as to_stamp
+from .conversions import quaternion_from_yaw, stamp as to_stamp
+from .direct_publisher import direct_publisher
+from .own_clock import drop_clock_subscription
 from .markers import world_markers
 from .uav_interface import UavRosInterface
 from .world_state import WorldStateCache
@@ -39,6 +45,9 @@ class WorldNode:
         if not arena_file:
             raise ValueError('~arena: required (path of an arena YAML file)')
         self.seed = int(rospy.get_param('~seed', 0))
+        self.stall = rospy.get_param('~publish_stall_warning', defaults.get('publish_stall_warning', 2.0))
+        if not isinstance(self.stall, (int, float)) or not 0.0 < self.stall < 3600.0:
+            raise ValueError(f'~publish_stall_warning: {self.stall!r} is not a number of seconds in (0, 3600)')
         self.wait_for = rospy.get_param('~lockstep_wait_for', [])
         if isinstance(self.wait_for, str):
             self.wait_for = [n for n in self.wait_for.replace(',', ' ').split() if n]
@@ -58,12 +67,13 @@ class WorldNode:
         self.uavs = [UavRosInterface(name, self.world, self.lock) for name in names]
         self.every = {k: (max(1, int(round(1.0 / (r * dt)))) if r > 0 else 0)
                       for k, r in self.p['rates'].items()}
-        self.pub_clock = rospy.Publisher('/clock', Clock, queue_size=10)
-        # a large queue: under load rospy drops the oldest queued messages, and a renderer that
-        # misses a world state renders its frame from the next one (no longer repeatable)
-        self.pub_state = rospy.Publisher('sim/world_state', WorldState, queue_size=200)
+        self.pub_clock = direct_publisher('/clock', Clock)
+        self.pub_state = direct_publisher('sim/world_state', WorldState)
         self.pub_events = rospy.Publisher('sim/events', SimEvent, queue_size=100)
-        self.pub_tf = rospy.Publisher('/tf', TFMessage, queue_size=10)
+        self.pub_tf = direct_publisher('/tf', TFMessage)
+        self.msg_clock = Clock()
+        self.msg_tf = TFMessage([t for u in self.uavs for t in u.transforms])
+        self.set_own_time = drop_clock_subscription()   # the node is the clock
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
         self.pub_markers = rospy.Publisher('sim/markers', MarkerArray, queue_size=2)
         self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
@@ -96,9 +106,17 @@ class WorldNode:
             with self.lock:
                 events = self.world.step()
             self.step_count += 1
+            if self.set_own_time:
+                self.set_own_time(to_stamp(self.world.t))
             for e in events:
                 self._publish_event(e)
+            t0 = time.monotonic()
             self._publish()
+            took = time.monotonic() - t0
+            if took > self.stall:
+                rospy.logwarn_throttle(10.0, 'sim_world: publishing at t=%.3f took %.1f s (real): a subscriber '
+                                       'is not reading (stopped process?); the simulation waits for it',
+                                       self.world.t, took)
 
     def _wait_for_registration(self):
         """Hold sim time at its start until every consumer of ~lockstep_wait_for has registered,
@@ -141,10 +159,17 @@ class WorldNode:
         return k and (force or self.step_count % k == 0)
 
     def _publish(self, force=False):
+        """Everything due at this step.  Order matters: the tf of a stamp leaves before the world
+        state a camera renders that stamp's frame from (direct publishers keep the order)."""
         st = to_stamp(self.world.t)
         if self._due('clock', force):
-            self.pub_clock.publish(Clock(clock=st))
+            self.msg_clock.clock = st
+            self.pub_clock.publish(self.msg_clock)
         with self.lock:
+            if self._due('tf', force) and self.pub_tf.get_num_connections() > 0:
+                for u in self.uavs:
+                    u.update_tf(st)
+                self.pub_tf.publish(self.msg_tf)
             for u in self.uavs:
                 for key, fn in (('odom', u.publish_odom), ('ground_truth', u.publish_truth),
                                 ('imu', u.publish_imu), ('garmin', u.publish_garmin),
@@ -152,8 +177,6 @@ class WorldNode:
                                 ('battery', u.publish_battery)):
                     if self._due(key, force):
                         fn(st)
-            if self._due('tf', force):
-                self.pub_tf.publish(TFMessage([t for u in self.uavs for t in u.tf_transforms(st)]))
             if self._due('world_state', force) and self.pub_state.get_num_connections() > 0:
                 self.pub_state.publish(self._world_state(st))
         if self.step_count % max(1, int(round(0.1 / self.world.dt))) == 0:
@@ -168,9 +191,9 @@ class WorldNode:
     def _uav_bodies(self):
         out = []
         for name, uav in self.world.uavs.items():
-            crashed = uav.diagnostics()['state'] == 'CRASHED'
-            out.append({'name': name, 'type': 'UAV', 'state': 'CRASHED' if crashed else 'FLYING',
-                        'center': uav.truth.position, 'rotation': quaternion_from_matrix(uav.truth.rotation),
+            af = uav.af   # the simulator's own state: no rotation matrix and back
+            out.append({'name': name, 'type': 'UAV', 'state': 'CRASHED' if uav.state == 'CRASHED' else 'FLYING',
+                        'center': (af.px, af.py, af.pz), 'rotation': (af.qx, af.qy, af.qz, af.qw),
                         'size': UAV_BOX, 'attached_to': ''})
         return out
 
