@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <stdexcept>
 #include <string>
 
@@ -93,16 +97,68 @@ DepthNoise::DepthNoise(int width, int height, double fx, const DepthNoiseParams&
   bw_ = (w_ + p_.dropout_blob_px - 1) / p_.dropout_blob_px;
   bh_ = (h_ + p_.dropout_blob_px - 1) / p_.dropout_blob_px;
   drop_.resize(size_t(bw_) * bh_);
-  col_blob_.resize(w_);
-  for (int u = 0; u < w_; ++u)
-    col_blob_[u] = u / p_.dropout_blob_px;
   gauss_table_.resize(65536);
   for (int i = 0; i < 65536; ++i)  // normal quantile at (i + 0.5) / 65536 (Acklam's approximation)
     gauss_table_[i] = static_cast<float>(normalQuantile((i + 0.5) / 65536.0));
   z_row_.resize(w_);
   r_row_.resize(w_);
   noise_row_.resize(w_);
-  keep_row_.resize(w_);
+}
+
+namespace
+{
+#ifdef __SSE2__
+/// Exclusive suffix minimum of the four lanes (lane i: min of lanes i+1..3; lane 3: +inf).
+inline __m128 suffixMinExclusive(__m128 v)
+{
+  const __m128 inf = _mm_set1_ps(INFINITY);
+  const __m128 lanes012 = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+  const __m128 lanes01 = _mm_castsi128_ps(_mm_set_epi32(0, 0, -1, -1));
+  // (v1, v2, v3, inf), then min with itself shifted by one and by two lanes
+  __m128 s = _mm_or_ps(_mm_and_ps(_mm_castsi128_ps(_mm_srli_si128(_mm_castps_si128(v), 4)), lanes012),
+                       _mm_andnot_ps(lanes012, inf));
+  s = _mm_min_ps(s, _mm_or_ps(_mm_and_ps(_mm_castsi128_ps(_mm_srli_si128(_mm_castps_si128(s), 4)), lanes012),
+                              _mm_andnot_ps(lanes012, inf)));
+  s = _mm_min_ps(s, _mm_or_ps(_mm_and_ps(_mm_castsi128_ps(_mm_srli_si128(_mm_castps_si128(s), 8)), lanes01),
+                              _mm_andnot_ps(lanes01, inf)));
+  return s;
+}
+#endif
+}  // namespace
+
+void DepthNoise::occlusionShadows(const float* __restrict rr, float* __restrict zr, int w, float none)
+{
+  // zr[u] = 0 where rr[u] > min(rr[u+1..w-1]) + 0.5 px: a running minimum from the right.  With
+  // SSE2 four columns at a time: the minimum within the block does not wait for the carry, so
+  // only one min per block is on the dependency chain.  Exact (min and compare), same result.
+  float min_r = none;
+  int u = w - 1;
+#ifdef __SSE2__
+  for (const int blocks = w - w % 4; u >= blocks; --u)  // the columns right of the last full block
+  {
+    const float r = rr[u];
+    zr[u] = r > min_r + 0.5f ? 0.0f : zr[u];
+    min_r = std::min(min_r, r);
+  }
+  __m128 carry = _mm_set1_ps(min_r);
+  const __m128 half = _mm_set1_ps(0.5f);
+  for (int b = u - 3; b >= 0; b -= 4)
+  {
+    const __m128 r = _mm_loadu_ps(rr + b);
+    const __m128 m = _mm_min_ps(suffixMinExclusive(r), carry);
+    const __m128 hidden = _mm_cmpgt_ps(r, _mm_add_ps(m, half));
+    _mm_storeu_ps(zr + b, _mm_andnot_ps(hidden, _mm_loadu_ps(zr + b)));
+    const __m128 m0 = _mm_min_ps(r, m);  // lane 0: the minimum of everything from b on
+    carry = _mm_shuffle_ps(m0, m0, 0);
+  }
+#else
+  for (; u >= 0; --u)
+  {
+    const float r = rr[u];
+    zr[u] = r > min_r + 0.5f ? 0.0f : zr[u];
+    min_r = std::min(min_r, r);
+  }
+#endif
 }
 
 namespace
@@ -161,8 +217,7 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
   float* __restrict zr = z_row_.data();
   float* __restrict rr = r_row_.data();
   float* __restrict rb = rowbuf_.data();
-  const int* __restrict cell = col_cell_.data();
-  const int* __restrict blob = col_blob_.data();
+  const int bp = p_.dropout_blob_px;
   const float* __restrict ct = col_t_.data();
   const float* __restrict cn = col_norm_.data();
   const int w = w_;
@@ -185,15 +240,7 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
     // Occlusion shadows: a pixel whose right-image position lies right of that of a pixel to its
     // right is hidden from the right imager by that (nearer) surface.
     if (p_.occlusion_shadows)
-    {
-      float min_r = BIG;
-      for (int u = w - 1; u >= 0; --u)
-      {
-        const float r = rr[u];
-        zr[u] = r > min_r + 0.5f ? 0.0f : zr[u];
-        min_r = std::min(min_r, r);
-      }
-    }
+      occlusionShadows(rr, zr, w, BIG);
     if (p_.noise)
     {
       // The row of the correlated field (linear within each grid cell, renormalised) and of the
@@ -204,22 +251,24 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
       const float* __restrict g1 = g0 + gw_;
       for (int j = 0; j < gw_; ++j)
         rb[j] = ((1 - ty) * g0[j] + ty * g1[j]) * ny;
+      // Grid cell by grid cell (column u lies in cell u / s): no per-pixel gather.
       float* __restrict nrow = noise_row_.data();
-      for (int u = 0; u < w; ++u)
+      for (int j = 0, u = 0; u < w; ++j)
       {
-        const int c = cell[u];
-        nrow[u] = ((1 - ct[u]) * rb[c] + ct[u] * rb[c + 1]) * cn[u];
+        const float a = rb[j], b = rb[j + 1];
+        for (const int end = std::min(w, (j + 1) * s); u < end; ++u)
+          nrow[u] = ((1 - ct[u]) * a + ct[u] * b) * cn[u];
       }
-      const uint8_t* __restrict drop = &drop_[size_t(v / p_.dropout_blob_px) * bw_];
-      float* __restrict keep = keep_row_.data();
-      for (int u = 0; u < w; ++u)
-        keep[u] = drop[blob[u]] ? 0.0f : 1.0f;
       for (int u = 0; u < w; ++u)
       {
         const float z = zr[u];
-        const float zn = (z + z * z * k * nrow[u]) * keep[u];
-        zr[u] = std::max(zn, 0.0f);
+        zr[u] = std::max(z + z * z * k * nrow[u], 0.0f);
       }
+      // Dropout blobs (1 % of them): only the dropped ones are visited.
+      const uint8_t* __restrict drop = &drop_[size_t(v / bp) * bw_];
+      for (int b = 0; b < bw_; ++b)
+        if (drop[b])
+          std::fill(zr + b * bp, zr + std::min(w, (b + 1) * bp), 0.0f);
     }
     for (int u = 0; u < w; ++u)
     {

@@ -1,5 +1,7 @@
 // Depth noise: RMS at 1, 2 and 4.5 m within 10 % of z^2 subpixel / (f B), spatial correlation,
 // left invalid band, occlusion shadows, dropouts, range limits, seeding, wing visibility.
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "render_test_util.h"
@@ -114,6 +116,33 @@ TEST(DepthNoise, OcclusionShadowLeftOfANearEdge)
     EXPECT_EQ(mm.at<uint16_t>(240, u), 0) << u;
   EXPECT_EQ(mm.at<uint16_t>(240, 175), 1000);
   EXPECT_EQ(mm.at<uint16_t>(240, 700), 3000);  // right of the camera: no shadow there
+}
+
+TEST(DepthNoise, OcclusionShadowsOfARowAreTheDefinition)
+{
+  // Against the definition, brute force: hidden iff some pixel to the right has its right-image
+  // column more than half a pixel left of this one's.  Widths around the 4-column blocks, steps
+  // of every size, surfaces missing (1e30).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> col(-50.0f, 900.0f);
+  for (int w : { 1, 2, 3, 4, 5, 7, 8, 9, 13, 64, 847, 848 })
+    for (int trial = 0; trial < 20; ++trial)
+    {
+      std::vector<float> rr(w), z(w), out(w);
+      for (int u = 0; u < w; ++u)
+      {
+        rr[u] = trial % 5 == 0 ? float(u) - 0.25f * float(u % 3) : (rng() % 7 == 0 ? 1e30f : col(rng));
+        z[u] = out[u] = 1.0f + float(u);
+      }
+      DepthNoise::occlusionShadows(rr.data(), out.data(), w, 1e30f);
+      for (int u = 0; u < w; ++u)
+      {
+        bool hidden = false;
+        for (int v = u + 1; v < w; ++v)
+          hidden = hidden || rr[u] > rr[v] + 0.5f;
+        EXPECT_EQ(out[u], hidden ? 0.0f : z[u]) << "w " << w << " u " << u << " trial " << trial;
+      }
+    }
 }
 
 TEST(DepthNoise, DropoutsAndRangeLimits)

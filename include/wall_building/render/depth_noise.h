@@ -72,6 +72,10 @@ public:
     return rng_;
   }
 
+  /// Occlusion shadows of one row: zr[u] = 0 where the right-image column rr[u] lies more than
+  /// half a pixel right of rr[u'] for some u' > u (`none`: rr of a pixel without a surface).
+  static void occlusionShadows(const float* rr, float* zr, int w, float none);
+
 private:
   void fillGrid();
   int w_, h_;
@@ -81,11 +85,10 @@ private:
   int gw_, gh_;                   ///< noise grid size
   std::vector<float> grid_, rowbuf_;
   std::vector<int> col_cell_;     ///< grid column of each image column
-  std::vector<int> col_blob_;     ///< dropout blob column of each image column
   std::vector<float> col_t_, col_norm_, row_t_, row_norm_;
   int bw_, bh_;                   ///< dropout blob grid size
   std::vector<uint8_t> drop_;
-  std::vector<float> z_row_, r_row_, noise_row_, keep_row_;
+  std::vector<float> z_row_, r_row_, noise_row_;
   std::vector<float> gauss_table_;  ///< normal quantiles of (i + 0.5) / 65536
 };
 
