@@ -46,11 +46,20 @@ def main():
     try:
         import rosgraph
         import rospy
+        from diagnostic_msgs.msg import DiagnosticArray
         from rosgraph_msgs.msg import Clock
         t_end = time.monotonic() + WARMUP_TIMEOUT
         while not rosgraph.is_master_online() and time.monotonic() < t_end:
             time.sleep(0.2)
         rospy.init_node('bench_sim_rtf_cameras', disable_signals=True)
+        rejected = {}   # detector -> frames rejected for want of the tf at their stamp (cumulative)
+
+        def on_diag(msg):   # the detectors report 1/s
+            for st in msg.status:
+                for kv in st.values:
+                    if kv.key == 'rejected: no transform':
+                        rejected[st.name] = int(kv.value)
+        rospy.Subscriber('/diagnostics', DiagnosticArray, on_diag, queue_size=20)
 
         def sim_time():   # one /clock message, without a subscriber eating CPU the whole time
             return rospy.wait_for_message('/clock', Clock, timeout=30.0).clock.to_sec()
@@ -62,7 +71,7 @@ def main():
         while time.monotonic() < t_end and not (sim_time() > 2.0 and all(v[0] > 0 for v in frames().values())):
             time.sleep(0.5)
         time.sleep(1.1)   # the sinks write their counts every second
-        load0 = proc_cpu.load_average()
+        load0, r0 = proc_cpu.load_average(), dict(rejected)
         c0, f0, s0, w0 = proc_cpu.cpu(proc.pid), frames(), sim_time(), time.monotonic()
         if not all(v[0] > 0 for v in f0.values()):
             print('cameras did not stream within %.0f s: %s (log: build/bench/sim_rtf_cameras.log)'
@@ -70,7 +79,7 @@ def main():
             return 1
         time.sleep(MEASURE)
         f1, s1, w1 = frames(), sim_time(), time.monotonic()
-        c1, load1 = proc_cpu.cpu(proc.pid), proc_cpu.load_average()
+        c1, load1, r1 = proc_cpu.cpu(proc.pid), proc_cpu.load_average(), dict(rejected)
         rtf = (s1 - s0) / (w1 - w0)
         sim = s1 - s0
         rows = proc_cpu.per_sim_second(c0, c1, sim)
@@ -87,6 +96,8 @@ def main():
             print('%s: %.1f frames per sim second (configured %.0f Hz)' % (k.split('/')[1] + '/' + topic,
                                                                            (n1 - n0) / max(t1 - t0, 1e-9), RATES[topic]))
         print('%.1f s sim in %.1f s wall' % (sim, w1 - w0))
+        print('detector frames rejected for a missing tf at their stamp during the measurement: %s'
+              % (', '.join('%s %d' % (n, r1[n] - r0.get(n, 0)) for n in sorted(r1)) or 'no detector reports'))
         record('sim_rtf_cameras', rtf, 'x real time (3 UAVs, 6 cameras streaming, 2 cores)',
                'target >= 2x, never below 1x')
         return 0

@@ -72,3 +72,18 @@ def test_assembled_blobs_keep_all_bodies_in_order():
     a, b = bodies()
     out = roundtrip(cache.assemble(rospy.Time(3), [cache.blob([a]), cache.blob([b])]))
     assert [x.name for x in out.bodies] == ['b1', 'uav1']
+
+
+def test_fast_body_bytes_are_the_message_serialisation():
+    from wall_building.ros.world_state import blob_of, body_bytes
+    rng = np.random.default_rng(2)
+    for b in bodies() + [dict(bodies()[0], name='brick_blue_17', state='ATTACHED', attached_to='uav3',
+                              center=rng.normal(size=3), rotation=tuple(rng.normal(size=4)))]:
+        buf = BytesIO()
+        body_msg(b).serialize(buf)
+        assert body_bytes(b) == buf.getvalue()
+    blob, n = blob_of(bodies())
+    out = roundtrip(WorldStateCache.assemble(rospy.Time(1), [(blob, n)]))
+    assert [x.name for x in out.bodies] == ['b1', 'uav1'] and out.bodies[1].pose.orientation.w == pytest.approx(0.7071068)
+    with pytest.raises(ValueError, match='unknown type'):
+        body_bytes(dict(bodies()[0], type='DRAGON'))

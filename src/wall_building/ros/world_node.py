@@ -30,7 +30,7 @@ from .direct_publisher import direct_publisher
 from .own_clock import drop_clock_subscription
 from .markers import world_markers
 from .uav_interface import UavRosInterface
-from .world_state import WorldStateCache
+from .world_state import WorldStateCache, blob_of
 
 
 UAV_BOX = (0.65, 0.65, 0.45)   # [m] bounding box of the Tarot 650 with legs (paper Sec. 2)
@@ -77,7 +77,7 @@ class WorldNode:
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
         self.pub_markers = rospy.Publisher('sim/markers', MarkerArray, queue_size=2)
         self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
-        self.state_cache, self.uav_cache = WorldStateCache(), WorldStateCache()
+        self.state_cache = WorldStateCache()
         self.env_version, self.env_blob = None, (b'', 0)
         self.warned = {}
         self.markings = [{'name': b.name, 'type': 'TAKEOFF_AREA', 'state': 'STATIC', 'center': b.center,
@@ -207,7 +207,7 @@ class WorldNode:
         if env.version != self.env_version:
             self.env_blob = self.state_cache.blob(list(env.bodies()) + self.markings)
             self.env_version = env.version
-        return self.state_cache.assemble(st, [self.env_blob, self.uav_cache.blob(self._uav_bodies())])
+        return self.state_cache.assemble(st, [self.env_blob, blob_of(self._uav_bodies())])
 
     def _log_uav_warnings(self):
         """Log each new warning of a UAV's control system once (e.g. a BRICK estimator fallback)."""

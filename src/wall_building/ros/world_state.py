@@ -5,7 +5,6 @@ Each body's serialised bytes are cached under a key of its pose and state; only 
 wall_building/WorldState on the wire.
 """
 import struct
-from io import BytesIO
 
 from wall_building.msg import Body, WorldState
 
@@ -24,6 +23,24 @@ def body_msg(b):
         raise ValueError(f'body {b["name"]!r}: unknown state {s!r} (msg/Body.msg STATE_*)')
     return Body(name=b['name'], type=_TYPE[t], state=_STATE[s], pose=pose_msg(b['center'], b['rotation']),
                 size=vector3(b['size']), attached_to=b.get('attached_to') or '')
+
+
+def body_bytes(b):
+    """The serialised wall_building/Body of ``b`` (as ``body_msg(b).serialize`` writes it, ~5x
+    cheaper: one struct.pack)."""
+    t, s = _TYPE.get(b['type']), _STATE.get(b['state'])
+    if t is None or s is None:
+        body_msg(b)   # raises the error naming the body
+    name, att = b['name'].encode(), (b.get('attached_to') or '').encode()
+    c, q, z = b['center'], b['rotation'], b['size']
+    return struct.pack(f'<I{len(name)}sBB10dI{len(att)}s', len(name), name, t, s,
+                       float(c[0]), float(c[1]), float(c[2]), float(q[0]), float(q[1]), float(q[2]), float(q[3]),
+                       float(z[0]), float(z[1]), float(z[2]), len(att), att)
+
+
+def blob_of(bodies):
+    """(bytes, count) of ``bodies`` serialised without the cache (for bodies that move every step)."""
+    return b''.join(body_bytes(b) for b in bodies), len(bodies)
 
 
 class CachedWorldState(WorldState):
@@ -53,9 +70,7 @@ class WorldStateCache:
                    tuple(round(float(c), 7) for c in b['rotation']), b.get('attached_to') or '')
             hit = self._cache.get(b['name'])
             if hit is None or hit[0] != key:
-                buf = BytesIO()
-                body_msg(b).serialize(buf)
-                hit = (key, buf.getvalue())
+                hit = (key, body_bytes(b))
                 self._cache[b['name']] = hit
             parts.append(hit[1])
         return b''.join(parts), len(parts)
