@@ -76,7 +76,8 @@ class WorldNode:
         self.set_own_time = drop_clock_subscription()   # the node is the clock
         self.pub_diag = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=2)
         self.pub_markers = rospy.Publisher('sim/markers', MarkerArray, queue_size=2)
-        self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100)
+        self.sub_ack = rospy.Subscriber('sim/lockstep/ack', LockstepAck, self._on_ack, queue_size=100,
+                                       tcp_nodelay=True)   # acks release the world: no Nagle delay
         self.state_cache = WorldStateCache()
         self.env_version, self.env_blob = None, (b'', 0)
         self.warned = {}
