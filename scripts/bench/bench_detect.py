@@ -258,6 +258,9 @@ def main():
         nspot += 1
         u = np.array([math.cos(heading), math.sin(heading)])
         pe.append(abs(float(np.dot(np.array([p[3], p[4]]) - gt, u))))
+        if args.list_fp and pe[-1] > 0.05:
+            print('place %s %d: spot (%.2f, %.2f) heading %.2f, truth (%.2f, %.2f) %.2f: %.3f m along' % (
+                label, r, p[3], p[4], p[8], gt[0], gt[1], heading, pe[-1]))
     rows.append(('place: spot found', '%d/%d frames' % (nspot, ntot), ''))
     rows.append(('place: median spot error along the channel', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
     print('\n%-48s %-28s %s' % ('accuracy (rendered, ground truth)', 'measured', 'target'))

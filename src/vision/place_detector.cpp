@@ -76,7 +76,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   }
   region &= bin;
   // World points of the region on the channel floor plane, their heights.
-  const double base_z = f.ground.ground_z + p.wall_height + p.layer_height * (layer - 1);
+  double base_z = f.ground.ground_z + p.wall_height + p.layer_height * (layer - 1);
   struct Px
   {
     Eigen::Vector2d xy;
@@ -103,6 +103,25 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   if (px.size() < 5)
     return res;
   mean /= double(px.size());
+  // The layer base from the wall itself: the ground estimate carries the bias of the 8 x 8
+  // minimum at the ground's range, the wall is nearer.  The lowest surface of the region (its
+  // lower quantile) is the channel floor or, when layer 1 is full, the top of its bricks: the
+  // expected height tells which.
+  {
+    std::vector<float> zs;
+    zs.reserve(px.size());
+    for (const Px& q : px)
+      if (std::isfinite(q.z))
+        zs.push_back(q.z);
+    if (zs.size() >= 5)
+    {
+      const size_t k = size_t(p.floor_quantile * (zs.size() - 1));
+      std::nth_element(zs.begin(), zs.begin() + k, zs.end());
+      const double low = zs[k], floor1 = f.ground.ground_z + p.wall_height;
+      const int low_layer = std::abs(low - (floor1 + p.layer_height)) < std::abs(low - floor1) ? 2 : 1;
+      base_z = low + p.layer_height * (layer - low_layer);
+    }
+  }
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (const Px& q : px)
     cov += (q.xy - mean) * (q.xy - mean).transpose();

@@ -27,6 +27,7 @@ struct PlaceParams
   double wall_height = 1.7;   ///< [m] channel floor above ground (layer 1 base)
   double layer_height = 0.2;  ///< [m] brick height (layer 2 base = wall_height + this)
   double occupied_margin = 0.1;  ///< [m] surface this far above the layer base is a brick
+  double floor_quantile = 0.2;   ///< lower quantile of the wall's altitudes: its lowest surface
   double end_gap = 0.05;      ///< [m] gap left at the channel end and between bricks (arena slots)
   double bin = 0.05;          ///< [m] along-channel bins
   double mask_range = 0.8;    ///< [m] automatic mask: depth nearer than this right after a grasp
