@@ -213,12 +213,16 @@ void SimCameraBase::sendAck(const ros::Time& stamp, bool active)
 void SimCameraBase::onWorldState(const WorldStateConstPtr& msg)
 {
   const double t = msg->header.stamp.toSec();
-  if (!frameDue(t))
-    return;
-  renderState(*msg);
+  bool first = false;
+  if (frameDue(t, first))
+    renderState(*msg);
+  else if (first && lockstep_)
+    // Register with the world on the first state, not only after the first frame: until then the
+    // world runs free and could overflow the subscriber queue (states lost, frames on later states).
+    sendAck(msg->header.stamp, true);
 }
 
-bool SimCameraBase::frameDue(double t)
+bool SimCameraBase::frameDue(double t, bool& first)
 {
   // Under the same lock as subscribersChanged(): a (re)subscription resets the frame timing from
   // the connection thread while a callback of the previous subscription may still be running.
@@ -242,7 +246,8 @@ bool SimCameraBase::frameDue(double t)
       min_interval_ = std::min(min_interval_, dt);
   }
   last_stamp_ = t;
-  if (next_frame_ < 0)  // first state after (re)subscribing: frames only on multiples of the period
+  first = next_frame_ < 0;
+  if (first)  // first state after (re)subscribing: frames only on multiples of the period
     next_frame_ = std::ceil(t / period_ - 1e-6) * period_;
   if (t + 1e-9 < next_frame_)
     return false;

@@ -15,7 +15,8 @@
  *   ~uav_frames/frames/<mount>/{xyz [m], rpy [rad]}, ~uav_frames/landing_gear/feet [m]
  *   ~scene/colours/<name> [B, G, R], ~scene/uav_model/...   appearance and UAV model
  * Subscribes sim/world_state (wall_building/WorldState) only while the image has subscribers;
- * publishes sim/lockstep/ack (wall_building/LockstepAck) after each frame.
+ * publishes sim/lockstep/ack (wall_building/LockstepAck) on the first world state after
+ * subscribing (registration) and after each frame.
  */
 #pragma once
 
@@ -73,8 +74,9 @@ private:
   void onInit() final;
   void loadCommon(ros::NodeHandle& pnh);
   void onWorldState(const WorldStateConstPtr& msg);
-  /// Frame timing: true when the world state at sim time `t` [s] is the one to render.
-  bool frameDue(double t);
+  /// Frame timing: true when the world state at sim time `t` [s] is the one to render; `first`:
+  /// it is the first state since (re)subscribing.
+  bool frameDue(double t, bool& first);
   void renderState(const WorldState& state);
   void sendAck(const ros::Time& stamp, bool active);
   void onSubscribers();
