@@ -3,6 +3,8 @@
 
 Checked against ground truth: every corner reached (estimate within the tracker tolerance, truth
 within the GPS drift bound), altitude held, landed near home, flight times sane, no crash event.
+The world waits for this lockstepped client and re-publishes its state meanwhile: /tf must still
+carry every stamp once (tf2 listeners warn TF_REPEATED_DATA on a repeat).
 """
 import sys
 import unittest
@@ -11,6 +13,8 @@ import rospy
 import rostest
 
 from wall_building.arena import load_arena
+from tf2_msgs.msg import TFMessage
+
 from wall_building.msg import SimEvent
 from wall_building.trial.flight import UavClient, fly_all, square
 
@@ -25,6 +29,12 @@ class TestSimSquare(unittest.TestCase):
     def test_three_uavs_fly_a_square(self):
         events = []
         rospy.Subscriber('sim/events', SimEvent, events.append, queue_size=100)
+        tf_stamps = {}
+
+        def on_tf(msg):
+            for t in msg.transforms:
+                tf_stamps.setdefault(t.child_frame_id, []).append(t.header.stamp.to_nsec())
+        rospy.Subscriber('/tf', TFMessage, on_tf, queue_size=1000)
         arena = load_arena(rospy.get_param('~arena'))
         clients = [UavClient(n) for n in NAMES]
         for c in clients:
@@ -44,6 +54,11 @@ class TestSimSquare(unittest.TestCase):
             self.assertLess(r['flight_time'], 200.0, name)
         crashes = [e for e in events if e.kind == SimEvent.KIND_CRASH]
         self.assertEqual(crashes, [], crashes)
+        self.assertIn('uav1/fcu', tf_stamps)
+        for frame, stamps in tf_stamps.items():
+            self.assertGreater(len(stamps), 1000, frame)
+            repeated = len(stamps) - len(set(stamps))
+            self.assertEqual(repeated, 0, '%s: %d stamps repeated on /tf' % (frame, repeated))
 
 
 if __name__ == '__main__':

@@ -148,8 +148,10 @@ class WorldNode:
                 break
             # A message published while a subscriber's connection was still being set up is lost;
             # a consumer waiting for it would wait forever.  So, while blocked, re-publish the
-            # current state (same stamps) every 0.25 s of real time.
-            self._publish(force=True)
+            # current state (same stamps) every 0.25 s of real time -- except /tf (every tf2 listener
+            # warns about each repeated stamp, TF_REPEATED_DATA) and the IMU (a repeat would draw
+            # new sensor noise, so the IMU stream would depend on how long the world waited).
+            self._publish(force=True, repeat=True)
             gone = self.lockstep.expire(t_next, time.monotonic())
             for name in gone:
                 rospy.logerr('sim_world: lockstep consumer %r silent for %.1f s: dropped; this run is '
@@ -163,15 +165,16 @@ class WorldNode:
         k = self.every[key]
         return k and (force or self.step_count % k == 0)
 
-    def _publish(self, force=False):
+    def _publish(self, force=False, repeat=False):
         """Everything due at this step.  Order matters: the tf of a stamp leaves before the world
-        state a camera renders that stamp's frame from (direct publishers keep the order)."""
+        state a camera renders that stamp's frame from (direct publishers keep the order).
+        repeat: the same stamp again while the world waits (no /tf, no IMU: see the caller)."""
         st = to_stamp(self.world.t)
         if self._due('clock', force):
             self.msg_clock.clock = st
             self.pub_clock.publish(self.msg_clock)
         with self.lock:
-            if self._due('tf', force) and self.pub_tf.get_num_connections() > 0:
+            if not repeat and self._due('tf', force) and self.pub_tf.get_num_connections() > 0:
                 for u in self.uavs:
                     u.update_tf(st)
                 self.pub_tf.publish(self.msg_tf)
@@ -180,7 +183,7 @@ class WorldNode:
                                 ('imu', u.publish_imu), ('garmin', u.publish_garmin),
                                 ('diagnostics', u.publish_status), ('gripper', u.publish_gripper),
                                 ('battery', u.publish_battery)):
-                    if self._due(key, force):
+                    if self._due(key, force) and not (repeat and key == 'imu'):
                         fn(st)
             if self._due('world_state', force) and self.pub_state.get_num_connections() > 0:
                 self.pub_state.publish(self._world_state(st))
