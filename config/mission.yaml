@@ -76,6 +76,17 @@ grasp:                       # S10, Fig. 16, Sec. 6.4
                              # and repeated"); chosen
   ascend_height: 1.5         # [m] BRICK z of the ascent after a grasp or an abort; chosen
   hall_confirm_time: 0.3     # [s] the Hall sensors must hold this long; chosen
+  axis_gate: 0.35            # [rad] a brick heading more than this (mod pi) off the axis seen at the
+                             # search height is a wrong-axis detection: below ~0.8 m the real
+                             # detector's plate heading flips by pi/2 (ROS trial seed 31: 0.26 ->
+                             # 1.83 rad), and the BRICK frame (eq. 6) with it; chosen: > the 0.2 rad
+                             # align_heading_tolerance + 3 x the 0.05 rad detector accuracy
+  gps_min_height: 0.5        # [m] lowest GPS z the controller accepts (config/control.yaml
+                             # min_height): the floor of a magnet descent in the GPS frame (the magnet
+                             # face is then 0.026 m into the 0.05 m spring on a brick's plate)
+  descend_break_distance: 0.15  # [m] horizontal distance from the brick origin during the magnet
+                             # descent that aborts it (the legs straddle a 0.20 m brick with 0.15 m
+                             # each side, uav_frames.yaml); chosen
 
 place:                       # S12, Fig. 19, Sec. 7.2
   align_tolerance: 0.10      # [m] horizontal alignment with the place spot; chosen (the channel

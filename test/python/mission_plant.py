@@ -21,7 +21,9 @@ Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing
 ``flip_left`` (share of place detections measured from the channel's end, heading reversed: the
 detector's left/right ambiguity when the channel lies across the camera's x axis),
 ``spot_lateral_bias`` [m] (place spots shifted across the channel: the brick lands on its edge),
-``right_is_front`` (as the real detector was seen to do with this D435 mount: its image right is
+``close_heading_flip`` [m] (below this height above the brick centre the brick heading is off by
+pi/2, on either side at random per frame, and eq. 6 keeps no axis: the real detector's plate
+heading at close range, ROS trial seed 31), ``right_is_front`` (as the real detector was seen to do with this D435 mount: its image right is
 the UAV's front, so the free wall is measured from the channel's end while the UAV faces the
 channel's start).
 """
@@ -69,6 +71,7 @@ class SimPort(MissionPort):
         self.flip_left = 0.0
         self.spot_lateral_bias = 0.0
         self.right_is_front = False
+        self.close_heading_flip = 0.0
         self.published = []
         self.commands = []
         self.magnet_calls = 0
@@ -218,6 +221,10 @@ class SimPort(MissionPort):
         off, hoff = self._gps_offset()
         n = self.rng.normal(0.0, SIGMA_POS, 3)
         hn = heading + self.rng.normal(0.0, SIGMA_HEADING)
+        flip = up[2] - centre[2] < self.close_heading_flip
+        if flip:
+            hn += math.pi / 2 * (1.0 if self.rng.random() < 0.5 else -1.0)
+            self.eta = None
         pos = np.asarray(centre) + off + n
         self._brick = BrickSeen(tuple(pos.tolist()), wrap(hn + hoff), t)
         # eq. 6: keep the brick frame's axis choice across frames

@@ -108,3 +108,32 @@ def test_no_brick_of_the_colour_in_view_fails_the_grasp(arena):
     assert 'S10_GRASPING/DESCEND_GPS' not in visited(ctx)
     assert any('no RED brick seen' in t for _, _, t in port.log)
     assert np.isfinite(ctx.plan_state.bans[(ctx.grasp_target.colour, ctx.grasp_target.index)])
+
+
+def test_brick_heading_flipped_at_close_range_is_not_followed(arena):
+    """The real detector's plate heading turns by pi/2 below ~0.8 m (ROS trial seed 31): the UAV
+    followed it with a quarter turn, the BRICK frame rotated with it, the UAV spun and crashed.
+    Now the axis seen at the search height is kept, the rotated BRICK frame is left for the GPS
+    frame (no spin, no crash); the GPS frame's 0.5 m floor keeps the magnet just above the plate,
+    so the grasp ends 'failed' cleanly (the brick banned) unless the GPS height error lets it
+    reach."""
+    tilts = []
+
+    def flipping(port, ctx):
+        port.close_heading_flip = 0.8
+        inner = port.sleep
+
+        def sleep(dt):
+            inner(dt)
+            tilts.append(port.tilt_error())
+        port.sleep = sleep
+    port, ctx, outcome = grasp(arena, seed=4, setup=flipping)
+    assert outcome in ('grasped', 'failed'), port.log
+    assert port.uav_status().state == 'FLYING'
+    assert port.uav_status().active_estimator == 'GPS'
+    assert max(t for t in tilts if t is not None) < 0.3
+    assert not [e for e in port.world.events if e.kind == 'CRASH']
+    # the rotated BRICK frame was noticed and left
+    assert any('off the brick axis' in text for _, _, text in port.log), port.log
+    if outcome == 'grasped':
+        assert attached(port)[0].value < 0.1

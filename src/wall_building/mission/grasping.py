@@ -32,6 +32,13 @@ from .smach_compat import smach
 BRICK_TYPE = {'RED': 1, 'GREEN': 2, 'BLUE': 3, 'ORANGE': 4}
 
 
+def axis_offset(a):
+    """|a| folded onto [0, pi/2]: how far heading difference ``a`` is from a brick axis (the
+    brick is symmetric under a turn by pi)."""
+    a = abs(math.remainder(a, math.pi))
+    return a
+
+
 class _GraspState(MissionState):
     def fresh_brick(self, max_age):
         """The latest detection if younger than max_age [s] and within search_radius of the grasp
@@ -58,6 +65,37 @@ class _GraspState(MissionState):
             if port.now() - t0 >= timeout or self.interrupted():
                 return False
             self.ctx.tick()
+
+    def axis_heading(self, b, od):
+        """Body-x heading along the brick for detection ``b``: the axis locked at the search
+        height (ctx.grasp['axis']) unless ``b`` agrees with it within ``axis_gate`` (mod pi), in
+        which case its own (the real detector's heading flips by pi/2 below ~0.8 m, docs/mission.md
+        "Close range")."""
+        axis = self.ctx.grasp.get('axis')
+        if axis is not None and axis_offset(b.heading - axis) > self.ctx.p.grasp.axis_gate:
+            return closest_axis_heading(axis, od.heading)
+        return closest_axis_heading(b.heading, od.heading)
+
+    def brick_frame_corrupt(self, od):
+        """True when the UAV's heading in the BRICK frame is off the brick's axis by more than
+        ``axis_gate``: the UAV was aligned along the brick in GPS, so the detector's brick
+        heading (eq. 6) has flipped to the wrong axis and the frame's x/y are rotated with it."""
+        return od.frame == BRICK and axis_offset(od.heading) > self.ctx.p.grasp.axis_gate
+
+    def origin(self, od):
+        """(x, y, z, axis) of the brick centre in the frame flown: the BRICK frame's origin, or in
+        the GPS frame (ctx.grasp['gps_servo'], after a corrupt BRICK frame) the latest detection
+        within ``break_distance`` of the last origin (GPS drift cancels: both are in the GPS
+        frame of the same instant)."""
+        g = self.ctx.grasp
+        if od.frame == BRICK:
+            return 0.0, 0.0, 0.0, 0.0
+        b = self.fresh_brick(self.ctx.p.grasp.lost_timeout)
+        o = g.get('origin')
+        if b is not None and (o is None or dist2(b.position, o) < self.ctx.p.grasp.break_distance):
+            axis = g.get('axis', b.heading)
+            g['origin'] = o = (b.position[0], b.position[1], b.position[2], axis)
+        return o
 
     def follow(self, xy, z, heading, last):
         """goto (xy, z, heading) unless it differs from the last command by < 2 cm / 0.05 rad."""
@@ -115,11 +153,14 @@ class AlignGps(_GraspState):
             od, b = port.odometry(), self.fresh_brick(g.lost_timeout)
             if b is not None:
                 t_seen = port.now()
-                h = closest_axis_heading(b.heading, od.heading)
+                h = self.axis_heading(b, od)
                 last = self.follow(b.position, z, h, last)
                 if dist2(od.position, b.position) < g.align_tolerance and \
                         abs(wrap(od.heading - h)) < g.align_heading_tolerance and \
                         abs(od.position[2] - z) < 0.3:
+                    # the brick's axis seen from the search height: kept for the descent
+                    ctx.grasp['axis'] = wrap(b.heading)
+                    ctx.grasp['origin'] = None
                     return 'aligned'
             elif last is None and port.now() - t_seen < g.detection_timeout:
                 # nothing seen yet: come down to the search height over the grasp position
@@ -152,9 +193,12 @@ class DescendGps(_GraspState):
             if e > g.break_distance:
                 ctx.warn('alignment broken: %.2f m off the brick' % e)
                 return 'broken'
-            h = closest_axis_heading(b.heading, od.heading)
+            h = self.axis_heading(b, od)
             last = self.follow(b.position, g.descend_height, h, last)
             if od.position[2] < g.descend_height + 0.05 and e < g.align_tolerance:
+                if ctx.grasp.get('gps_servo'):
+                    ctx.grasp['origin'] = None
+                    return 'reached'
                 ok, msg = port.set_estimator(BRICK)
                 if not ok:
                     ctx.warn('alignment broken: BRICK estimator refused (%s)' % msg)
@@ -188,33 +232,64 @@ class Realign(_GraspState):
 
 
 class AlignBrick(_GraspState):
+    """Over the brick's origin in the BRICK frame, or in the GPS frame over the detected brick
+    (ctx.grasp['gps_servo']).  A BRICK frame whose heading leaves the brick's axis
+    (brick_frame_corrupt) is left for GPS at once: ``gps_servo`` for the rest of this grasp."""
+
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['aligned', 'lost'])
+
+    def leave_brick_frame(self, why):
+        ctx = self.ctx
+        ctx.warn('BRICK frame rejected (%s): visual servoing in the GPS frame' % why)
+        ctx.grasp['gps_servo'] = True
+        ctx.grasp['origin'] = None
+        ctx.port.set_estimator(GPS)
+        return self.frame_is(GPS)
 
     def run(self):
         ctx = self.ctx
         port, g = ctx.port, ctx.p.grasp
         port.set_constraints(g.grasp_constraints)
-        if not self.frame_is(BRICK):
-            ctx.warn('the odometry is not in the BRICK frame after the switch')
+        want = GPS if ctx.grasp.get('gps_servo') else BRICK
+        if not self.frame_is(want):
+            ctx.warn('the odometry is not in the %s frame' % want)
             return 'lost'
         od = port.odometry()
-        z = max(od.position[2], g.touch_height + 0.2)
-        h = closest_axis_heading(0.0, od.heading)
+        if self.brick_frame_corrupt(od):
+            if not self.leave_brick_frame('heading %.2f rad off the brick axis' % od.heading):
+                return 'lost'
+            od = port.odometry()
+        o = self.origin(od)
+        if o is None:
+            return 'lost'
+        z_rel = max(od.position[2] - o[2], g.touch_height + 0.2)
+        h = closest_axis_heading(o[3], od.heading)
         t0 = port.now()
-        ctx.goto((0.0, 0.0, z), h)
+        last = self.follow(o[:2], o[2] + z_rel, h, None)
         while True:
             r = self.interrupted()
             if r:
                 return r
             od = port.odometry()
-            if od.frame != BRICK:
+            if od.frame != BRICK and not ctx.grasp.get('gps_servo'):
                 ctx.warn('BRICK estimator lost during the alignment')
                 return 'lost'
+            if self.brick_frame_corrupt(od):
+                if not self.leave_brick_frame('heading %.2f rad off the brick axis' % od.heading):
+                    return 'lost'
+                od = port.odometry()
+                last = None
+            o = self.origin(od)
+            if o is None or (od.frame == GPS and self.fresh_brick(g.lost_timeout) is None):
+                ctx.warn('brick lost during the alignment in the GPS frame')
+                return 'lost'
+            if last is None:                # the frame changed: the axis in the new frame
+                h = closest_axis_heading(o[3], od.heading)
+            last = self.follow(o[:2], o[2] + z_rel, h, last)
             el = port.now() - t0
             tol = min(g.brick_align_max, g.brick_align_tolerance + g.brick_align_relax * el)
-            if math.hypot(od.position[0], od.position[1]) < tol and \
-                    abs(wrap(od.heading - h)) < g.align_heading_tolerance:
+            if dist2(od.position, o) < tol and abs(wrap(od.heading - h)) < g.align_heading_tolerance:
                 return 'aligned'
             if el > g.brick_align_timeout:
                 ctx.warn('BRICK alignment not reached in %.0f s' % g.brick_align_timeout)
@@ -233,9 +308,19 @@ class DescendMagnet(_GraspState):
         port.set_constraints(g.grasp_constraints)
         port.set_magnet(True)
         od = port.odometry()
+        frame = od.frame
+        o = self.origin(od)
+        if o is None:
+            port.set_magnet(False)
+            return 'lost'
         bottom = g.touch_height - g.descend_overshoot
-        h = closest_axis_heading(0.0, od.heading)
-        ctx.goto((0.0, 0.0, bottom), h)
+        # the controller refuses GPS references below its floor
+        floor = g.gps_min_height + 0.01 if frame == GPS else -math.inf
+
+        def z_ref(o):
+            return max(o[2] + bottom, floor)
+        h = closest_axis_heading(o[3], od.heading)
+        last = self.follow(o[:2], z_ref(o), h, None)
         t_hall, t_bottom, why = None, None, None
         tilt0 = port.tilt_error() or 0.0
         while why is None:
@@ -250,35 +335,54 @@ class DescendMagnet(_GraspState):
                 t_hall = now if t_hall is None else t_hall
                 if now - t_hall >= g.hall_confirm_time:
                     return 'gripped'
-            elif od.frame != BRICK:
+            elif od.frame != frame:
                 why = 'lost'
                 break
             else:
                 t_hall = None
                 m = port.mass()
                 tilt = port.tilt_error()
-                if m is not None and m[0] < g.mass_drop_factor * m[1]:
+                if od.frame == GPS:         # follow the detection while the plate is in view
+                    o = self.origin(od) or o
+                    last = self.follow(o[:2], z_ref(o), h, last)
+                off = dist2(od.position, o)
+                if self.brick_frame_corrupt(od):
+                    why = 'BRICK heading %.2f rad off the brick axis' % od.heading
+                    ctx.grasp['gps_servo'] = True
+                elif off > g.descend_break_distance:
+                    why = '%.2f m off the brick' % off
+                elif m is not None and m[0] < g.mass_drop_factor * m[1]:
                     why = 'mass dropped to %.2f kg (nominal %.2f): the magnet did not attach' % m
                 elif tilt is not None and tilt - tilt0 > g.grasp_tilt_abort:
                     why = 'attitude error %.2f rad: landing gear on the ground' % tilt
-                elif od.position[2] < bottom + 0.03:
+                elif od.position[2] < z_ref(o) + 0.03:
                     t_bottom = now if t_bottom is None else t_bottom
                     if now - t_bottom > g.bottom_timeout:
                         why = 'bottom of the descent reached without a grasp'
             ctx.tick()
         port.set_magnet(False)
         if why == 'lost':
-            ctx.warn('BRICK estimator lost during the descent')
+            ctx.warn('%s estimator lost during the descent' % frame)
             return 'lost'
         ctx.status.count('grasp_aborts')
         ctx.warn('grasp aborted (%s)' % why)
-        goal = (0.0, 0.0, g.ascend_height)
         port.set_constraints(g.transfer_constraints)
+        if ctx.grasp.get('gps_servo') and od.frame == BRICK:
+            z_rel = od.position[2]
+            port.set_estimator(GPS)
+            ctx.grasp['origin'] = None
+            if not self.frame_is(GPS):
+                return 'lost'
+            od = port.odometry()
+            goal = (od.position[0], od.position[1], od.position[2] + g.ascend_height - z_rel)
+            h = od.heading
+        else:
+            goal = (o[0], o[1], o[2] + g.ascend_height)
         ctx.goto(goal, h)
         r = self.wait(lambda: ctx.arrived(goal, 0.15), 15.0, None)
         if r:
             return r
-        if port.odometry().frame != BRICK:
+        if port.odometry().frame != (GPS if ctx.grasp.get('gps_servo') else BRICK):
             return 'lost'
         return 'retry' if ctx.grasp['attempts'] < g.max_grasp_attempts else 'failed'
 
