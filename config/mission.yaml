@@ -101,7 +101,12 @@ place:                       # S12, Fig. 19, Sec. 7.2
   turn_after: 10             # [-] place detections in a row measured from the channel's end (heading
                              # reversed): the UAV turns by pi so the detector's left is the channel's
                              # start (docs/mission.md "Place detections"); chosen
-  spot_timeout: 8.0          # [s] no complete spot this long: the mapped place position is used; chosen
+  spot_timeout: 8.0          # [s] no complete spot this long: back over the mapped place and align
+                             # again; chosen
+  spot_retries: 1            # [-] such re-alignments before the placing fails (DISCARD: the brick is
+                             # let go beside the wall, reported to be planned again): a brick is never
+                             # released over the channel without a confirmed spot (docs/mission.md
+                             # "No blind release"); chosen
   align_timeout: 30.0        # [s] chosen
   release_gap: 0.25          # [m] brick bottom above the layer surface at release: 0.05 m above the
                              # tops of the neighbouring bricks (0.20 m) and the 0.10 m wings, so the

@@ -123,3 +123,32 @@ def test_brick_dropped_on_the_way_goes_to_s11_and_the_same_brick_is_planned_agai
     first = ctx.plan.items[0].id
     assert ctx.plan_state.current == first and ctx.item.id == first      # the same brick again
     assert ctx.plan_state.attempts[first] == 1
+
+
+def test_no_brick_is_released_over_the_channel_without_a_confirmed_spot(arena):
+    """ROS trial seed 31: every place detection was rejected and the brick, released at the
+    mapped place, fell beside the wall (the map is in the scan's GPS frame, the GPS drifted).
+    Without a usable spot the UAV aligns again once, then lets the brick go beside the wall
+    (DISCARD), never over the channel."""
+    port = SimPort(arena, 'uav1', seed=11, time_limit=300.0)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    port.blind = lambda p: ctx.status.path.startswith('S12_PLACING')
+    assert placing_machine(ctx).execute() == 'failed'
+    path = visited(ctx)
+    assert 'S12_PLACING/DESCEND' not in path and 'S12_PLACING/RELEASE' not in path
+    assert path[-1] == 'S12_PLACING/DISCARD'
+    assert any('aligning again (1/1)' in t for _, _, t in port.log)
+    assert any('is not released over the channel' in t for _, _, t in port.log)
+    # let go at the wait position, beside the wall: not on it, not in its channel
+    until_t = port.now() + 5.0
+    while port.now() < until_t:
+        port.sleep(0.1)
+    b = port.env.brick(bid)
+    assert b.state != 'ON_WALL'
+    ch = arena.channels[ctx.item.channel]
+    assert math.hypot(b.box.cx - ctx.item.place[0], b.box.cy - ctx.item.place[1]) > 1.0
+    assert ctx.plan_state.status[ctx.item.id] != PLACED
+    assert ch.index == ctx.item.channel

@@ -9,7 +9,9 @@
   brick's long axis along the channel); the detector is set to PLACE (channel, layer, carried).
 * ALIGN: move to the place spot of the detector; while the channel's left end is not in view the
   spot is the leftmost visible wall point (move left, Sec. 7.1).  Without a complete spot for
-  ``spot_timeout`` the planned place position (from the map) is used.
+  ``spot_timeout`` back over the planned place to align again, at most ``spot_retries`` times;
+  then the placing fails (DISCARD): a brick is never released over the channel without a
+  confirmed spot.
 * DESCEND: down to the release height (brick bottom ``release_gap`` above the layer surface)
   aiming at the spot (low-passed detections) until within ``release_tolerance`` along and
   ``release_lateral_tolerance`` across the channel.
@@ -146,7 +148,7 @@ class AlignPlace(_PlaceState):
         port, pp, it = ctx.port, ctx.p.place, ctx.item
         z, h = ctx.p.altitudes.place_height, ctx.place['heading']
         t0 = t_complete = port.now()
-        last, turns, wrong0 = None, 0, 0
+        last, turns, wrong0, retries = None, 0, 0, 0
         while True:
             r = self.interrupted()
             if r:
@@ -175,10 +177,19 @@ class AlignPlace(_PlaceState):
             elif fresh:
                 goal = (s.position[0], s.position[1], z)     # the left end is not in view
             elif now - t_complete > pp.spot_timeout:
-                ctx.warn('S12: no place spot for %.0f s (%s): the mapped place is used'
-                         % (pp.spot_timeout, self.rejections()))
-                ctx.place['spot'] = (it.place[0], it.place[1])
-                return 'aligned'
+                # never released blind at the mapped place: the map is in the GPS frame of the
+                # scan, the GPS has drifted since (docs/mission.md "No blind release")
+                if retries >= pp.spot_retries:
+                    ctx.warn('S12: no usable place spot (%s) after %d re-alignments: %s is not '
+                             'released over the channel' % (self.rejections(), retries, it.id))
+                    return 'failed'
+                retries += 1
+                ctx.warn('S12: no place spot for %.0f s (%s): back over the mapped place, '
+                         'aligning again (%d/%d)' % (pp.spot_timeout, self.rejections(), retries,
+                                                     pp.spot_retries))
+                goal = (it.place[0], it.place[1], z)
+                t_complete = now
+                last = None
             else:
                 goal = last
             if goal is not None and (last is None or dist2(goal, last) > 0.03):
