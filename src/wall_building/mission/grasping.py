@@ -35,8 +35,7 @@ BRICK_TYPE = {'RED': 1, 'GREEN': 2, 'BLUE': 3, 'ORANGE': 4}
 def axis_offset(a):
     """|a| folded onto [0, pi/2]: how far heading difference ``a`` is from a brick axis (the
     brick is symmetric under a turn by pi)."""
-    a = abs(math.remainder(a, math.pi))
-    return a
+    return abs(math.remainder(a, math.pi))
 
 
 class _GraspState(MissionState):
