@@ -26,6 +26,7 @@ import rospkg
 import yaml
 
 from wall_building.arena import load_arena
+from wall_building.ros.junit_skips import run_with_skips
 
 PKG = rospkg.RosPack().get_path('wall_building')
 HAS_MISSION = os.path.isfile(os.path.join(PKG, 'launch', 'mission.launch'))
@@ -136,33 +137,6 @@ class TestTrialShort(unittest.TestCase):
         self.assertGreaterEqual(rep['score']['placed_correctly'], 3)
         kept = yaml.safe_load(open(os.path.join(dir2, 'wall_bricks.yaml')))['wall_bricks']
         self.assertTrue({w['id'] for w in walls} <= {w['id'] for w in kept})
-
-
-def run_with_skips(case, argv):
-    """Like rostest.rosrun, but the JUnit file marks skipped tests <skipped> (rosunit's writer
-    reports a skipped test as passed, and scripts/test_summary.py counts <skipped>)."""
-    import xml.etree.ElementTree as ET
-    out = next((a[len('--gtest_output=xml:'):] for a in argv if a.startswith('--gtest_output=xml:')), None)
-    suite = unittest.TestLoader().loadTestsFromTestCase(case)
-    result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
-    if out:
-        bad = {t.id(): ('failure', tb) for t, tb in result.failures}
-        bad.update({t.id(): ('error', tb) for t, tb in result.errors})
-        skipped = {t.id(): why for t, why in result.skipped}
-        root = ET.Element('testsuite', name=case.__name__, tests=str(result.testsRun),
-                          failures=str(len(result.failures)), errors=str(len(result.errors)),
-                          skipped=str(len(result.skipped)))
-        for t in unittest.TestLoader().loadTestsFromTestCase(case):
-            tc = ET.SubElement(root, 'testcase', classname=case.__name__,
-                               name=t.id().split('.')[-1], time='0')
-            if t.id() in bad:
-                kind, tb = bad[t.id()]
-                ET.SubElement(tc, kind, type='AssertionError').text = tb
-            elif t.id() in skipped:
-                ET.SubElement(tc, 'skipped', message=skipped[t.id()])
-        os.makedirs(os.path.dirname(out) or '.', exist_ok=True)
-        ET.ElementTree(root).write(out, encoding='utf-8', xml_declaration=True)
-    return 0 if result.wasSuccessful() else 1
 
 
 if __name__ == '__main__':
