@@ -43,6 +43,16 @@ def test_a_lower_index_peer_with_a_target_nearby_wins_the_tie():
     assert lock_blockers(0, (10.0, 20.0), hi, ALTS, 3.0, 0.5) == []          # uav1 goes first
 
 
+def test_a_peer_passing_below_at_its_own_transit_altitude_blocks_the_descent():
+    # the trial_short collision: uav2 (4 m) released by the lock descended onto uav1 flying at 3 m
+    peers = {'uav1': Peer('uav1', True, position=(23.6, 13.5, 3.0), target=(30.0, 32.0, 0.0))}
+    assert lock_blockers(1, (22.7, 14.5), peers, ALTS, 3.0, 0.5) == []                 # old rule
+    assert lock_blockers(1, (22.7, 14.5), peers, ALTS, 3.0, 0.5, my_altitude=4.0) == ['uav1']
+    assert lock_blockers(1, (27.0, 14.5), peers, ALTS, 3.0, 0.5, my_altitude=4.0) == []  # > 3 m away
+    above = {'uav3': Peer('uav3', True, position=(23.0, 14.5, 5.0), target=(40.0, 32.0, 0.0))}
+    assert lock_blockers(1, (22.7, 14.5), above, ALTS, 3.0, 0.5, my_altitude=4.0) == []  # only below
+
+
 def test_dead_and_landed_peers_do_not_block():
     peers = {'uav2': Peer('uav2', False, position=(10.0, 20.0, 1.0), target=(10.0, 20.0, 0.0)),
              'uav3': Peer('uav3', True, position=(10.0, 20.0, 0.4), landed=True)}

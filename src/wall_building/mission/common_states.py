@@ -23,7 +23,7 @@ class AreaLock(MissionState):
 
         def free():
             blockers = lock_blockers(ctx.index, ctx.target, ctx.port.team(), alts, p.lock_radius,
-                                     p.low_margin)
+                                     p.low_margin, ctx.transit_altitude())
             if blockers and not shown[0]:
                 ctx.info('waiting for the area of (%.1f, %.1f): %s' % (ctx.target[0], ctx.target[1],
                                                                    ', '.join(blockers)))
