@@ -137,3 +137,20 @@ def test_brick_heading_flipped_at_close_range_is_not_followed(arena):
     assert any('off the brick axis' in text for _, _, text in port.log), port.log
     if outcome == 'grasped':
         assert attached(port)[0].value < 0.1
+
+
+@pytest.mark.parametrize('seed', [2, 3])
+def test_a_blue_brick_is_grasped_once_and_not_dropped_on_the_stack(arena, seed):
+    """The 1.2 m BLUE brick: the UAV's tilt at the attach (0.01-0.04 rad) pressed one end into
+    the ground while the Hall sensors confirmed the grasp, and the simulator counted the ground's
+    reaction as a peeling load: it 'dropped' the brick on the stack and grasped it again (seed 2:
+    6 attaches, 5 drops; seed 3: 3 attaches, 2 drops).  Issue 7's 13 in-flight drops of the ROS
+    trial seed 31 were all this.  Now: one attach, no drop, the brick carried up."""
+    def blue(port, ctx):
+        ctx.item = next(it for it in ctx.plan.items if it.colour == 'BLUE')
+    port, ctx, outcome = grasp(arena, seed=seed, setup=blue)
+    assert outcome == 'grasped'
+    kinds = [e.kind for e in port.world.events]
+    assert kinds.count('BRICK_ATTACHED') == 1 and 'BRICK_DROPPED' not in kinds
+    assert port.env.brick(attached(port)[0].other).colour == 'BLUE' and port.gripper().gripping
+    assert port.odometry().position[2] == pytest.approx(ctx.plan.altitude, abs=0.3)

@@ -189,3 +189,40 @@ def test_drop_hazard_grows_with_offset_and_length():
     assert util('RED', 0.0) < util('RED', 0.08) < util('GREEN', 0.14) < util('BLUE', 0.14)
     # a centred grasp only pulls: u = m g / (2 magnets x 245 N x efficiency)
     assert util('RED', 0.0) == pytest.approx(1.0 * G / (2 * 245.0 * 0.35), rel=1e-6)
+
+
+def rot_y(pitch):
+    c, s = math.cos(pitch), math.sin(pitch)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+@pytest.mark.parametrize('colour, pitch', [('GREEN', 0.03), ('GREEN', 0.04), ('BLUE', 0.02),
+                                           ('BLUE', 0.04)])
+def test_a_brick_still_resting_on_the_ground_is_never_dropped(colour, pitch):
+    """The magnet descent presses the brick onto the ground while the Hall sensors confirm the
+    grasp (~0.3 s).  With the UAV pitched by 0.02-0.04 rad (the tilt at the attach measured in the
+    ROS trial seed 31) the rigid hold presses one end of the brick into the ground and the
+    ground's reaction reads as a peeling moment (u > 0.7); the old hazard 'dropped' the brick
+    there (GREEN 0.04 rad: 5 of 5 seeds) and the attach rule grasped it again a few ms later.  A
+    supported brick cannot fall: no drop, the brick stays held."""
+    worst = 0.0
+    for seed in range(5):
+        env = make_env([BrickInit('b', colour, (0.0, 0.0, 0.1), 0.0)], seed=seed)
+        env.set_magnet('uav1', True)
+        pressed = RigidState(np.array([0.0, 0.0, PLATE_TOP + 0.004 - FACE]), np.zeros(3),
+                             rot_y(pitch), np.zeros(3))
+        g = env.uavs['uav1'].gripper
+        events, t = [], 0.0
+        for _ in range(60):                         # 0.3 s pressed (hall_confirm_time)
+            env.interact('uav1', t, pressed, DT)
+            t += DT
+            events += env.step(t, DT, {'uav1': pressed})
+            if g.brick is not None:
+                worst = max(worst, g.last_utilisation)
+        assert [e.kind for e in events] == ['BRICK_ATTACHED'], (seed, events)
+        assert env.gripper_state('uav1').gripping and g.supported()
+        # lifted off: no surface under it any more, the in-flight hazard applies again
+        env.interact('uav1', t, state(0.0, 0.0, 3.0), DT)
+        assert not g.supported() and g.drop_hazard(1.0) == pytest.approx(PARAMS['gripper'][
+            'drop_rate_at_capacity'])
+    assert worst > 0.7           # the load the rigid hold computes there: a drop before the rule

@@ -24,6 +24,18 @@ about the face and the contact forces the surfaces put on it.  With capacity
 F_cap = n_hall * holding_force * holding_efficiency and M_cap = F_cap * peel_arm, the
 utilisation is u = max(pull, 0) / F_cap + |M_m horizontal| / M_cap and the brick drops with hazard
 rate lambda = drop_rate_at_capacity * u ** drop_exponent [1/s] (seeded Bernoulli per step).
+
+The hazard is an *in-flight* one (its source, paper Sec. 8, is the pendulum effect of a carried
+brick; it is calibrated to Table 2, where no RED/GREEN brick was lost in flight): it is zero while a
+surface carries part of the held brick's weight (an upward contact force on it: the brick still
+rests on the ground, the stack or the wall under the face).  A brick supported there cannot fall,
+and the load the rigid hold computes there is an artefact: the plate is pulled flush against the
+face at the attach, so a UAV tilted by 0.03 rad presses one end of a GREEN brick 9 mm into the
+ground, and the ground's reaction at that end (0.3 m from the face) reads as a peeling moment of
+several N m (u > 1).  Before this rule the simulator "dropped" such bricks at the grasp and the
+attach rule grasped them again within 10-50 ms: every one of the 13 "in-flight drops" of the
+654 s ROS trial seed 31 (10 of them GREEN) was such a detach-reattach at z = 0.10 m during the
+magnet descent, none happened in flight (issue 7, docs/trial.md "In-flight drops").
 """
 import math
 
@@ -169,7 +181,14 @@ class Gripper:
         self.last_utilisation = u
         return u
 
+    def supported(self):
+        """True while a surface pushes the held brick up (world z of the last contact force > 0):
+        it rests on the ground, the stack or the wall, it is not in flight."""
+        return self.contact_force[2] > 0.0
+
     def drop_hazard(self, u):
-        """Drop hazard rate [1/s] at utilisation u."""
-        return self.rate1 * u ** self.expo if u > 0.0 else 0.0
+        """In-flight drop hazard rate [1/s] at utilisation u: 0 while the brick is supported."""
+        if u <= 0.0 or self.supported():
+            return 0.0
+        return self.rate1 * u ** self.expo
 
