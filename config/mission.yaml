@@ -87,6 +87,13 @@ grasp:                       # S10, Fig. 16, Sec. 6.4
   descend_break_distance: 0.15  # [m] horizontal distance from the brick origin during the magnet
                              # descent that aborts it (the legs straddle a 0.20 m brick with 0.15 m
                              # each side, uav_frames.yaml); chosen
+  brick_estimator: true      # false: the GPS-only ablation (issue 7 acceptance; paper Sec. 1/6:
+                             # "relying on a traditional GPS ... making a precise grasping manoeuvre
+                             # an unfavorable probabilistic event"): the BRICK estimator (visual
+                             # servoing, Sec. 6.2) is never switched on, the whole grasp is flown in
+                             # the GPS frame on the detected brick position (the detections still
+                             # guide it), with the GPS frame's 0.5 m floor (gps_min_height);
+                             # run_trial --gps-only
 
 place:                       # S12, Fig. 19, Sec. 7.2
   align_tolerance: 0.10      # [m] horizontal alignment with the place spot; chosen (the channel

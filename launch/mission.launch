@@ -12,6 +12,7 @@
   <arg name="scan" default="true" doc="false: no scanning flight (the map is given or shared)"/>
   <arg name="map_from_arena" default="false" doc="simulation tests: the ground-truth map of the arena instead of a scan"/>
   <arg name="max_items" default="0" doc="bricks of the plan handled (0 = all)"/>
+  <arg name="gps_only" default="false" doc="ablation: grasp in the GPS frame, never with the BRICK estimator (grasp.brick_estimator false)"/>
   <arg name="resume_dir" default="" doc="folder of an interrupted trial: the plan is resumed from (and written to) resume_dir/plan_UAV_NAME.yaml"/>
   <arg name="plan_file" default="$(eval resume_dir + '/plan_' + UAV_NAME + '.yaml' if resume_dir else '')" doc="plan state file to resume from and write ('' = none)"/>
   <arg name="config" default="$(find wall_building)/config/mission.yaml"/>
@@ -29,6 +30,7 @@
       <param name="autostart" value="$(arg autostart)"/>
       <param name="scan" value="$(arg scan)"/>
       <param name="max_items" value="$(arg max_items)"/>
+      <param name="gps_only" value="$(arg gps_only)"/>
     </node>
   </group>
 </launch>

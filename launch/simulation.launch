@@ -18,6 +18,7 @@
   <arg name="team" value="$(eval ' '.join(['uav1', 'uav2', 'uav3'][:int(num_uavs)]))"/>
   <arg name="resume_dir" default="" doc="mission: report folder of the trial to continue (docs/trial.md)"/>
   <arg name="uav2_waits" default="false" doc="mission: UAV2 waits until the others land (paper strategy)"/>
+  <arg name="mission_gps_only" default="false" doc="ablation: the missions grasp without the BRICK estimator (GPS-only; run_trial --gps-only)"/>
   <arg name="mission_map_from_arena" default="false" doc="tests only: the missions plan on the ground-truth map of the arena file (no scan needed)"/>
   <arg name="wall_bricks" default="" doc="YAML of bricks already in the wall at t = 0 (a restarted trial)"/>
   <param name="/use_sim_time" value="true"/>
@@ -41,6 +42,7 @@
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
+    <arg name="mission_gps_only" value="$(arg mission_gps_only)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="mapping" value="$(arg mapping)"/>
@@ -58,6 +60,7 @@
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
+    <arg name="mission_gps_only" value="$(arg mission_gps_only)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="mapping" value="$(arg mapping)"/>
@@ -75,6 +78,7 @@
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
+    <arg name="mission_gps_only" value="$(arg mission_gps_only)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="mapping" value="$(arg mapping)"/>

@@ -11,6 +11,7 @@
   <arg name="mission" default="false" doc="include launch/mission.launch per UAV (it must exist)"/>
   <arg name="resume_dir" default="" doc="report folder of the trial to continue (mission: map, plan)"/>
   <arg name="uav2_waits" default="false" doc="the paper's strategy: UAV2 waits until the others land"/>
+  <arg name="mission_gps_only" default="false" doc="ablation: the missions grasp without the BRICK estimator (run_trial --gps-only)"/>
   <arg name="mission_map_from_arena" default="false" doc="diagnostic: the missions plan on the arena's ground-truth map (no scan)"/>
   <arg name="wall_bricks" default="" doc="YAML of the bricks already in the wall at t = 0"/>
   <arg name="report_dir" default="/tmp/wall_building_trial"/>
@@ -29,6 +30,7 @@
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
+    <arg name="mission_gps_only" value="$(arg mission_gps_only)"/>
     <arg name="wall_bricks" value="$(arg wall_bricks)"/>
     <arg name="lockstep_wait_for" value="$(arg lockstep_wait_for)"/>
   </include>

@@ -19,6 +19,7 @@
   <arg name="mission_autostart" default="false" doc="start without waiting for the mission/start service"/>
   <arg name="uav2_waits" default="false" doc="the paper's strategy: UAV2 waits until UAV1 and UAV3 have landed"/>
   <arg name="resume_dir" default="" doc="folder of an interrupted trial: the mission resumes its plan from it ('' = fresh start)"/>
+  <arg name="mission_gps_only" default="false" doc="ablation: the mission grasps without the BRICK estimator (GPS-only)"/>
   <arg name="mission_map_from_arena" default="false" doc="simulation tests only: the mission plans on the arena file's ground-truth map instead of the scanned one"/>
   <group ns="$(arg UAV_NAME)">
     <node pkg="wall_building" type="static_frames" name="static_frames" output="log">
@@ -55,5 +56,6 @@
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="resume_dir" value="$(arg resume_dir)"/>
     <arg name="map_from_arena" value="$(arg mission_map_from_arena)"/>
+    <arg name="gps_only" value="$(arg mission_gps_only)"/>
   </include>
 </launch>

@@ -181,3 +181,23 @@ def test_wall_bricks_include_the_kept_ones(arena):
     assert [(x['id'], x['channel'], x['layer']) for x in w] == [(bid, 2, 1)]
     assert yaml.safe_load(yaml.safe_dump({'wall_bricks': w}))['wall_bricks'] == w   # plain types
     assert build_report(rec, arena)['score']['placed_correctly'] == 1
+
+
+def test_grasp_success_and_the_gps_only_flag(arena):
+    rec, _, _ = _trial(arena)
+    rep = build_report(rec, arena)
+    gs = rep['bricks']['grasp_success']
+    # no mission counters: the simulator's attaches (5) over the magnet switch-ons (5)
+    assert gs == {'grasped': 5, 'attempts': 5, 'rate': 1.0,
+                  'source': 'BRICK_ATTACHED events (simulator)'}
+    assert rep['gps_only'] is False
+    for u, tried, ok in (('uav1', 6, 4), ('uav2', 4, 1), ('uav3', 0, 0)):
+        rec.set_mission_status(u, 200.0, {'grasps_tried': tried, 'grasped': ok})
+    rec.meta['gps_only'] = True
+    rep = build_report(rec, arena)
+    gs = rep['bricks']['grasp_success']
+    assert gs == {'grasped': 5, 'attempts': 10, 'rate': 0.5, 'source': 'mission counters'}
+    assert rep['gps_only'] is True
+    # a UAV without the grasped counter: back to the attaches
+    rec.set_mission_status('uav3', 210.0, {'grasps_tried': 0})
+    assert build_report(rec, arena)['bricks']['grasp_success']['source'].startswith('BRICK_ATTACHED')

@@ -154,3 +154,36 @@ def test_a_blue_brick_is_grasped_once_and_not_dropped_on_the_stack(arena, seed):
     assert kinds.count('BRICK_ATTACHED') == 1 and 'BRICK_DROPPED' not in kinds
     assert port.env.brick(attached(port)[0].other).colour == 'BLUE' and port.gripper().gripping
     assert port.odometry().position[2] == pytest.approx(ctx.plan.altitude, abs=0.3)
+
+
+def test_gps_only_ablation_never_uses_the_brick_estimator(arena):
+    """grasp.brick_estimator false (run_trial --gps-only): the whole grasp is flown in the GPS
+    frame on the detected brick; it may succeed or fail (the paper: 'an unfavorable probabilistic
+    event'), but never switches the estimator to BRICK and ends on GPS without a crash."""
+    frames = []
+
+    def gps_only(port, ctx):
+        from wall_building.mission.params import load_mission_params
+        ctx.p = load_mission_params(overrides={'grasp': {'brick_estimator': False}})
+        inner = port.sleep
+
+        def sleep(dt):
+            inner(dt)
+            frames.append(port.odometry().frame)
+        port.sleep = sleep
+    port, ctx, outcome = grasp(arena, seed=1, setup=gps_only)
+    assert outcome in ('grasped', 'failed'), port.log
+    assert not any(w == 'estimator BRICK' for _, w, _ in port.commands)
+    assert set(frames) == {'GPS'}
+    assert 'S10_GRASPING/DESCEND_MAGNET' in visited(ctx)        # it did try with the magnet
+    assert any('GPS-only' in text for _, _, text in port.log)
+    assert not [e for e in port.world.events if e.kind == 'CRASH']
+    if outcome == 'grasped':
+        assert len(attached(port)) >= 1 and port.gripper().gripping
+
+
+def test_brick_estimator_must_be_a_boolean():
+    from wall_building.mission.params import load_mission_params
+    assert load_mission_params().grasp.brick_estimator is True
+    with pytest.raises(ValueError, match='grasp.brick_estimator'):
+        load_mission_params(overrides={'grasp': {'brick_estimator': 'no'}})

@@ -131,6 +131,18 @@ def _brick_counts(rec, colours):
     return totals, by_colour, per_uav
 
 
+def grasp_success(attempts, grasped_mission, attaches):
+    """{'grasped', 'attempts', 'rate', 'source'}: the grasps the missions counted as successful
+    (S10 ended 'grasped', per UAV, when every UAV published the counter) over the attempts; else
+    the simulator's BRICK_ATTACHED events (a brick grasped again after a drop counts twice)."""
+    if grasped_mission is not None:
+        n, source = int(sum(grasped_mission)), 'mission counters'
+    else:
+        n, source = int(attaches), 'BRICK_ATTACHED events (simulator)'
+    return {'grasped': n, 'attempts': int(attempts),
+            'rate': round(n / attempts, 4) if attempts else None, 'source': source}
+
+
 def placement_sequence(rec, result):
     """BRICK_ON_WALL events in time order with the slot each brick occupies at the end:
     [{'t', 'uav', 'brick', 'channel', 'layer', 'slot' (None: not at a slot), 'status'}]."""
@@ -207,10 +219,12 @@ def build_report(rec, arena, meta=None):
     crash_of = {}
     for e in rec.events_of('CRASH'):
         crash_of.setdefault(e['uav'], e)
-    per_uav, attempts_mission, attempts_magnet = [], [], 0
+    per_uav, attempts_mission, attempts_magnet, grasped_mission = [], [], 0, []
     for u in rec.uavs:
         counters = rec.mission_status.get(u, {}).get('counters', {})
         mission_attempts = _counter(counters, 'grasp_attempts')
+        if _counter(counters, 'grasped') is not None:
+            grasped_mission.append(_counter(counters, 'grasped'))
         magnet = magnet_episodes(rec.magnet.get(u, []))
         attempts_magnet += magnet
         if mission_attempts is not None:
@@ -226,11 +240,13 @@ def build_report(rec, arena, meta=None):
                         'final_mission_state': rec.mission_state(u),
                         'mission_counters': counters})
     mission_has_attempts = len(attempts_mission) == len(rec.uavs) and rec.uavs
+    attempts = sum(attempts_mission) if mission_has_attempts else attempts_magnet
     report = {
         'seed': meta.get('seed'),
         'arena_file': meta.get('arena_file'),
         'mission': meta.get('mission'),
         'map_source': meta.get('map_source', 'scan'),
+        'gps_only': bool(meta.get('gps_only', False)),
         'sim_duration_s': round(t_end, 3),
         'wall_time_s': meta.get('wall_time_s'),
         'real_time_factor': (round(t_end / meta['wall_time_s'], 3)
@@ -242,13 +258,16 @@ def build_report(rec, arena, meta=None):
                                              for c, per in result.placed.items()},
                   'slots_per_layer': [len(ch.patterns[0]) for ch in arena.channels],
                   'summary': result.summary().splitlines()},
-        'bricks': {'grasp_attempts': sum(attempts_mission) if mission_has_attempts else attempts_magnet,
+        'bricks': {'grasp_attempts': attempts,
                    'grasp_attempts_source': 'mission counters' if mission_has_attempts
                    else 'magnet switched on (simulator)',
                    'grasped': totals['grasped'], 'placed': totals['placed'],
                    'placed_correctly': result.n_placed, 'bounced': totals['bounced'],
                    'dropped': totals['dropped'], 'released': totals['released'],
-                   'by_colour': by_colour},
+                   'by_colour': by_colour,
+                   'grasp_success': grasp_success(attempts, grasped_mission if mission_has_attempts
+                                                  and len(grasped_mission) == len(rec.uavs)
+                                                  else None, totals['grasped'])},
         'per_uav': per_uav,
         'events': _events(rec),
         'map_error': {u: map_error(m, arena) for u, m in sorted(rec.maps.items())} or None,

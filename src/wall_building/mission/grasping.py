@@ -20,6 +20,9 @@
   ground, Sec. 6.3), or the bottom reached without a grasp, aborts: magnet off, ascend, align
   again, at most ``max_grasp_attempts`` descents.
 * ASCEND: up in the BRICK frame, back to GPS, up to the transit altitude.
+With ``grasp.brick_estimator`` false (the GPS-only ablation) the estimator stays GPS: ALIGN_BRICK
+and DESCEND_MAGNET servo in the GPS frame on the detected brick position (as after a rejected
+BRICK frame, docs/mission.md "Close range").
 Failures go through RECOVER (magnet off, GPS, transit altitude) and end 'failed' (or 'abandoned').
 """
 import math
@@ -113,7 +116,10 @@ class FlyToGrasp(_GraspState):
     def run(self):
         ctx = self.ctx
         port, p = ctx.port, ctx.p
-        ctx.grasp = {'alignment_failures': 0, 'attempts': 0}
+        # gps_servo: the grasp is flown in the GPS frame (after a rejected BRICK frame, or the
+        # whole grasp with grasp.brick_estimator false: the GPS-only ablation)
+        ctx.grasp = {'alignment_failures': 0, 'attempts': 0,
+                     'gps_servo': not p.grasp.brick_estimator}
         ctx.status.count('grasps_tried')
         t = ctx.grasp_target = ctx.plan_state.grasp_target(ctx.item, port.now())
         if t is None:
@@ -127,7 +133,9 @@ class FlyToGrasp(_GraspState):
         ok, msg = ctx.goto(goal, heading)
         if not ok:
             return 'failed'
-        ctx.info('S10: %s to grasp %s at (%.2f, %.2f)' % (ctx.item.id, t.colour, t.x, t.y))
+        ctx.info('S10: %s to grasp %s at (%.2f, %.2f)%s' % (
+            ctx.item.id, t.colour, t.x, t.y,
+            '' if p.grasp.brick_estimator else ' (GPS-only: no BRICK estimator)'))
         r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), 'failed')
         return r or 'arrived'
 

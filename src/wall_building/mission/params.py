@@ -38,7 +38,7 @@ SCHEMA = {
               'grasp_constraints': STR, 'transfer_constraints': STR, 'mass_drop_factor': FRAC,
               'grasp_tilt_abort': POS, 'bottom_timeout': POS, 'max_grasp_attempts': COUNT,
               'ascend_height': POS, 'hall_confirm_time': NONNEG, 'axis_gate': POS,
-              'descend_break_distance': POS, 'gps_min_height': POS},
+              'descend_break_distance': POS, 'gps_min_height': POS, 'brick_estimator': BOOL},
     'place': {'align_tolerance': POS, 'spot_gate': POS, 'spot_lateral_gate': POS, 'turn_after': COUNT,
               'spot_timeout': POS, 'spot_retries': COUNT0, 'align_timeout': POS, 'release_gap': NONNEG,
               'carried_drop': POS, 'release_tolerance': POS,

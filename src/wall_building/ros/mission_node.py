@@ -387,7 +387,8 @@ class RosPort(P.MissionPort):
 
 def _overrides():
     """~mission (nested overrides of config/mission.yaml) with the launch file's shortcuts
-    ~uav2_waits, ~autostart, ~scan and ~max_items on top."""
+    ~uav2_waits, ~autostart, ~scan, ~max_items and ~gps_only (grasp.brick_estimator false) on
+    top."""
     o = rospy.get_param('~mission', {}) or {}
     if not isinstance(o, dict):
         raise ValueError('~mission: expected a mapping of overrides, got %r' % (o,))
@@ -397,7 +398,10 @@ def _overrides():
             st[name] = rospy.get_param('~' + key)
     if rospy.has_param('~autostart'):
         st['wait_start'] = not rospy.get_param('~autostart')
-    return dict(o, strategy=st)
+    out = dict(o, strategy=st)
+    if rospy.has_param('~gps_only') and rospy.get_param('~gps_only') is True:
+        out['grasp'] = dict(o.get('grasp') or {}, brick_estimator=False)
+    return out
 
 
 def main():

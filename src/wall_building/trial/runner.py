@@ -1,7 +1,7 @@
 """``run_trial``: one complete simulated trial on its own ROS master, then its report (docs/trial.md).
 
     rosrun wall_building run_trial --seed N [--arena FILE] [--duration S] [--report DIR]
-                                   [--resume DIR] [--uav2-waits] [--no-cameras] [--bag-cameras]
+                                   [--resume DIR] [--uav2-waits] [--gps-only] [--no-cameras] [--bag-cameras]
 
 Steps: pick the arena (``--arena``, the previous trial's with ``--resume``, else a random one from
 the seed, wall_building.arena.generator), write it into the report folder; start
@@ -70,6 +70,9 @@ def parse_args(argv):
     p.add_argument('--map-from-arena', action='store_true',
                    help='diagnostic: the missions plan on the arena file\'s ground-truth map (no scan); '
                         'the report says so (map_source: ground_truth)')
+    p.add_argument('--gps-only', action='store_true',
+                   help='ablation: the missions grasp without the BRICK estimator (visual servoing) '
+                        'in the GPS frame (grasp.brick_estimator false); the report says so (gps_only)')
     p.add_argument('--num-uavs', type=int, default=3, choices=(1, 2, 3))
     p.add_argument('--rtf', type=float, default=0.0, help='max real-time factor, 0 = fastest')
     p.add_argument('--lockstep-wait-for', default=None,
@@ -167,7 +170,8 @@ def launch_args(a, arena_file, out, mission, resume, walls):
             'wall_bricks': walls, 'report_dir': out, 'duration': a.duration,
             'bag': str(not a.no_bag).lower(), 'bag_exclude': "'%s'" % exclude,
             'lockstep_wait_for': wait,
-            'mission_map_from_arena': str(bool(a.map_from_arena and mission)).lower()}
+            'mission_map_from_arena': str(bool(a.map_from_arena and mission)).lower(),
+            'mission_gps_only': str(bool(a.gps_only and mission)).lower()}
 
 
 def progress_line(rec_snapshot, arena, duration, rtf, uavs, use_mission):
@@ -192,6 +196,8 @@ def run(a):
                      'take-off / square / landing check of trial_flight and build nothing')
     if a.map_from_arena:
         notes.append('diagnostic run: the missions plan on the ground-truth map of the arena, no scan')
+    if a.gps_only:
+        notes.append('ablation: GPS-only grasping (no BRICK estimator, grasp.brick_estimator false)')
     if resume:
         notes.append('resumed from %s with %d bricks kept in the wall' % (resume, len(kept)))
     say = lambda s: print('[trial] ' + s, flush=True)   # noqa: E731
@@ -204,7 +210,8 @@ def run(a):
     meta = {'seed': a.seed, 'arena_file': source, 'mission': bool(mission), 'report_dir': out,
             'resumed_from': resume, 'duration_s': a.duration, 'cameras': not a.no_cameras,
             'uav2_waits': a.uav2_waits, 'notes': notes, 'kept_wall_bricks': kept,
-            'map_source': 'ground_truth' if a.map_from_arena else 'scan'}
+            'map_source': 'ground_truth' if a.map_from_arena else 'scan',
+            'gps_only': bool(a.gps_only and mission)}
     rec = TrialRecord(uavs, meta)
     failure, recorder, reason, interrupted = None, None, None, False
     wall0 = time.monotonic()
