@@ -200,4 +200,5 @@ def test_grasp_success_and_the_gps_only_flag(arena):
     assert rep['gps_only'] is True
     # a UAV without the grasped counter: back to the attaches
     rec.set_mission_status('uav3', 210.0, {'grasps_tried': 0})
-    assert build_report(rec, arena)['bricks']['grasp_success']['source'].startswith('BRICK_ATTACHED')
+    gs = build_report(rec, arena)['bricks']['grasp_success']
+    assert gs['source'].startswith('BRICK_ATTACHED')

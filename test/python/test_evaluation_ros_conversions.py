@@ -102,7 +102,8 @@ def test_runner_arguments(tmp_path):
     assert args['lockstep_wait_for'] == '/trial_flight' and 'image_raw' in args['bag_exclude']
     assert args['mission_gps_only'] == 'false' and not a.gps_only
     g = runner.parse_args(['--seed', '4', '--gps-only'])
-    assert g.gps_only and runner.launch_args(g, copy, out, 'm.launch', None, '')['mission_gps_only'] == 'true'
-    assert runner.launch_args(g, copy, out, None, None, '')['mission_gps_only'] == 'false'   # no mission
+    assert g.gps_only
+    assert runner.launch_args(g, copy, out, 'm.launch', None, '')['mission_gps_only'] == 'true'
+    assert runner.launch_args(g, copy, out, None, None, '')['mission_gps_only'] == 'false'
     with pytest.raises(runner.TrialError, match='no report.json'):
         runner.prepare(runner.parse_args(['--resume', str(tmp_path / 'nothing')]))

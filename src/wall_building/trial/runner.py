@@ -1,7 +1,8 @@
 """``run_trial``: one complete simulated trial on its own ROS master, then its report (docs/trial.md).
 
     rosrun wall_building run_trial --seed N [--arena FILE] [--duration S] [--report DIR]
-                                   [--resume DIR] [--uav2-waits] [--gps-only] [--no-cameras] [--bag-cameras]
+                                   [--resume DIR] [--uav2-waits] [--gps-only] [--no-cameras]
+                                   [--bag-cameras]
 
 Steps: pick the arena (``--arena``, the previous trial's with ``--resume``, else a random one from
 the seed, wall_building.arena.generator), write it into the report folder; start
@@ -71,8 +72,8 @@ def parse_args(argv):
                    help='diagnostic: the missions plan on the arena file\'s ground-truth map (no scan); '
                         'the report says so (map_source: ground_truth)')
     p.add_argument('--gps-only', action='store_true',
-                   help='ablation: the missions grasp without the BRICK estimator (visual servoing) '
-                        'in the GPS frame (grasp.brick_estimator false); the report says so (gps_only)')
+                   help='ablation: the missions grasp in the GPS frame, without the BRICK '
+                        'estimator (grasp.brick_estimator false); the report says so (gps_only)')
     p.add_argument('--num-uavs', type=int, default=3, choices=(1, 2, 3))
     p.add_argument('--rtf', type=float, default=0.0, help='max real-time factor, 0 = fastest')
     p.add_argument('--lockstep-wait-for', default=None,
@@ -197,7 +198,8 @@ def run(a):
     if a.map_from_arena:
         notes.append('diagnostic run: the missions plan on the ground-truth map of the arena, no scan')
     if a.gps_only:
-        notes.append('ablation: GPS-only grasping (no BRICK estimator, grasp.brick_estimator false)')
+        notes.append('ablation: GPS-only grasping (no BRICK estimator, '
+                     'grasp.brick_estimator false)')
     if resume:
         notes.append('resumed from %s with %d bricks kept in the wall' % (resume, len(kept)))
     say = lambda s: print('[trial] ' + s, flush=True)   # noqa: E731
