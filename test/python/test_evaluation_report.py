@@ -98,6 +98,10 @@ def test_counts_and_score(arena):
     assert b['grasp_attempts'] == 3 + 2          # magnet switched on: uav1 x3, uav2 x2
     assert b['grasp_attempts_source'].startswith('magnet')
     assert b['by_colour']['RED']['bounced'] == 1 and b['by_colour']['RED']['dropped'] == 1
+    assert b['dropped_by_cause'] == {'magnet': 1, 'crash': 0, 'other': 0}
+    rec.add_event(215.0, 'BRICK_DROPPED', 'uav1', 'x', 3.2, 'UAV crashed at (1.00, 2.00, 3.20)')
+    assert build_report(rec, arena)['bricks']['dropped_by_cause'] == {'magnet': 1, 'crash': 1,
+                                                                      'other': 0}
     pts = sum({'RED': 6, 'GREEN': 8, 'BLUE': 10}[slots[k].colour] for k in (0, 1))
     assert rep['score']['points'] == pts
     assert rep['score']['mistakes'] == 1 and 'wrong colour' in rep['score']['mistake_list'][0]

@@ -131,6 +131,17 @@ def _brick_counts(rec, colours):
     return totals, by_colour, per_uav
 
 
+def dropped_by_cause(rec):
+    """BRICK_DROPPED events by cause: 'magnet' (the simulator's in-flight detachment hazard,
+    sim/gripper.py), 'crash' (the carrying UAV crashed), 'other'."""
+    out = {'magnet': 0, 'crash': 0, 'other': 0}
+    for e in rec.events_of('BRICK_DROPPED'):
+        text = str(e.get('text', ''))
+        out['magnet' if text.startswith('detached in flight') else
+            'crash' if text.startswith('UAV crashed') else 'other'] += 1
+    return out
+
+
 def grasp_success(attempts, grasped_mission, attaches):
     """{'grasped', 'attempts', 'rate', 'source'}: the grasps the missions counted as successful
     (S10 ended 'grasped', per UAV, when every UAV published the counter) over the attempts; else
@@ -265,6 +276,7 @@ def build_report(rec, arena, meta=None):
                    'placed_correctly': result.n_placed, 'bounced': totals['bounced'],
                    'dropped': totals['dropped'], 'released': totals['released'],
                    'by_colour': by_colour,
+                   'dropped_by_cause': dropped_by_cause(rec),
                    'grasp_success': grasp_success(attempts, grasped_mission if mission_has_attempts
                                                   and len(grasped_mission) == len(rec.uavs)
                                                   else None, totals['grasped'])},
