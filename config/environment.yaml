@@ -33,7 +33,9 @@ gripper:
                                # edge (0.14 m) 20 %/min, BLUE at its plate edge (0.15 m, u = 0.41)
                                # 0.09 /s, ORANGE held by a side plate (u = 2.4) at once; chosen to
                                # reproduce paper Sec. 8 ("significantly higher detachment probability"
-                               # of the longer BLUE brick; no RED/GREEN lost in flight in Table 2)
+                               # of the longer BLUE brick; no RED/GREEN lost in flight in Table 2);
+                               # in flight only: zero while a surface still carries the held brick
+                               # (sim/gripper.py, docs/trial.md "In-flight drops")
   hazard_filter_tau: 0.05      # [s] low-pass of the accelerations entering the load; chosen
 
 contacts:                      # spring-damper normal + stick/slip Coulomb friction (contacts.py).
