@@ -87,6 +87,11 @@ grasp:                       # S10, Fig. 16, Sec. 6.4
   descend_break_distance: 0.15  # [m] horizontal distance from the brick origin during the magnet
                              # descent that aborts it (the legs straddle a 0.20 m brick with 0.15 m
                              # each side, uav_frames.yaml); chosen
+  abort_hall_grace: 0.2      # [s] a magnet-descent abort (other than the attitude one) waits this
+                             # long for the Hall sensors before the magnet is switched off: the
+                             # gripper state comes at 20 Hz (config/sim.yaml) and the decisions at
+                             # 10 Hz, and the plate is hidden at the instant it engages (ROS trial
+                             # seed 31: 2 of 12 just-attached bricks let go); chosen: 2 decisions
   brick_estimator: true      # false: the GPS-only ablation (issue 7 acceptance; paper Sec. 1/6:
                              # "relying on a traditional GPS ... making a precise grasping manoeuvre
                              # an unfavorable probabilistic event"): the BRICK estimator (visual

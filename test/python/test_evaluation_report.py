@@ -192,15 +192,17 @@ def test_grasp_success_and_the_gps_only_flag(arena):
     rep = build_report(rec, arena)
     gs = rep['bricks']['grasp_success']
     # no mission counters: the simulator's attaches (5) over the magnet switch-ons (5)
-    assert gs == {'grasped': 5, 'attempts': 5, 'rate': 1.0,
+    assert gs == {'grasped': 5, 'attempts': 5, 'in_progress': 0, 'rate': 1.0,
                   'source': 'BRICK_ATTACHED events (simulator)'}
     assert rep['gps_only'] is False
     for u, tried, ok in (('uav1', 6, 4), ('uav2', 4, 1), ('uav3', 0, 0)):
         rec.set_mission_status(u, 200.0, {'grasps_tried': tried, 'grasped': ok})
     rec.meta['gps_only'] = True
+    rec.add_mission_state('uav2', 205.0, 'S10_GRASPING/ALIGN_GPS')    # one attempt not ended
     rep = build_report(rec, arena)
     gs = rep['bricks']['grasp_success']
-    assert gs == {'grasped': 5, 'attempts': 10, 'rate': 0.5, 'source': 'mission counters'}
+    assert gs == {'grasped': 5, 'attempts': 10, 'in_progress': 1, 'rate': round(5 / 9, 4),
+                  'source': 'mission counters'}
     assert rep['gps_only'] is True
     # a UAV without the grasped counter: back to the attaches
     rec.set_mission_status('uav3', 210.0, {'grasps_tried': 0})

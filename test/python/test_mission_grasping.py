@@ -187,3 +187,30 @@ def test_brick_estimator_must_be_a_boolean():
     assert load_mission_params().grasp.brick_estimator is True
     with pytest.raises(ValueError, match='grasp.brick_estimator'):
         load_mission_params(overrides={'grasp': {'brick_estimator': 'no'}})
+
+
+def test_a_brick_attaching_while_the_plate_is_hidden_is_not_let_go(arena):
+    """ROS trial seed 31: at the instant the magnet engaged, the BRICK frame rotated (the plate
+    fills the fish-eye) and the mission aborted the descent before the gripper state (20 Hz)
+    showed the Hall sensors: it switched the magnet off and let a just-attached brick go (2 of 12
+    grasps).  Here the gripper state lags 0.1 s and the plate heading flips below 0.45 m above the
+    brick centre (the magnet face meets the plate at 0.43 m): the abort waits for the Hall
+    sensors (grasp.abort_hall_grace) and the brick is kept."""
+    def late_hall(port, ctx):
+        port.close_heading_flip = 0.45
+        history = []
+        inner_sleep, inner_gripper = port.sleep, port.gripper
+
+        def sleep(dt):
+            inner_sleep(dt)
+            history.append((port.now(), inner_gripper()))
+
+        def gripper():
+            old = [g for t, g in history if t <= port.now() - 0.1 + 1e-9]
+            return old[-1] if old else inner_gripper()
+        port.sleep, port.gripper = sleep, gripper
+    port, ctx, outcome = grasp(arena, seed=6, setup=late_hall)
+    assert outcome == 'grasped', port.log
+    released = [e for e in port.world.events if e.kind == 'BRICK_RELEASED']
+    assert released == [], released             # no just-attached brick let go on the stack
+    assert len(attached(port)) == 1 and port.gripper().gripping

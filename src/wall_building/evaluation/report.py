@@ -142,16 +142,18 @@ def dropped_by_cause(rec):
     return out
 
 
-def grasp_success(attempts, grasped_mission, attaches):
-    """{'grasped', 'attempts', 'rate', 'source'}: the grasps the missions counted as successful
-    (S10 ended 'grasped', per UAV, when every UAV published the counter) over the attempts; else
-    the simulator's BRICK_ATTACHED events (a brick grasped again after a drop counts twice)."""
+def grasp_success(attempts, grasped_mission, attaches, in_progress=0):
+    """{'grasped', 'attempts', 'in_progress', 'rate', 'source'}: the grasps the missions counted
+    as successful (S10 ended 'grasped', per UAV, when every UAV published the counter) over the
+    attempts that ended (``in_progress``: UAVs still in S10 when the trial stopped); else the
+    simulator's BRICK_ATTACHED events (a brick grasped again after a drop counts twice)."""
     if grasped_mission is not None:
         n, source = int(sum(grasped_mission)), 'mission counters'
     else:
         n, source = int(attaches), 'BRICK_ATTACHED events (simulator)'
-    return {'grasped': n, 'attempts': int(attempts),
-            'rate': round(n / attempts, 4) if attempts else None, 'source': source}
+    done = max(int(attempts) - int(in_progress), 0)
+    return {'grasped': n, 'attempts': int(attempts), 'in_progress': int(in_progress),
+            'rate': round(min(n / done, 1.0), 4) if done else None, 'source': source}
 
 
 def placement_sequence(rec, result):
@@ -277,9 +279,11 @@ def build_report(rec, arena, meta=None):
                    'dropped': totals['dropped'], 'released': totals['released'],
                    'by_colour': by_colour,
                    'dropped_by_cause': dropped_by_cause(rec),
-                   'grasp_success': grasp_success(attempts, grasped_mission if mission_has_attempts
-                                                  and len(grasped_mission) == len(rec.uavs)
-                                                  else None, totals['grasped'])},
+                   'grasp_success': grasp_success(
+                       attempts, grasped_mission if mission_has_attempts
+                       and len(grasped_mission) == len(rec.uavs) else None, totals['grasped'],
+                       sum(1 for u in rec.uavs
+                           if str(rec.mission_state(u) or '').startswith('S10')))},
         'per_uav': per_uav,
         'events': _events(rec),
         'map_error': {u: map_error(m, arena) for u, m in sorted(rec.maps.items())} or None,

@@ -329,6 +329,11 @@ class DescendMagnet(_GraspState):
         h = closest_axis_heading(o[3], od.heading)
         last = self.follow(o[:2], z_ref(o), h, None)
         t_hall, t_bottom, why = None, None, None
+        # an abort other than the attitude one waits up to abort_hall_grace for the Hall sensors:
+        # the plate is hidden (BRICK frame rotated or timed out) at the very instant the magnet
+        # engages, before the gripper state says so (ROS trial seed 31: 2 of 12 grasps let a
+        # just-attached brick go that way)
+        pending, t_pending, corrupt = None, None, False
         tilt0 = port.tilt_error() or 0.0
         while why is None:
             r = self.interrupted()
@@ -339,12 +344,19 @@ class DescendMagnet(_GraspState):
             if gr is not None and any(gr.hall):
                 # the held brick hides its plate from the camera: the BRICK estimator may time out
                 # now, which is no reason to let go
+                pending = None
                 t_hall = now if t_hall is None else t_hall
                 if now - t_hall >= g.hall_confirm_time:
                     return 'gripped'
+            elif pending is not None:
+                t_hall = None
+                tilt = port.tilt_error()
+                if tilt is not None and tilt - tilt0 > g.grasp_tilt_abort:
+                    why = 'attitude error %.2f rad: landing gear on the ground' % tilt
+                elif now - t_pending >= g.abort_hall_grace:
+                    why = pending
             elif od.frame != frame:
-                why = 'lost'
-                break
+                pending, t_pending = 'lost', now
             else:
                 t_hall = None
                 m = port.mass()
@@ -353,21 +365,28 @@ class DescendMagnet(_GraspState):
                     o = self.origin(od) or o
                     last = self.follow(o[:2], z_ref(o), h, last)
                 off = dist2(od.position, o)
-                if self.brick_frame_corrupt(od):
-                    why = 'BRICK heading %.2f rad off the brick axis' % od.heading
-                    ctx.grasp['gps_servo'] = True
-                elif off > g.descend_break_distance:
-                    why = '%.2f m off the brick' % off
-                elif m is not None and m[0] < g.mass_drop_factor * m[1]:
-                    why = 'mass dropped to %.2f kg (nominal %.2f): the magnet did not attach' % m
-                elif tilt is not None and tilt - tilt0 > g.grasp_tilt_abort:
+                corrupt = self.brick_frame_corrupt(od)
+                if tilt is not None and tilt - tilt0 > g.grasp_tilt_abort:
                     why = 'attitude error %.2f rad: landing gear on the ground' % tilt
+                elif corrupt:
+                    pending = 'BRICK heading %.2f rad off the brick axis' % od.heading
+                elif off > g.descend_break_distance:
+                    pending = '%.2f m off the brick' % off
+                elif m is not None and m[0] < g.mass_drop_factor * m[1]:
+                    pending = 'mass dropped to %.2f kg (nominal %.2f): the magnet did not attach' % m
                 elif od.position[2] < z_ref(o) + 0.03:
                     t_bottom = now if t_bottom is None else t_bottom
                     if now - t_bottom > g.bottom_timeout:
-                        why = 'bottom of the descent reached without a grasp'
+                        pending = 'bottom of the descent reached without a grasp'
+                if pending is not None:
+                    t_pending = now
+                    if g.abort_hall_grace <= 0.0:
+                        why = pending
+                        break
             ctx.tick()
         port.set_magnet(False)
+        if corrupt and why != 'lost':       # the rest of this grasp in the GPS frame
+            ctx.grasp['gps_servo'] = True
         if why == 'lost':
             ctx.warn('%s estimator lost during the descent' % frame)
             return 'lost'
