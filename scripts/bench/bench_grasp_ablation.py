@@ -57,7 +57,7 @@ def one_grasp(arena, seed, brick_estimator, colour):
     ok = outcome == 'grasped' and held
     att = [e for e in port.world.events if e.kind == 'BRICK_ATTACHED']
     offset = att[-1].value if ok and att else None
-    aborts = [re.sub(r'[-\d.]+', '#', m.group(1)) for _, _, text in port.log
+    aborts = [re.sub(r'-?\d+\.\d+', 'x', m.group(1)) for _, _, text in port.log
               for m in [re.search(r'grasp aborted \((.*)\)', text)] if m]
     return ('grasped' if ok else outcome), ctx.grasp.get('attempts', 0), offset, aborts, \
         time.monotonic() - t0
@@ -107,9 +107,11 @@ def reports(normal, gps_only):
         with open(os.path.join(d, 'report.json')) as f:
             rep = json.load(f)
         gs = rep['bricks'].get('grasp_success') or {}
-        print('  %-8s %s: gps_only=%s, %s of %s grasped (rate %s, %s), dropped %s, %.0f s sim' % (
-            label, d, rep.get('gps_only'), gs.get('grasped'), gs.get('attempts'), gs.get('rate'),
-            gs.get('source'), rep['bricks'].get('dropped'), rep.get('sim_duration_s', 0.0)))
+        print('  %-8s %s: gps_only=%s, %s of %s grasped (%s still in S10 at the end; rate %s, '
+              '%s), dropped %s, %.0f s sim' % (
+                  label, d, rep.get('gps_only'), gs.get('grasped'), gs.get('attempts'),
+                  gs.get('in_progress', '?'), gs.get('rate'), gs.get('source'),
+                  rep['bricks'].get('dropped'), rep.get('sim_duration_s', 0.0)))
     print('  (%s)' % PAPER)
 
 
