@@ -7,7 +7,7 @@ SEED ?= 1
 ARENA ?=
 TRIAL_ARGS ?=
 
-.PHONY: deps build test trial bench clean lint
+.PHONY: deps build test trial bench acceptance clean lint
 
 deps:
 	@scripts/install_deps.sh
@@ -23,6 +23,13 @@ trial: build
 
 bench: build
 	@scripts/ros_env.sh python3 scripts/bench/run_all.py
+
+# make acceptance: issue 7's acceptance, five full trials (about an hour on two idle cores);
+# SEEDS, ACCEPT_ARGS (after --: run_trial options, e.g. ACCEPT_ARGS="-- --map-from-arena")
+SEEDS ?= 1 2 3 4 5
+ACCEPT_ARGS ?=
+acceptance: build
+	@scripts/ros_env.sh python3 scripts/bench/acceptance_trials.py --seeds $(SEEDS) $(ACCEPT_ARGS)
 
 lint:
 	@catkin_lint -W2 --offline . || true
