@@ -13,7 +13,9 @@ Subscribed: estimation_manager/odom_main (nav_msgs/Odometry), control_manager/di
   relay/<p>/mission/heartbeat (Heartbeat), relay/<p>/mission/plan_progress (PlanProgress).
 Published: mission/state (std_msgs/String: the active state path, read by the relay's heartbeat),
   mission/status (MissionStatus), mission/target (geometry_msgs/PointStamped, NaN = none),
-  mission/plan_progress (PlanProgress, latched), mission/predicted_trajectory (TrajectoryReference).
+  mission/plan_progress (PlanProgress, latched), mission/predicted_trajectory (TrajectoryReference),
+  mission/plan_markers (MarkerArray: the plan, its grasp candidates, the target) and /diagnostics
+  (status <uav>/mission) at ~viz_rate [Hz] (1.0; 0 = off; ros/mission_viz.py).
 Service clients: uav_manager/takeoff, uav_manager/land_home, control_manager/hover,
   control_manager/eland, control_manager/reference, control_manager/trajectory_reference,
   estimation_manager/change_estimator, constraint_manager/set_constraints, gripper/set_magnet,
@@ -49,6 +51,7 @@ from wall_building.srv import (GetArenaMap, SetDetectorMode, SetReference, SetSt
                                SetTrajectory)
 
 from .mission_map import mission_map_from_msg
+from .mission_viz import MissionViz
 
 
 def _yaw(q):
@@ -431,15 +434,23 @@ def main():
         sm, ctx = build_mission(port, params, uav_names=names, split_params=split,
                                 plan_state_kw=ps_kw, plan_path=plan_file, scan_params=scan,
                                 log=lambda level, text: log.get(level, rospy.loginfo)(text))
+        viz_rate = float(rospy.get_param('~viz_rate', 1.0))
+        if not viz_rate >= 0.0:
+            raise ValueError('~viz_rate: expected a rate >= 0 Hz, got %r' % viz_rate)
     except (ValueError, OSError, KeyError) as err:
         rospy.logfatal('mission: %s' % err)
         raise SystemExit(2)
+    viz = MissionViz(name, ctx, port, viz_rate)
     rospy.loginfo('%s: mission starting (uav2_waits=%s, lockstep=%s)' % (
         name, params.strategy.uav2_waits, bool(period)))
     port.start_lockstep()
     outcome = sm.execute()
     ctx.status.enter(outcome, port.now())
     port.publish(ctx.status, None, None, None)
+    viz.publish(rospy.Time.now())
     rospy.loginfo('%s: mission ended: %s, counters %s' % (name, outcome, ctx.status.counters))
     if port.lockstep is not None:
         port.lockstep.close()
+    # the node stays up after the mission: its diagnostics and markers keep telling the operator
+    # how it ended (e.g. landed with bricks left) until the launch is stopped
+    rospy.spin()
