@@ -72,6 +72,17 @@ def test_target_only_when_finite_and_label_always():
     assert 'grasped 2' in label[0]['text']
     specs = plan_markers('uav1', None, None, target=(1.0, 2.0, 3.0))
     assert by_ns(specs, 'plan_target')[0]['center'] == (1.0, 2.0, 3.0)
+    assert by_ns(specs, 'plan_path') == []
+
+
+def test_predicted_path_as_a_line_without_non_finite_points():
+    path = (0.2, [((0.0, 0.0, 3.0), 0.0), ((1.0, 0.0, 3.0), 0.0), ((math.inf, 0.0, 3.0), 0.0),
+                  ((2.0, 1.0, 3.0), 0.5)])
+    line = by_ns(plan_markers('uav1', None, None, predicted=path), 'plan_path')
+    assert len(line) == 1 and line[0]['shape'] == 'line'
+    assert line[0]['points'] == [(0.0, 0.0, 3.0), (1.0, 0.0, 3.0), (2.0, 1.0, 3.0)]
+    one = (0.2, [((0.0, 0.0, 3.0), 0.0)])
+    assert by_ns(plan_markers('uav1', None, None, predicted=one), 'plan_path') == []
 
 
 def test_diagnostic_levels(plan):

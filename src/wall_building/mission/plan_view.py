@@ -9,6 +9,7 @@ adapter ``ros/mission_viz.py`` makes a visualization_msgs/MarkerArray of them):
 * ns ``plan_grasp``: the grasp candidates of the current brick's colour (small discs; used or
   banned ones grey);
 * ns ``plan_target``: the current target (grasp or place point) as a sphere;
+* ns ``plan_path``: the predicted path of the last reference (the scan path in S5) as a line;
 * ns ``plan_label``: the UAV name, its state and counters above the channel's start.
 
 ``mission_diagnostic`` is the mission's diagnostic status: level OK / WARN / ERROR with a short
@@ -34,14 +35,16 @@ def _finite(p):
     return p is not None and all(isinstance(v, (int, float)) and math.isfinite(v) for v in p)
 
 
-def plan_markers(name, plan, state, target=None, status=None):
-    """Marker specs: [{'ns', 'id', 'shape' ('cube' | 'cylinder' | 'sphere' | 'text'),
-    'center' (x, y, z), 'heading', 'size' (x, y, z), 'rgba', 'text'}].
+def plan_markers(name, plan, state, target=None, status=None, predicted=None):
+    """Marker specs: [{'ns', 'id', 'shape' ('cube' | 'cylinder' | 'sphere' | 'text' | 'line'),
+    'center' (x, y, z), 'heading', 'size' (x, y, z), 'rgba', 'text'}]; a 'line' also has
+    'points' [(x, y, z)] (its center is the origin).
 
     :param plan: planning.task_split.UavPlan or None (no plan yet: only the label)
     :param state: planning.plan_state.PlanState or None
     :param target: (x, y, z) [m] or None / NaN
     :param status: mission.base.MissionStatus (path, item, counters) or None
+    :param predicted: (dt, [(position (3,), heading)]) of the last reference or None
     """
     out = []
     current = state.current if state is not None else None
@@ -72,6 +75,12 @@ def plan_markers(name, plan, state, target=None, status=None):
         out.append({'ns': 'plan_target', 'id': 0, 'shape': 'sphere',
                     'center': tuple(float(v) for v in target), 'heading': 0.0,
                     'size': TARGET_SIZE, 'rgba': (1.0, 1.0, 0.0, 0.7), 'text': 'target'})
+    pts = [tuple(float(v) for v in p) for p, _h in (predicted[1] if predicted else [])
+           if _finite(tuple(p))]
+    if len(pts) >= 2:
+        out.append({'ns': 'plan_path', 'id': 0, 'shape': 'line', 'center': (0.0, 0.0, 0.0),
+                    'heading': 0.0, 'size': (0.05, 0.0, 0.0), 'rgba': (1.0, 1.0, 1.0, 0.8),
+                    'text': 'predicted path', 'points': pts})
     label = name
     if status is not None:
         label += '\n%s' % (status.path or '-')

@@ -7,6 +7,7 @@ MarkerArray, world frame; built only while subscribed) and ``/diagnostics`` (one
 """
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -15,7 +16,7 @@ from wall_building.mission.plan_view import mission_diagnostic, plan_markers
 from .conversions import pose_msg, quaternion_from_yaw, vector3
 
 SHAPES = {'cube': Marker.CUBE, 'cylinder': Marker.CYLINDER, 'sphere': Marker.SPHERE,
-          'text': Marker.TEXT_VIEW_FACING}
+          'text': Marker.TEXT_VIEW_FACING, 'line': Marker.LINE_STRIP}
 
 
 def marker_array(specs, stamp, frame='world'):
@@ -31,6 +32,7 @@ def marker_array(specs, stamp, frame='world'):
         m.scale = vector3(s['size'])
         m.color = ColorRGBA(*s['rgba'])
         m.text = s['text']
+        m.points = [Point(*p) for p in s.get('points', ())]
         out.markers.append(m)
     return out
 
@@ -56,7 +58,8 @@ class MissionViz:
     def publish(self, stamp):
         ctx = self.ctx
         if self.pub_markers.get_num_connections() > 0:
-            specs = plan_markers(self.name, ctx.plan, ctx.plan_state, ctx.target, ctx.status)
+            specs = plan_markers(self.name, ctx.plan, ctx.plan_state, ctx.target, ctx.status,
+                                 ctx.predicted)
             self.pub_markers.publish(marker_array(specs, stamp))
         level, message, values = mission_diagnostic(self.name, ctx.status, ctx.plan_state,
                                                     self.port.team())
