@@ -12,8 +12,8 @@
   <arg name="scan" default="true" doc="false: no scanning flight (the map is given or shared)"/>
   <arg name="map_from_arena" default="false" doc="simulation tests: the ground-truth map of the arena instead of a scan"/>
   <arg name="max_items" default="0" doc="bricks of the plan handled (0 = all)"/>
-  <arg name="resume_dir" default="" doc="folder of an interrupted trial: the plan is resumed from (and written to) resume_dir/plan_UAV_NAME.yaml"/>
-  <arg name="plan_file" default="$(eval resume_dir + '/plan_' + UAV_NAME + '.yaml' if resume_dir else '')" doc="plan state file to resume from and write ('' = none)"/>
+  <arg name="state_dir" default="" doc="folder of the plan state file plan_UAV_NAME.yaml: written after every change of the plan's execution and, when it exists at start (a restart), resumed ('' = none)"/>
+  <arg name="plan_file" default="$(eval state_dir + '/plan_' + UAV_NAME + '.yaml' if state_dir else '')" doc="plan state file to resume from and write ('' = none)"/>
   <arg name="config" default="$(find wall_building)/config/mission.yaml"/>
   <arg name="planning_config" default="$(find wall_building)/config/planning.yaml"/>
   <group ns="$(arg UAV_NAME)">

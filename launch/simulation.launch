@@ -16,7 +16,7 @@
   <arg name="relay_port_base" default="$(eval 20000 + 3 * (hash(anon('relay_ports')) % 2900))"
        doc="loopback port of uav1's relay (uav2: +1, uav3: +2); default a random block in [20000, 28700) per launch, so simulations running side by side (parallel rostests) never share one"/>
   <arg name="team" value="$(eval ' '.join(['uav1', 'uav2', 'uav3'][:int(num_uavs)]))"/>
-  <arg name="resume_dir" default="" doc="mission: report folder of the trial to continue (docs/trial.md)"/>
+  <arg name="state_dir" default="" doc="missions and mappers: folder of the plan and map files (written, and reloaded at start when present: a restart; docs/trial.md)"/>
   <arg name="uav2_waits" default="false" doc="mission: UAV2 waits until the others land (paper strategy)"/>
   <arg name="mission_map_from_arena" default="false" doc="tests only: the missions plan on the ground-truth map of the arena file (no scan needed)"/>
   <arg name="wall_bricks" default="" doc="YAML of bricks already in the wall at t = 0 (a restarted trial)"/>
@@ -39,7 +39,7 @@
     <arg name="mission_lockstep" value="true"/>
     <arg name="mission_autostart" value="true"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="state_dir" value="$(arg state_dir)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
@@ -56,7 +56,7 @@
     <arg name="mission_lockstep" value="true"/>
     <arg name="mission_autostart" value="true"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="state_dir" value="$(arg state_dir)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>
@@ -73,7 +73,7 @@
     <arg name="mission_lockstep" value="true"/>
     <arg name="mission_autostart" value="true"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="state_dir" value="$(arg state_dir)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
     <arg name="arena" value="$(arg arena)"/>
     <arg name="team" value="$(arg team)"/>

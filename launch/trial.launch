@@ -9,7 +9,7 @@
   <arg name="rtf" default="0" doc="max real-time factor; 0 = as fast as possible"/>
   <arg name="cameras" default="true"/>
   <arg name="mission" default="false" doc="include launch/mission.launch per UAV (it must exist)"/>
-  <arg name="resume_dir" default="" doc="report folder of the trial to continue (mission: map, plan)"/>
+  <arg name="state_dir" default="" doc="missions' plan files and the mappers' map files (run_trial: the report folder, with a resumed trial's files copied in)"/>
   <arg name="uav2_waits" default="false" doc="the paper's strategy: UAV2 waits until the others land"/>
   <arg name="mission_map_from_arena" default="false" doc="diagnostic: the missions plan on the arena's ground-truth map (no scan)"/>
   <arg name="wall_bricks" default="" doc="YAML of the bricks already in the wall at t = 0"/>
@@ -26,7 +26,7 @@
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="cameras" value="$(arg cameras)"/>
     <arg name="mission" value="$(arg mission)"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="state_dir" value="$(arg state_dir)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
     <arg name="mission_map_from_arena" value="$(arg mission_map_from_arena)"/>
     <arg name="wall_bricks" value="$(arg wall_bricks)"/>

@@ -9,7 +9,8 @@
   <arg name="detectors" default="true" doc="brick, wall and place detectors (detectors.launch, issue 4)"/>
   <arg name="manager" default="nodelet_manager" doc="the UAV's nodelet manager (cameras) the detectors load into"/>
   <arg name="mapping" default="true" doc="detection map and topological mapper (mapping.launch, issue 5)"/>
-  <arg name="map_file" default="" doc="where the topological mapper writes (and at start reloads) the arena map; '' = nowhere"/>
+  <arg name="state_dir" default="" doc="folder of what a restart needs: the missions' plan_UAV_NAME.yaml and the topological mapper's arena_map_UAV_NAME.yaml (written during the run, reloaded at start when present; '' = nothing written)"/>
+  <arg name="map_file" default="$(eval state_dir + '/arena_map_' + UAV_NAME + '.yaml' if state_dir else '')" doc="where the topological mapper writes (and at start reloads) the arena map; '' = nowhere"/>
   <arg name="relay" default="true" doc="the inter-UAV relay (relay.launch, issue 6)"/>
   <arg name="relay_key_file" default="" doc="team key file of the relay (required with relay)"/>
   <arg name="relay_create_key" default="false" doc="create relay_key_file when missing (simulation only)"/>
@@ -18,7 +19,6 @@
   <arg name="mission_lockstep" default="false" doc="simulation: the world waits for the mission's decisions (repeatable runs)"/>
   <arg name="mission_autostart" default="false" doc="start without waiting for the mission/start service"/>
   <arg name="uav2_waits" default="false" doc="the paper's strategy: UAV2 waits until UAV1 and UAV3 have landed"/>
-  <arg name="resume_dir" default="" doc="folder of an interrupted trial: the mission resumes its plan from it ('' = fresh start)"/>
   <arg name="mission_map_from_arena" default="false" doc="simulation tests only: the mission plans on the arena file's ground-truth map instead of the scanned one"/>
   <group ns="$(arg UAV_NAME)">
     <node pkg="wall_building" type="static_frames" name="static_frames" output="log">
@@ -53,7 +53,7 @@
     <arg name="lockstep" value="$(arg mission_lockstep)"/>
     <arg name="autostart" value="$(arg mission_autostart)"/>
     <arg name="uav2_waits" value="$(arg uav2_waits)"/>
-    <arg name="resume_dir" value="$(arg resume_dir)"/>
+    <arg name="state_dir" value="$(arg state_dir)"/>
     <arg name="map_from_arena" value="$(arg mission_map_from_arena)"/>
   </include>
 </launch>

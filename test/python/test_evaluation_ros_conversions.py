@@ -66,9 +66,9 @@ def _launch(tmp_path, body):
 
 
 def test_mission_launch_contract(tmp_path, monkeypatch):
-    ok = _launch(tmp_path, '<arg name="UAV_NAME"/><arg name="resume_dir" default=""/>'
+    ok = _launch(tmp_path, '<arg name="UAV_NAME"/><arg name="state_dir" default=""/>'
                            '<arg name="uav2_waits" default="false"/><arg name="x" default="1"/>')
-    assert launch_args_declared(ok) == {'UAV_NAME': False, 'resume_dir': True, 'uav2_waits': True,
+    assert launch_args_declared(ok) == {'UAV_NAME': False, 'state_dir': True, 'uav2_waits': True,
                                         'x': True}
     monkeypatch.setattr(runner, 'package_path', lambda: str(tmp_path / 'pkg'))
     assert runner.mission_launch() == (None, None)                     # no file: the fallback
@@ -77,7 +77,7 @@ def test_mission_launch_contract(tmp_path, monkeypatch):
     full = ''.join('<arg name="%s" default="x"/>' % a for a in runner.MISSION_ARGS)
     for body, problem in (
             (full, None),
-            (full.replace('<arg name="resume_dir" default="x"/>', ''), "(missing ['resume_dir'])"),
+            (full.replace('<arg name="state_dir" default="x"/>', ''), "(missing ['state_dir'])"),
             (full + '<arg name="needed"/>', "no default: ['needed']"),
             ('<arg name="UAV_NAME"', 'cannot parse')):
         with open(path, 'w') as f:

@@ -11,8 +11,12 @@
    only when WB_EXPECT_PLACED is set (skipped otherwise, the reason printed): the closed loop does
    not place reliably within this short trial yet (issue 7).  Without the mission the checks are
    *skipped* with the reason printed.
-3. ``--resume`` from a copy of that report whose wall_bricks.yaml lists three correct bricks: the
-   new trial starts with them in the wall, so its score counts them.
+3. ``--resume`` from a copy of that report whose wall_bricks.yaml lists three correct bricks of
+   channel 1, whose plan_uav2.yaml says uav2 placed them and whose arena_map_uav1.yaml holds the
+   (ground-truth) map of uav1's mapper: the new trial starts with the bricks in the wall (its
+   score counts them), uav1 does not scan again (the mapper republishes the saved map), and uav2
+   resumes its plan with those three bricks placed (its plan progress; the resumed trial runs
+   without cameras, so the UAV check S9 then lands them).
 """
 import json
 import os
@@ -35,6 +39,27 @@ FALLBACK_DURATION = 200.0       # [s sim] the square flight takes about 45 s
 SEED = 5
 FIELDS = ('seed', 'arena_file', 'sim_duration_s', 'wall_time_s', 'score', 'bricks', 'per_uav',
           'events', 'map_error')
+
+
+def truth_map(arena, path):
+    """Write the ground-truth topological map of arena where the scanning UAV's mapper keeps it."""
+    import numpy as np
+    from wall_building.arena import constants as K
+    from wall_building.mapping.arena_map_io import save_map
+    from wall_building.mapping.map_types import ArenaMap, BrickLine, MapChannel, StackMap
+    chans = [MapChannel(c.index, np.asarray(c.center, float), float(c.heading), float(c.length),
+                        float(c.floor_z), 50.0) for c in arena.channels]
+    st = arena.uav_stack
+    u = np.array([np.cos(st.heading), np.sin(st.heading)])
+    lines = []
+    for colour in K.COLOURS:
+        xy = np.array([b.center[:2] for b in arena.uav_bricks() if b.colour == colour])
+        if len(xy):
+            a = (xy - xy.mean(axis=0)) @ u
+            lines.append(BrickLine(colour, xy.mean(axis=0), float(st.heading),
+                                   float(a.max() - a.min()), len(xy)))
+    save_map(ArenaMap(chans, lines, StackMap(np.asarray(st.center, float), float(st.heading),
+                                             np.asarray(st.size, float)), 'uav1', 1.0), path)
 
 
 def run_trial(*args, timeout=2000):
@@ -146,6 +171,14 @@ class TestTrialShort(unittest.TestCase):
                  for s in arena.channels[1].slots(1)[:3]]
         with open(os.path.join(old, 'wall_bricks.yaml'), 'w') as f:
             yaml.safe_dump({'wall_bricks': walls}, f)
+        placed = ['c1_l1_s%d' % k for k in range(3)]
+        for name in os.listdir(old):                     # the first trial's own state files
+            if name.startswith(('plan_uav', 'arena_map_uav')):
+                os.remove(os.path.join(old, name))
+        with open(os.path.join(old, 'plan_uav2.yaml'), 'w') as f:
+            yaml.safe_dump({'version': 1, 'uav': 'uav2', 'placed': placed}, f)
+        truth_map(arena, os.path.join(old, 'arena_map_uav1.yaml'))
+        before = sorted(os.listdir(old))
         dir2 = os.path.join(self.tmp, 'second')
         rc, out = run_trial('--resume', old, '--report', dir2, '--no-cameras', '--duration',
                             str(FALLBACK_DURATION), timeout=1200)
@@ -157,6 +190,26 @@ class TestTrialShort(unittest.TestCase):
         self.assertGreaterEqual(rep['score']['placed_correctly'], 3)
         kept = yaml.safe_load(open(os.path.join(dir2, 'wall_bricks.yaml')))['wall_bricks']
         self.assertTrue({w['id'] for w in walls} <= {w['id'] for w in kept})
+        self.assertEqual(sorted(os.listdir(old)), before)          # the old trial stays as it was
+        if not HAS_MISSION:
+            return
+        # the plan resumed: uav2's plan file in the new folder still lists the three bricks, its
+        # plan progress (published by the mission at S6) too, and the next brick is another one
+        plan2 = yaml.safe_load(open(os.path.join(dir2, 'plan_uav2.yaml')))
+        self.assertEqual(sorted(plan2['placed']), placed)
+        progress = yaml.safe_load(open(os.path.join(dir2, 'plan_progress.yaml')))
+        p2 = progress.get('uav2') or {}
+        self.assertEqual(sorted(p2.get('placed', [])), placed, progress)
+        self.assertNotIn(p2.get('current'), placed)
+        # the map came back from uav1's mapper: no scan in the resumed trial, uav1 planned
+        record = json.load(open(os.path.join(dir2, 'record.json')))
+        rows = record['mission_states']['uav1']
+        states1 = [row[1] for row in rows]
+        self.assertTrue(any(st.startswith('S6') for st in states1), states1)
+        for (t0, st), (t1, _) in zip(rows, rows[1:]):
+            if st.startswith('S5'):                           # a scan would take about 165 s
+                self.assertLess(t1 - t0, 5.0, rows)
+        self.assertEqual(rep['map_source'], 'scan')          # not the --map-from-arena shortcut
 
 
 if __name__ == '__main__':

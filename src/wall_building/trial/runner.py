@@ -9,12 +9,16 @@ the seed, wall_building.arena.generator), write it into the report folder; start
 launch/mission.launch exists or else the take-off/square/landing flight ``trial_flight``, rosbag);
 record the trial (trial.recorder) printing a progress line at most once per wall second; stop at
 the duration or when every UAV finished (evaluation.progress); write report.json, record.json,
-the plots and the files a restart needs (wall_bricks.yaml, arena_map.yaml, plan_progress.yaml).
+the plots and the files a restart needs (wall_bricks.yaml; the missions write plan_<uav>.yaml and
+the scanning UAV's mapper arena_map_<uav>.yaml there during the trial: ``state_dir``).  With
+``--resume DIR`` those files of DIR are copied into the new report folder first, so the missions
+resume their plans and the mapper republishes its map (no second scan); DIR stays as it was.
 Exit codes: 0 complete, 1 the trial failed (simulator died or stalled, flight node failed),
 2 bad arguments or files, 130 interrupted.
 """
 import argparse
 import datetime
+import glob
 import json
 import os
 import shutil
@@ -34,12 +38,13 @@ from wall_building.scoring import score
 from .session import LaunchSession, launch_args_declared
 
 UAV_NAMES = ('uav1', 'uav2', 'uav3')
-MISSION_ARGS = ('UAV_NAME', 'arena', 'lockstep', 'autostart', 'uav2_waits', 'resume_dir')  # simulation.launch passes them
+MISSION_ARGS = ('UAV_NAME', 'arena', 'lockstep', 'autostart', 'uav2_waits', 'state_dir')  # simulation.launch passes them
 CAMERA_TOPICS = r'.*/(image_raw|image_rect_raw|camera_info|debug)(/.*)?|.*/compressed.*'
 NEVER_BAGGED = r"/sim/world_state|/sim/markers|/clock|/rosout_agg"
 OUTPUTS = ('report.json', 'record.json', 'trial_flight.json', 'trial.bag', 'trial.bag.active',
            'scan_path.png', 'topological_map.png', 'trajectories.png', 'wall_bricks.yaml',
            'arena_map.yaml', 'plan_progress.yaml', 'launch.log')
+STATE_FILES = ('plan_*.yaml', 'arena_map_*.yaml')   # the missions' plans, the mappers' maps (state_dir)
 STALL_S = 90.0                   # [s wall] without sim time progress = the simulator stalled
 
 
@@ -128,6 +133,9 @@ def prepare(a):
     for name in OUTPUTS:                # a previous trial's files in the same folder
         if os.path.isfile(os.path.join(out, name)):
             os.remove(os.path.join(out, name))
+    for pattern in STATE_FILES:         # never resume a previous trial by accident
+        for path in glob.glob(os.path.join(out, pattern)):
+            os.remove(path)
     arena_copy = os.path.join(out, 'arena.yaml')
     if a.arena:
         try:
@@ -153,6 +161,9 @@ def prepare(a):
                 kept = [str(w['id']) for w in (yaml.safe_load(f) or {}).get('wall_bricks') or []]
         except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError) as e:
             raise TrialError('--resume %s: unreadable wall_bricks.yaml: %s' % (resume, e))
+        for pattern in STATE_FILES:     # the plans and maps continue in the new folder
+            for path in sorted(glob.glob(os.path.join(resume, pattern))):
+                shutil.copyfile(path, os.path.join(out, os.path.basename(path)))
     return out, arena, source, arena_copy, resume, walls, kept
 
 
@@ -163,7 +174,7 @@ def launch_args(a, arena_file, out, mission, resume, walls):
     wait = a.lockstep_wait_for if a.lockstep_wait_for is not None else default
     return {'arena': arena_file, 'seed': a.seed, 'num_uavs': a.num_uavs, 'rtf': a.rtf,
             'cameras': str(cams).lower(), 'mission': str(bool(mission)).lower(),
-            'resume_dir': resume or '', 'uav2_waits': str(a.uav2_waits).lower(),
+            'state_dir': out if mission else '', 'uav2_waits': str(a.uav2_waits).lower(),
             'wall_bricks': walls, 'report_dir': out, 'duration': a.duration,
             'bag': str(not a.no_bag).lower(), 'bag_exclude': "'%s'" % exclude,
             'lockstep_wait_for': wait,
