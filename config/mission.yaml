@@ -24,6 +24,8 @@ timing:
   land_timeout: 120.0        # [s] S8 landing at home; chosen
   odom_timeout: 1.0          # [s] no odometry this long = lost estimator: hard failure (Sec. 4.1)
   map_timeout: 0.0           # [s] S3 waits this long for the map (0 = forever)
+  map_grace: 10.0            # [s] S3 gives up this long after the scanning UAV landed or went silent
+                             # without a map; chosen (> the relay's latched re-send period)
 
 check:                       # S9 check UAV (Sec. 4.1: sensors connected, battery ready-to-fly)
   min_battery_voltage: 21.0  # [V] 6S pack, 3.5 V per cell; chosen (25.2 V full, sim battery model)

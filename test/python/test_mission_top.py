@@ -117,3 +117,42 @@ def test_three_uavs_build_at_once_without_meeting(arena):
     for a in spans:
         for b in spans:
             assert spans[a][0] < spans[b][1], (a, b, spans)
+
+
+def test_builders_give_up_when_the_scanner_lands_without_a_map(arena):
+    port = SimPort(arena, 'uav2', seed=26, names=['uav1', 'uav2'], given_map=False, time_limit=120.0)
+    ctx = make_context(port)
+    port.peers = {'uav1': Peer('uav1', True, (14.0, 10.0, 4.5), state='S5_SCANNING')}
+
+    def scanner_lands(p):
+        if p.now() > 30.0:
+            p.peers = {'uav1': Peer('uav1', True, (14.0, 10.0, 0.0), state='landed', landed=True)}
+        return False
+    port.stop = scanner_lands
+    assert mission_machine(ctx).execute() == 'landed'
+    assert visited(ctx) == ['S1_PREPARE', 'S3_WAIT_MAP', 'S8_LAND']
+    t_fail = [t for t, p in ctx.status.history if p == 'S8_LAND'][0]
+    assert 30.0 + ctx.p.timing.map_grace <= t_fail < 30.0 + ctx.p.timing.map_grace + 1.0
+    assert any('gave up without a map (landed)' in t for _, _, t in port.log)
+    assert port.uav.truth.position[2] < 0.5              # it never took off
+
+
+def test_builders_keep_waiting_while_the_scanner_works_or_the_map_arrives(arena):
+    port = SimPort(arena, 'uav3', seed=27, names=['uav1', 'uav2', 'uav3'], given_map=False,
+                   time_limit=200.0)
+    ctx = make_context(port)
+    port.peers = {'uav1': Peer('uav1', True, (14.0, 10.0, 4.5), state='S5_SCANNING')}
+    full_map = __import__('wall_building.planning', fromlist=['map_from_arena']).map_from_arena(arena)
+
+    def scan_then_map(p):
+        if p.now() > 150.0 and p.map is None:       # a long scan: no time-out, then the map
+            p.map = full_map
+        if p.now() > 40.0 and p.now() < 45.0:       # a heartbeat gap shorter than the grace
+            p.peers = {'uav1': Peer('uav1', False, state='S5_SCANNING')}
+        elif p.now() >= 45.0:
+            p.peers = {'uav1': Peer('uav1', True, (14.0, 10.0, 4.5), state='S5_SCANNING')}
+        return 'S2_TAKEOFF' in visited(ctx)
+    port.stop = scan_then_map
+    assert mission_machine(ctx).execute() == 'preempted'
+    assert visited(ctx)[:3] == ['S1_PREPARE', 'S3_WAIT_MAP', 'S2_TAKEOFF']
+    assert [t for t, p in ctx.status.history if p == 'S2_TAKEOFF'][0] >= 150.0

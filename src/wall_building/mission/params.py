@@ -25,7 +25,7 @@ SCHEMA = {
                  'wait_start': BOOL},
     'timing': {'decision_period': POS, 'takeoff_timeout': POS, 'goto_speed_estimate': POS,
                'goto_margin': NONNEG, 'land_timeout': POS, 'odom_timeout': POS,
-               'map_timeout': NONNEG},
+               'map_timeout': NONNEG, 'map_grace': NONNEG},
     'check': {'min_battery_voltage': NONNEG, 'stream_timeout': POS},
     'safety': {'hard_tilt_error': POS, 'hard_tilt_time': NONNEG},
     'altitudes': {'search_height': POS, 'place_height': POS, 'wait_offset': NONNEG,

@@ -63,7 +63,11 @@ class Takeoff(MissionState):
 
 
 class WaitMap(MissionState):
-    """S3: wait for the map shared by the scanning UAV."""
+    """S3: wait for the map shared by the scanning UAV (strategy.scanner).  Fails (soft: the UAV
+    stays or lands at home) after ``timing.map_timeout`` (0 = no limit) or when the scanner has
+    given up without a map: landed, or gone after having been seen, for ``timing.map_grace`` [s]
+    (the relay's latched map may still be on its way) - otherwise a failed scan would leave the
+    builders waiting for the rest of the trial."""
 
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['map', 'wait_finish', 'failed'])
@@ -71,9 +75,30 @@ class WaitMap(MissionState):
     def run(self):
         ctx = self.ctx
         t = ctx.p.timing.map_timeout
-        r = self.wait(lambda: ctx.port.arena_map() is not None, t if t > 0 else None, 'failed')
+        scanner = ctx.p.strategy.scanner
+        seen, since = [False], [None]
+
+        def done():
+            if ctx.port.arena_map() is not None:
+                return True
+            peer = ctx.port.team().get(scanner)
+            if peer is not None and peer.alive and not peer.landed:
+                seen[0] = True
+            gave_up = peer is not None and (peer.landed or (seen[0] and not peer.alive))
+            if not gave_up:
+                since[0] = None
+                return False
+            since[0] = ctx.port.now() if since[0] is None else since[0]
+            return ctx.port.now() - since[0] > ctx.p.timing.map_grace
+        r = self.wait(done, t if t > 0 else None, 'failed')
+        if r == 'failed':
+            ctx.warn('S3: no map after %.0f s' % t)
         if r:
             return r
+        if ctx.port.arena_map() is None:
+            ctx.warn('S3: the scanning UAV %s gave up without a map (%s)' % (
+                scanner, 'landed' if ctx.port.team()[scanner].landed else 'gone'))
+            return 'failed'
         if ctx.p.strategy.uav2_waits and ctx.index == 1:
             return 'wait_finish'
         return 'map'
