@@ -152,3 +152,19 @@ def test_no_brick_is_released_over_the_channel_without_a_confirmed_spot(arena):
     assert math.hypot(b.box.cx - ctx.item.place[0], b.box.cy - ctx.item.place[1]) > 1.0
     assert ctx.plan_state.status[ctx.item.id] != PLACED
     assert ch.index == ctx.item.channel
+
+
+def test_slot_0_of_channel_1_at_the_w_joint_is_placed_not_bounced(arena):
+    # uav2's first brick lies at the W joint, within channel 0's end rectangle too: the sim gave
+    # it to channel 0 (first in index order), which threw it off as 'too wide across the mouth'
+    # whenever its centre was on channel 0's side ("free wall under the UAV", 5 bounces in a row)
+    port = SimPort(arena, 'uav2', seed=2, names=['uav1', 'uav2', 'uav3'], time_limit=300.0)
+    ctx = with_plan(make_context(port))
+    assert (ctx.item.channel, ctx.item.slot) == (1, 0)
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    assert placing_machine(ctx).execute() == 'placed'
+    b = port.env.brick(bid)
+    assert (b.state, b.channel, b.layer) == ('ON_WALL', 1, 1)
+    assert not [e for e in port.world.events if e.kind == 'BRICK_BOUNCED']

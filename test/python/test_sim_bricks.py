@@ -224,3 +224,28 @@ def test_fast_fall_from_high_above_is_still_captured_by_the_channel():
     b = f.by_id['b']
     assert [e.kind for e in ev] == ['BRICK_ON_WALL']  # perfectly aligned: stays
     assert b.box.cz == pytest.approx(1.8)
+
+
+@pytest.mark.parametrize('lat', [-0.01, 0.0, 0.01])
+def test_a_brick_at_the_start_of_the_next_channel_of_a_w_joint_stays_in_that_channel(lat):
+    # canonical W joint: the end of channel 0 is the start of channel 1, at 90 deg; a RED brick
+    # at slot 0 of channel 1 (centre 0.2 m from the joint) lies within channel 0's end rectangle
+    # too; it must enter channel 1 whichever side of channel 1's axis its centre is on
+    h0, h1 = -math.pi / 4, math.pi / 4
+    joint = np.array([0.0, 0.0])
+    c0 = joint - 2.0 * np.array([math.cos(h0), math.sin(h0)])
+    c1 = joint + 2.0 * np.array([math.cos(h1), math.sin(h1)])
+    grid = Grid(2.0, 1.0)
+    chans = [ChannelGeom(0, c0, h0, 4.0, 1.7, 0.24, 0.39, 0.1),
+             ChannelGeom(1, c1, h1, 4.0, 1.7, 0.24, 0.39, 0.1)]
+    for ch, c, h in zip(chans, (c0, c1), (h0, h1)):
+        grid.insert(Box('wall_%d' % ch.index, 'uav_wall_block', (c[0], c[1], 0.85), h,
+                        (4.0, 0.3, 1.7)))
+    x, y = chans[1].point(-2.0 + 0.2, lat)
+    f = BrickField([BrickInit('b', 'RED', (x, y, 2.1), h1)], chans, grid, BP,
+                   np.random.default_rng(0))
+    drop(f, 'b')
+    ev = run(f)
+    b = f.by_id['b']
+    assert (b.state, b.channel, b.layer) == ('ON_WALL', 1, 1), [e.text for e in ev]
+    assert b.along == pytest.approx(0.2, abs=0.02)

@@ -295,7 +295,11 @@ class BrickField:
 
     def _channel_capture(self, b, prev_bottom, t, events):
         box = b.box
-        for ch in self.channels:
+        # nearest channel axis first: at a W joint (end_i = start_i+1) a brick at the start of
+        # channel i+1 also lies within channel i's end rectangle; in index order channel i took it
+        # and threw it off as 'too wide across the mouth' (slot 0 of channels 1-3 bounced whenever
+        # its centre was on channel i's side of the axis)
+        for ch in sorted(self.channels, key=lambda c: abs(c.local(box.cx, box.cy)[1])):
             along, lat = ch.local(box.cx, box.cy)
             if abs(along) > ch.half or abs(lat) > 0.5 * ch.mouth_width + b.half_across(ch.heading):
                 continue
