@@ -129,8 +129,20 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # the UAV along the channel (it begins L/2 ahead after a good placement
                              # and L/2 behind, or out of view, after a bounce: the middle); chosen
 
-team:                        # area locks (docs/mission.md "Sharing the arena")
-  lock_radius: 3.0           # [m] two UAVs never work below their transit altitude closer than
-                             # this (horizontally); chosen (> 2 x the 0.65 m frame + GPS drift)
-  lock_timeout: 60.0         # [s] waiting longer fails the grasp / placing attempt softly; chosen
-  low_margin: 0.5            # [m] a peer more than this below its transit altitude is "working low"
+team:                        # sharing the arena (mission/coordination.py, docs/mission.md "Sharing the arena")
+  lock_radius: 3.0           # [m] R: horizontal radius of a UAV's claimed column and of the area
+                             # lock; chosen: > 2 x the 0.52 m rotor disc radius (environment.yaml
+                             # events.collision_radius) + ~2 m relative GPS drift of two UAVs
+                             # (0.7 m Gauss-Markov per axis each, control.yaml)
+  lock_timeout: 60.0         # [s] waiting longer (area lock, a held transfer) fails the grasp /
+                             # placing attempt softly; chosen
+  layer_margin: 0.25         # [m] m: a UAV more than this off its transit altitude is off its layer
+                             # (climbing, descending, working); chosen: > the ~0.1 m hover error,
+                             # < the 0.5 m between place_height (3.5) and the 3 / 4 m layers
+  vertical_clearance: 1.0    # [m] c: two UAVs closer than lock_radius horizontally stay at least
+                             # this apart vertically: the 1 m between the transit layers (Sec. 4.2,
+                             # planning.yaml altitudes); the sim collides below 0.3 m
+                             # (environment.yaml events.collision_height), the rest is overshoot
+  hold_margin: 1.0           # [m] H: a level leg holds this far outside a claimed column: one relay
+                             # + one decision period (~0.2 s) at the 2-3 m/s transfer speed plus
+                             # the ~0.5 m braking distance of the medium constraints; chosen

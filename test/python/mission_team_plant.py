@@ -6,6 +6,7 @@ all continue: the UAVs decide in lockstep, like the ROS nodes with ``~lockstep``
 ``team()`` is what the relay would deliver: the peers' estimated positions, their current targets,
 their mission state, whether their mission has ended, and the channels they finished.
 """
+import math
 import threading
 
 from mission_plant import DETECT_PERIOD, SimPort, make_context
@@ -27,11 +28,22 @@ class TeamPort(SimPort):
 
 
 class Team:
-    def __init__(self, arena, names, seed, time_limit=900.0, overrides=None):
-        self.world = World(arena, names, seed=seed)
+    """``wall_bricks``: bricks in the wall at t = 0 (World); ``plan_paths`` {name: plan state file}
+    (PlanState.resume: the bricks a UAV has placed already); ``overrides``: mission parameters, or
+    {name: overrides} per UAV.  ``close``: [(t, a, b, horizontal, vertical)] [m] of every step at
+    which two flying UAVs were within ``watch_radius`` horizontally (ground truth)."""
+
+    def __init__(self, arena, names, seed, time_limit=900.0, overrides=None, wall_bricks=None,
+                 plan_paths=None, watch_radius=2.5):
+        self.world = World(arena, names, seed=seed, wall_bricks=wall_bricks)
         self.ports = {n: TeamPort(self, arena, n, seed + 17 * i, time_limit)
                       for i, n in enumerate(names)}
-        self.ctx = {n: make_context(p, overrides) for n, p in self.ports.items()}
+        per = overrides if overrides and set(overrides) <= set(names) else None
+        self.ctx = {n: make_context(p, per.get(n) if per else overrides,
+                                    plan_path=(plan_paths or {}).get(n))
+                    for n, p in self.ports.items()}
+        self.watch_radius = watch_radius
+        self.close = []
         self.cv = threading.Condition()
         self.active, self.arrived, self.done = set(names), set(), set()
         self.generation = 0
@@ -60,6 +72,7 @@ class Team:
                 if w.t - p._t_det >= DETECT_PERIOD - 1e-9:
                     p._t_det = w.t
                     p._detect()
+        self._watch()
         self._snapshot()
         self.arrived.clear()
         self.generation += 1
@@ -72,6 +85,24 @@ class Team:
             self.arrived.discard(name)
             if self.active and self.arrived >= self.active:
                 self._step(self.ctx[name].p.timing.decision_period)
+
+    def _watch(self):
+        pos = {n: p.uav.truth.position for n, p in self.ports.items()
+               if p.uav.diagnostics()['state'] not in ('LANDED', 'CRASHED')
+               and p.uav.truth.position[2] > 0.5}
+        names = sorted(pos)
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                d = pos[a] - pos[b]
+                h = math.hypot(d[0], d[1])
+                if h < self.watch_radius:
+                    self.close.append((self.world.t, a, b, h, abs(float(d[2]))))
+
+    def min_vertical(self, radius):
+        """(vertical gap [m], t, a, b) of the closest vertical approach of two UAVs within
+        ``radius`` horizontally, or None."""
+        c = [(v, t, a, b) for t, a, b, h, v in self.close if h < radius]
+        return min(c) if c else None
 
     def _snapshot(self):
         """What the relay would have delivered by now: taken once per step, so every mission reads

@@ -1,11 +1,24 @@
 """ROS-free rules of the mission: parameter validation, area locks, finished channels."""
+import math
+import os
+
 import pytest
 
-from wall_building.mission.coordination import finished_channels, lock_blockers
+from wall_building.arena import load_arena
+from wall_building.mission.coordination import (Team, clear_point, column_blockers,
+                                                finished_channels, in_the_way, lock_blockers,
+                                                path_blockers, seg_dist, transfer_legs)
+from wall_building.planning.task_split import map_from_arena
 from wall_building.mission.params import load_mission_params
 from wall_building.mission.port import Peer
 
 ALTS = {'uav1': (0, 3.0), 'uav2': (1, 4.0), 'uav3': (2, 5.0)}
+ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
+
+
+@pytest.fixture(scope='module')
+def arena_map():
+    return map_from_arena(load_arena(ARENA))
 
 
 def test_the_package_parameters_load_with_the_paper_values():
@@ -22,6 +35,7 @@ def test_the_package_parameters_load_with_the_paper_values():
     ({'place': {'release_gap': float('nan')}}, 'place.release_gap'),
     ({'strategy': {'uav2_waits': 'yes'}}, 'strategy.uav2_waits'),
     ({'team': {'lock_radus': 3.0}}, 'team.lock_radus'),
+    ({'team': {'vertical_clearance': 0.0}}, 'team.vertical_clearance'),
     ({'bogus': {}}, 'bogus'),
     ({'grasp': {'break_distance': 0.1}}, 'break_distance'),
 ])
@@ -30,33 +44,91 @@ def test_bad_parameters_are_refused_naming_the_key(override, key):
         load_mission_params(overrides=override)
 
 
-def test_a_peer_working_low_nearby_blocks_whatever_its_index():
-    peers = {'uav3': Peer('uav3', True, position=(10.5, 20.0, 1.0), target=(10.5, 20.0, 0.0))}
-    assert lock_blockers(0, (10.0, 20.0), peers, ALTS, 3.0, 0.5) == ['uav3']
-    assert lock_blockers(0, (14.0, 20.0), peers, ALTS, 3.0, 0.5) == []      # farther than 3 m
+TEAM = Team(ALTS, radius=3.0, clearance=1.0, margin=0.25, hold=1.0, work_top=3.5)
+PLACING = 'S12_PLACING/ALIGN'
+
+
+def test_a_peer_working_nearby_blocks_whatever_its_index():
+    peers = {'uav3': Peer('uav3', True, position=(10.5, 20.0, 1.0), target=(10.5, 20.0, 0.0),
+                          state='S10_GRASPING/DESCEND_GPS')}
+    assert lock_blockers(0, (10.0, 20.0), peers, TEAM, (0.0, 3.5)) == ['uav3']
+    assert lock_blockers(0, (14.0, 20.0), peers, TEAM, (0.0, 3.5)) == []      # farther than 3 m
+
+
+def test_a_peer_placing_above_its_own_layer_is_working():
+    # uav1 places at 3.5 m, 0.5 m above its 3 m layer: the old rule ("more than 0.5 m below its
+    # layer") did not see it, so uav2 could hover at 4 m over it (trial_short seed 5, t = 162 s)
+    peers = {'uav1': Peer('uav1', True, position=(20.0, 30.0, 3.5), target=(20.0, 30.0, 1.8),
+                          state=PLACING)}
+    assert lock_blockers(1, (21.0, 30.5), peers, TEAM, (0.0, 4.0)) == ['uav1']
+    # and its claim covers [0, 3.5]: a level leg at 4 m over it holds, one at 5 m does not
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, peers, TEAM) == ['uav1']
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, peers, TEAM) == []
 
 
 def test_a_lower_index_peer_with_a_target_nearby_wins_the_tie():
-    peers = {'uav1': Peer('uav1', True, position=(8.0, 20.0, 3.0), target=(10.5, 20.0, 0.0))}
-    assert lock_blockers(1, (10.0, 20.0), peers, ALTS, 3.0, 0.5) == ['uav1']
-    hi = {'uav2': Peer('uav2', True, position=(8.0, 20.0, 4.0), target=(10.5, 20.0, 0.0))}
-    assert lock_blockers(0, (10.0, 20.0), hi, ALTS, 3.0, 0.5) == []          # uav1 goes first
+    peers = {'uav1': Peer('uav1', True, position=(2.0, 20.0, 3.0), target=(10.5, 20.0, 0.0))}
+    assert lock_blockers(1, (10.0, 20.0), peers, TEAM, (0.0, 4.0)) == ['uav1']
+    hi = {'uav2': Peer('uav2', True, position=(2.0, 20.0, 4.0), target=(10.5, 20.0, 0.0))}
+    assert lock_blockers(0, (10.0, 20.0), hi, TEAM, (0.0, 3.5)) == []          # uav1 goes first
 
 
-def test_a_peer_passing_below_at_its_own_transit_altitude_blocks_the_descent():
-    # the trial_short collision: uav2 (4 m) released by the lock descended onto uav1 flying at 3 m
-    peers = {'uav1': Peer('uav1', True, position=(23.6, 13.5, 3.0), target=(30.0, 32.0, 0.0))}
-    assert lock_blockers(1, (22.7, 14.5), peers, ALTS, 3.0, 0.5) == []                 # old rule
-    assert lock_blockers(1, (22.7, 14.5), peers, ALTS, 3.0, 0.5, my_altitude=4.0) == ['uav1']
-    assert lock_blockers(1, (27.0, 14.5), peers, ALTS, 3.0, 0.5, my_altitude=4.0) == []  # > 3 m away
-    above = {'uav3': Peer('uav3', True, position=(23.0, 14.5, 5.0), target=(40.0, 32.0, 0.0))}
-    assert lock_blockers(1, (22.7, 14.5), above, ALTS, 3.0, 0.5, my_altitude=4.0) == []  # only below
+def test_a_peer_hovering_on_its_layer_over_the_place_blocks_the_descent():
+    # uav2 waiting at 4 m right above where uav1 would place at 3.5 m
+    peers = {'uav2': Peer('uav2', True, position=(20.5, 30.0, 4.0), target=(22.0, 33.0, 1.8),
+                          state='S12_PLACING/AREA_LOCK')}
+    assert lock_blockers(0, (20.0, 30.0), peers, TEAM, (0.0, 3.5)) == ['uav2']
+    # uav3 on its 5 m layer there is 1.5 m above the place height: no conflict
+    top = {'uav3': Peer('uav3', True, position=(20.5, 30.0, 5.0), target=(40.0, 30.0, 1.8))}
+    assert lock_blockers(0, (20.0, 30.0), top, TEAM, (0.0, 3.5)) == []
+    # and uav2 sees that it stands in uav1's column: it must step aside (rule 7)
+    me = {'uav1': Peer('uav1', True, position=(17.0, 30.0, 3.0), target=(20.0, 30.0, 1.8))}
+    assert in_the_way((20.5, 30.0), 4.0, ['uav1'], me, TEAM) == ['uav1']
+    assert in_the_way((20.5, 30.0), 5.0, ['uav1'], me, TEAM) == []
+
+
+def test_a_climb_waits_while_a_peer_is_in_the_swept_column():
+    # uav3 climbing from 3.5 m at channel 2 to its 5 m layer while uav2 passes at 4 m (seed 31)
+    peers = {'uav2': Peer('uav2', True, position=(31.0, 30.0, 4.0), target=(10.0, 20.0, 0.0),
+                          state='S10_GRASPING/FLY_TO_GRASP')}
+    assert column_blockers((30.0, 30.0), 3.5, 5.0, peers, TEAM) == ['uav2']
+    assert column_blockers((35.0, 30.0), 3.5, 5.0, peers, TEAM) == []        # 4 m away
+    # the climber (off its layer) holds uav2's level leg toward the column, not one leading away
+    climber = {'uav3': Peer('uav3', True, position=(30.0, 30.0, 4.3))}
+    assert path_blockers((20.0, 30.0), (40.0, 30.0), 4.0, climber, TEAM) == ['uav3']
+    assert path_blockers((28.0, 30.0), (10.0, 30.0), 4.0, climber, TEAM) == []
+    assert path_blockers((20.0, 30.0), (40.0, 30.0), 3.0, {'uav3': Peer(
+        'uav3', True, position=(30.0, 30.0, 4.6))}, TEAM) == []          # 1.6 m above layer 3
+
+
+def test_transfers_change_altitude_only_vertically():
+    assert transfer_legs((0, 0, 3.5), (10, 0, 5.0), 0.25, 0.3) == [(0, 0, 5.0), (10, 0, 5.0)]
+    assert transfer_legs((0, 0, 5.0), (10, 0, 3.5), 0.25, 0.3) == [(10, 0, 5.0), (10, 0, 3.5)]
+    assert transfer_legs((0, 0, 3.0), (10, 0, 3.1), 0.25, 0.3) == [(10, 0, 3.1)]
+    assert transfer_legs((0, 0, 3.0), (0.1, 0, 5.0), 0.25, 0.3) == [(0.1, 0, 5.0)]
+
+
+def test_the_wait_position_at_the_w_joint_is_not_above_the_neighbouring_channel(arena_map):
+    ch0, ch1 = arena_map.channels[0], arena_map.channels[1]
+    seg0 = (tuple(ch0.point(-2.0)), tuple(ch0.point(2.0)))
+    place = tuple(ch1.point(-2.0 + 0.3))                           # slot 0 of channel 1
+    n = (-math.sin(ch1.heading), math.cos(ch1.heading))
+    over_ch0 = (place[0] + 3.0 * n[0], place[1] + 3.0 * n[1])      # the UAV's own side
+    assert seg_dist(over_ch0, *seg0) < 0.5                          # right above channel 0
+    w = clear_point(place, ch1.heading, over_ch0, 3.0, [seg0], (), 3.0)
+    assert seg_dist(w, *seg0) >= 3.0 and math.hypot(w[0] - place[0], w[1] - place[1]) >= 3.0
+
+
+def test_the_team_parameters_are_checked_together():
+    with pytest.raises(ValueError, match='team.layer_margin'):
+        load_mission_params(overrides={'team': {'layer_margin': 0.6}})
 
 
 def test_dead_and_landed_peers_do_not_block():
     peers = {'uav2': Peer('uav2', False, position=(10.0, 20.0, 1.0), target=(10.0, 20.0, 0.0)),
              'uav3': Peer('uav3', True, position=(10.0, 20.0, 0.4), landed=True)}
-    assert lock_blockers(0, (10.0, 20.0), peers, ALTS, 3.0, 0.5) == []
+    assert lock_blockers(0, (10.0, 20.0), peers, TEAM, (0.0, 3.5)) == []
+    assert column_blockers((10.0, 20.0), 0.0, 5.0, peers, TEAM) == []
 
 
 def test_finished_channels_include_those_of_gone_peers():

@@ -117,3 +117,45 @@ def test_three_uavs_build_at_once_without_meeting(arena):
     for a in spans:
         for b in spans:
             assert spans[a][0] < spans[b][1], (a, b, spans)
+
+
+def _w_joint_team(arena, tmp_path, seed):
+    """uav1 with the first five bricks of channel 0 in the wall (its last two lie at the W joint
+    with channel 1) and uav2 starting channel 1 at that joint: both work there at once."""
+    import yaml
+    from mission_team_plant import Team
+    from wall_building.planning.plan_state import FILE_VERSION
+    free = {}
+    for b in arena.uav_bricks():
+        free.setdefault(b.colour, []).append(b.id)
+    slots = arena.channels[0].slots(1)[:5]
+    walls = [{'id': free[s.colour].pop(), 'channel': 0, 'layer': 1, 'along': s.along}
+             for s in slots]
+    path = str(tmp_path / 'plan_uav1.yaml')
+    with open(path, 'w') as f:
+        yaml.safe_dump({'version': FILE_VERSION, 'uav': 'uav1',
+                        'placed': ['c0_l1_s%d' % k for k in range(5)]}, f)
+    return Team(arena, ['uav1', 'uav2'], seed=seed, wall_bricks=walls,
+                plan_paths={'uav1': path},
+                overrides={'uav1': {'strategy': {'max_items': 7}},
+                           'uav2': {'strategy': {'max_items': 2}}})
+
+
+def test_two_uavs_at_the_w_joint_keep_their_vertical_separation(arena, tmp_path):
+    team = _w_joint_team(arena, tmp_path, seed=41)
+    outcomes = team.run()
+    assert team.errors == [] and outcomes == {'uav1': 'landed', 'uav2': 'landed'}
+    assert not [e for e in team.world.events if e.kind in ('CRASH', 'BORDER')]
+    # never one above the other: within 1.5 m horizontally (truth) at least 0.7 m apart vertically
+    # (the 1 m clearance less the controllers' overshoot); the old rules came to 0.5 m and less
+    worst = team.min_vertical(1.5)
+    assert worst is None or worst[0] >= 0.7, worst
+    logs = [t for p in team.ports.values() for _, _, t in p.log]
+    assert any('waiting for the area' in t or 'holding at' in t for t in logs)   # they did meet
+    for name, ctx in team.ctx.items():
+        assert ctx.status.counters['placed'] >= 1, name
+    ch0 = team.ctx['uav2'].port.map.channels[0]
+    from wall_building.mission.coordination import seg_dist
+    seg0 = (tuple(ch0.point(-2.0)), tuple(ch0.point(2.0)))
+    w = team.ctx['uav2'].place['wait']
+    assert seg_dist(w, *seg0) >= 2.9, w               # uav2 never waits above channel 0

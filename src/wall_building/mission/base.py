@@ -142,6 +142,19 @@ class MissionContext:
         d = 0.0 if od is None else dist3(od.position, position)
         return d / self.p.timing.goto_speed_estimate + self.p.timing.goto_margin
 
+    def team_rules(self):
+        """coordination.Team of this mission: the layers of the team plan (else the split's
+        altitudes by UAV index) and the ``team`` parameters."""
+        from .coordination import Team
+        tp = self.p.team
+        if self.team_plan is not None:
+            layers = {n: (pl.index, pl.altitude) for n, pl in self.team_plan.uavs.items()}
+        else:
+            alts = getattr(self.split_params, 'altitudes', (3.0, 4.0, 5.0))
+            layers = {n: (i, float(alts[i])) for i, n in enumerate(self.uav_names)}
+        return Team(layers, tp.lock_radius, tp.vertical_clearance, tp.layer_margin,
+                    tp.hold_margin, self.p.altitudes.place_height)
+
     def transit_altitude(self):
         if self.plan is not None:
             return self.plan.altitude
@@ -177,6 +190,73 @@ class MissionState(smach.State):
             self.ctx.warn('hard failure in %s: %s' % (self.path, why))
             return HARD
         return None
+
+    def transfer(self, goal, heading, tol=None, each=None):
+        """Fly to ``goal`` by the team rules 2, 4 and 5 (coordination.py): altitude changed only
+        vertically (climb at the start, descent at the end); before and during each leg the UAV
+        hovers where it is while a peer blocks it (at most team.lock_timeout in all).  ``each()``
+        is called every tick and may return an outcome that ends the flight (e.g. 'dropped').
+        None on arrival; 'failed' (refused, blocked too long, flight timeout), PREEMPTED / HARD."""
+        from .coordination import transfer_legs
+        ctx = self.ctx
+        od = ctx.port.odometry()
+        if od is None:
+            return 'failed'
+        legs = transfer_legs(od.position, goal, ctx.p.team.layer_margin,
+                             ctx.p.altitudes.arrive_tolerance)
+        held = [0.0]
+        for k, leg in enumerate(legs):
+            r = self._leg(leg, heading, tol if k == len(legs) - 1 else None, each, held)
+            if r:
+                return r
+        return None
+
+    def _leg(self, leg, heading, tol, each, held):
+        from .coordination import column_blockers, path_blockers
+        ctx, port = self.ctx, self.ctx.port
+        rules = ctx.team_rules()
+        od = port.odometry()
+        vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
+        z0 = od.position[2]
+        moving, shown, t_last = False, None, port.now()
+        t_end = port.now() + ctx.flight_timeout(leg)
+        while True:
+            r = self.interrupted() or (each() if each is not None else None)
+            if r:
+                return r
+            od = port.odometry()
+            now = port.now()
+            peers = port.team()
+            if vertical:
+                who = column_blockers(leg, min(z0, od.position[2], leg[2]),
+                                      max(z0, od.position[2], leg[2]), peers, rules)
+            else:
+                who = path_blockers(od.position, leg, leg[2], peers, rules)
+            if who:
+                held[0] += now - t_last
+                t_end += now - t_last
+                if moving or shown is None:
+                    ctx.goto(od.position, od.heading if moving else heading)
+                    moving = False
+                if shown != who:
+                    ctx.info('holding at (%.1f, %.1f, %.1f) for %s (%s leg)' % (
+                        od.position[0], od.position[1], od.position[2], ', '.join(who),
+                        'vertical' if vertical else 'level'))
+                    shown = who
+                if held[0] > ctx.p.team.lock_timeout:
+                    ctx.warn('transfer blocked for %.0f s by %s' % (held[0], ', '.join(who)))
+                    return 'failed'
+            else:
+                if not moving:
+                    if not ctx.goto(leg, heading)[0]:
+                        return 'failed'
+                    moving, shown = True, []
+                elif ctx.arrived(leg, tol):
+                    return None
+            if now > t_end:
+                return 'failed'
+            t_last = now
+            ctx.tick()
 
     def wait(self, cond, timeout, on_timeout):
         """Tick until cond() is truthy (returns None) or timeout [s] (returns on_timeout);

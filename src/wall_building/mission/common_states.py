@@ -1,11 +1,12 @@
 """States used by both sub-machines (ROS-free): the area lock of coordination.py."""
 from .base import MissionState
-from .coordination import lock_blockers
+from .coordination import clear_point, in_the_way, lock_blockers
 
 
 class AreaLock(MissionState):
-    """Wait at the transit altitude until no peer blocks working low at ``ctx.target``
-    (coordination.py); 'free' or 'failed' after ``team.lock_timeout``."""
+    """Wait on the transit layer until no peer blocks working at ``ctx.target`` (coordination.py
+    rule 6); while refused, step out of the column a blocker will sweep (rule 7).  'free', or
+    'failed' after ``team.lock_timeout``."""
 
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['free', 'failed'])
@@ -15,21 +16,46 @@ class AreaLock(MissionState):
         p = ctx.p.team
         if ctx.target is None:
             return 'free'
-        alts = {}
-        if ctx.team_plan is not None:
-            for name, plan in ctx.team_plan.uavs.items():
-                alts[name] = (plan.index, plan.altitude)
-        shown = [False]
+        rules = ctx.team_rules()
+        z = ctx.transit_altitude()
+        band = (0.0, max(z, ctx.p.altitudes.place_height))
+        t0 = ctx.port.now()
+        shown, aside = None, None
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            peers = ctx.port.team()
+            blockers = lock_blockers(ctx.index, ctx.target, peers, rules, band)
+            if not blockers:
+                return 'free'
+            if blockers != shown:
+                ctx.info('waiting for the area of (%.1f, %.1f): %s' % (
+                    ctx.target[0], ctx.target[1], ', '.join(blockers)))
+                shown = blockers
+            od = ctx.port.odometry()
+            way = in_the_way(od.position, z, blockers, peers, rules)
+            if way and way != aside:
+                aside = way
+                r = self.step_aside(way, peers, rules, z)
+                if r:
+                    return r
+            if ctx.port.now() - t0 > p.lock_timeout:
+                ctx.warn('area lock not obtained within %.0f s' % p.lock_timeout)
+                return 'failed'
+            ctx.tick()
 
-        def free():
-            blockers = lock_blockers(ctx.index, ctx.target, ctx.port.team(), alts, p.lock_radius,
-                                     p.low_margin, ctx.transit_altitude())
-            if blockers and not shown[0]:
-                ctx.info('waiting for the area of (%.1f, %.1f): %s' % (ctx.target[0], ctx.target[1],
-                                                                   ', '.join(blockers)))
-                shown[0] = True
-            return not blockers
-        r = self.wait(free, p.lock_timeout, 'failed')
-        if r == 'failed':
-            ctx.warn('area lock not obtained within %.0f s' % p.lock_timeout)
-        return r or 'free'
+    def step_aside(self, way, peers, rules, z):
+        """Level leg to a point R + H clear of the positions and targets of ``way`` (rule 7)."""
+        ctx = self.ctx
+        od = ctx.port.odometry()
+        avoid = [q for n in way for q in (peers[n].position, peers[n].target) if q is not None]
+        heading = getattr(ctx.item, 'place_heading', od.heading) if ctx.item is not None \
+            else od.heading
+        p = clear_point(ctx.target, heading, od.position, ctx.p.altitudes.wait_offset, [], avoid,
+                        rules.radius + rules.hold, extra=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0))
+        ctx.info('out of the way of %s: to (%.1f, %.1f)' % (', '.join(way), p[0], p[1]))
+        if getattr(ctx, 'place', None) and 'wait' in ctx.place:
+            ctx.place['wait'] = p
+        r = self.transfer((p[0], p[1], z), od.heading)
+        return r if r in ('preempted', 'hard_failure') else None

@@ -1,56 +1,220 @@
 """Sharing the arena among the UAVs (ROS-free; paper Sec. 4.2, issue 7 "Shared among the UAVs").
 
-Two rules, both computed by every UAV from what the relay shares (heartbeats with positions and
-targets, plan progress), with no negotiation round trip:
+Every UAV applies the rules below to what the relay shares (heartbeats with position, target and
+mission state path; plan progress), with no negotiation round trip.  Names: R = ``lock_radius``
+(horizontal), c = ``vertical_clearance``, m = ``layer_margin``, H = ``hold_margin``; z_i is UAV
+i's transit altitude ("layer": 3 / 4 / 5 m, the split's ``altitudes``), W = ``place_height``
+(the highest working height).
 
-1. Altitude separation.  Each UAV flies every transfer (stack <-> wall, wait positions, home) at its
-   own transit altitude (3.0 / 4.0 / 5.0 m for UAV1..3, the split's ``altitudes``).  Transfer paths
-   of two UAVs may cross in plan view but never at the same height.
-2. Area locks for working low.  Before a UAV leaves its transit altitude to grasp or to place at a
-   point p (its *target*, published on ``mission/target``), it waits while a live peer
+The separation invariant: two flying UAVs closer than R horizontally are at least c apart
+vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m vertically.)
 
-   * is working low (more than ``low_margin`` below its own transit altitude) within
-     ``lock_radius`` of p (horizontal distance of the peer's position or target), or
-   * has a lower index (UAV1 < UAV2 < UAV3) and a target within ``lock_radius`` of p.
+1. **Layers.**  Every transfer (stack <-> wall, wait positions, home) is flown level at z_i; the
+   layers are 1 m = c apart, so level transfers never conflict with each other.
+2. **Vertical altitude changes.**  A transfer changes altitude only vertically: a climb at its
+   start point, a descent at its end point (:func:`transfer_legs`).  A diagonal climb sweeps a
+   lower layer over a long distance (ROS trial seed 31: uav3 climbed from channel 2 through the
+   4 m layer into uav2).
+3. **Claims.**  A live, not landed peer P at altitude z with layer z_P claims a vertical band over
+   the discs of radius R around its position (and, while it works, its target) (:func:`claim`):
+   working (a grasping/placing state after its area lock, ``WORKING``): [0, max(z_P, W, z)] (all
+   it sweeps until it is back on its layer); off its layer by more than m (climbing, descending,
+   taking off): [min(z, z_P), max(z, z_P)]; on its layer: [z, z].
+4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
+   [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
+5. **Level legs** (:func:`path_blockers`): before and during a level leg at z_i, a UAV holds
+   (hovers where it is) while the rest of the leg comes within R + H of a claim whose band is
+   within c of z_i, unless the leg leads away from it (never nearer than the UAV already is).
+   H covers a relay period, a decision period and the braking distance at transfer speed.
+6. **Area locks** (:func:`lock_blockers`).  Before leaving its layer to grasp or to place at its
+   target p (published before the flight there, ``mission/target``), a UAV waits while a peer
+   (a) is working or off its layer with its position or target within R of p, or (b) has a lower
+   index (UAV1 < UAV2 < UAV3) and a target within R of p, or (c) claims a band within c of this
+   UAV's working band [0, max(z_i, W)] within R of p (rule 4 for the whole descent: e.g. uav2
+   hovering at 4.0 m while uav1 would place at 3.5 m under it, trial_short seed 5).
+7. **Waiting out of the way** (:func:`clear_point`).  The wait position beside the channel is on
+   the side whose distance from the other UAVs' channels is at least R (at the W joint the UAV's
+   own side can be right above the neighbouring channel: trial_short seed 5); while the area
+   lock is refused, a UAV that stands within R + H of a blocker's position or target in a layer
+   within c of the blocker's working band moves (a level leg, rule 5) to a point R + H clear of
+   them, so it never stands in the column the lock holder will sweep.
 
-   * (2b) is below this UAV's transit altitude (by more than ``low_margin``) within
-     ``lock_radius`` of p, even at its own transit altitude: the descent would cross its layer.
-
-   A lower-index UAV thus wins a tie; a higher-index UAV that is already low keeps its area until
-   it climbs back.  Rule 2b only ever makes a UAV wait for a peer below it, so it adds no cycle.  No deadlock: the lower index only waits for a peer that is already low, which
-   climbs back without waiting for anyone.  Waiting longer than ``lock_timeout`` fails the attempt
-   softly (the next brick is tried).  Dead peers (no heartbeat) and landed peers are ignored.
+No deadlock (waits end anyway after ``lock_timeout`` with a soft failure, but they do not form
+cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
+working UAV (the lock holder) waits only for peers in its own column; waiters of rule 6 have moved
+out of it (rule 7), level legs hold R + H outside every claim (rule 5) and a peer in a vertical
+move started only with the column free (rule 4), so nobody the holder waits for waits for the
+holder; it finishes and climbs back.  Rule 6 (b) orders the remaining ties by index (acyclic).
+A level leg waits only for working or off-layer peers, which never wait for a UAV outside their
+column.  Two UAVs that start in the same relay period stop each other where they are (both hover:
+safe) and the one in a level leg can always back away (rule 5 lets a leg lead away).  Dead peers
+(no heartbeat) and landed peers are ignored.
 """
+import math
+
 from .base import dist2
 
+WORKING = frozenset(
+    ['S10_GRASPING/' + s for s in ('ALIGN_GPS', 'DESCEND_GPS', 'REALIGN', 'ALIGN_BRICK',
+                                   'DESCEND_MAGNET', 'ASCEND', 'RECOVER_FAILED',
+                                   'RECOVER_ABANDONED')] +
+    ['S12_PLACING/' + s for s in ('ABOVE_CHANNEL', 'ALIGN', 'DESCEND', 'RELEASE', 'CHECK',
+                                  'DISCARD')])
 
-def lock_blockers(me_index, target, peers, transit_altitudes, radius, low_margin, my_altitude=None):
-    """Names of the peers that keep this UAV (index ``me_index``) from working low at ``target``.
 
-    :param target: (x, y[, z]) [m] world
-    :param peers: {name: port.Peer}
-    :param transit_altitudes: {name: (index, transit altitude [m])} of every team member
-    :param my_altitude: [m] this UAV's transit altitude: a peer within ``radius`` of the target
-        below it (by more than ``low_margin``) blocks too, even at its own transit altitude, since
-        the descent would cross its layer (rule 2b: in a simulated trial uav2 descended onto uav1
-        passing at 3 m under it)
-    """
+class Team:
+    """The team rules' parameters: ``layers`` {name: (index, transit altitude [m])}; radius R,
+    clearance c, margin m, hold H [m]; work_top W [m] (the place height)."""
+
+    def __init__(self, layers, radius, clearance, margin, hold, work_top):
+        self.layers = dict(layers)
+        self.radius, self.clearance, self.margin = float(radius), float(clearance), float(margin)
+        self.hold, self.work_top = float(hold), float(work_top)
+
+
+def working(state):
+    return state in WORKING
+
+
+def claim(peer, team):
+    """(centres [(x, y)], lo, hi) [m] of the space a peer holds (rule 3), or None (dead, landed,
+    nothing known)."""
+    if not peer.alive or peer.landed:
+        return None
+    layer = team.layers.get(peer.name, (None, None))[1]
+    pos, tgt = peer.position, peer.target
+    if working(peer.state):
+        centres = [p[:2] for p in (pos, tgt) if p is not None]
+        if not centres:
+            return None
+        z = pos[2] if pos is not None else 0.0
+        return centres, 0.0, max(layer or 0.0, team.work_top, z)
+    if pos is None:
+        return None
+    z = float(pos[2])
+    if layer is not None and abs(z - layer) > team.margin:
+        return [pos[:2]], min(z, layer), max(z, layer)
+    return [pos[:2]], z, z
+
+
+def _band_conflict(lo, hi, a, b, c):
+    """The band [lo, hi] comes within c of [a, b] (strict: layers exactly c apart are fine)."""
+    return a < hi + c - 1e-9 and b > lo - c + 1e-9
+
+
+def column_blockers(q, a, b, peers, team):
+    """Peers whose claim is within R of q (x, y) with a band within c of [a, b] [m] (rule 4)."""
     out = []
+    lo_q, hi_q = min(a, b), max(a, b)
     for name in sorted(peers):
-        peer = peers[name]
-        if not peer.alive or peer.landed or name not in transit_altitudes:
+        cl = claim(peers[name], team)
+        if cl is None:
             continue
-        idx, alt = transit_altitudes[name]
-        low = peer.position is not None and peer.position[2] < alt - low_margin
-        if my_altitude is not None and peer.position is not None:
-            low = low or peer.position[2] < my_altitude - low_margin
-        near_pos = peer.position is not None and dist2(peer.position, target) < radius
-        near_tgt = peer.target is not None and dist2(peer.target, target) < radius
-        if low and (near_pos or near_tgt):
-            out.append(name)
-        elif idx < me_index and near_tgt:
+        centres, lo, hi = cl
+        if _band_conflict(lo, hi, lo_q, hi_q, team.clearance) and \
+                any(dist2(ct, q) < team.radius for ct in centres):
             out.append(name)
     return out
+
+
+def seg_dist(p, a, b):
+    """Horizontal distance [m] of point p from the segment a-b."""
+    ax, ay, bx, by = a[0], a[1], b[0], b[1]
+    dx, dy = bx - ax, by - ay
+    n = dx * dx + dy * dy
+    t = 0.0 if n < 1e-12 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / n))
+    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
+
+
+def path_blockers(here, goal, z, peers, team):
+    """Peers that hold a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5): a claim
+    whose band is within c of z and whose centre the rest of the leg passes closer than R + H,
+    unless the leg never comes nearer than the UAV already is (it leads away)."""
+    out = []
+    reach = team.radius + team.hold
+    for name in sorted(peers):
+        cl = claim(peers[name], team)
+        if cl is None:
+            continue
+        centres, lo, hi = cl
+        if not _band_conflict(lo, hi, z, z, team.clearance):
+            continue
+        for ct in centres:
+            d = seg_dist(ct, here, goal)
+            if d < reach and d < dist2(ct, here) - 0.05:
+                out.append(name)
+                break
+    return out
+
+
+def lock_blockers(me_index, target, peers, team, my_band):
+    """Names of the peers that keep this UAV (index ``me_index``) from leaving its layer to work at
+    ``target`` (rule 6); my_band: (lo, hi) [m] this UAV will sweep there."""
+    out = []
+    col = set(column_blockers(target, my_band[0], my_band[1], peers, team))
+    for name in sorted(peers):
+        peer = peers[name]
+        if not peer.alive or peer.landed or name not in team.layers:
+            continue
+        idx, alt = team.layers[name]
+        off = peer.position is not None and abs(peer.position[2] - alt) > team.margin
+        busy = working(peer.state) or off
+        near_pos = peer.position is not None and dist2(peer.position, target) < team.radius
+        near_tgt = peer.target is not None and dist2(peer.target, target) < team.radius
+        if (busy and (near_pos or near_tgt)) or (idx < me_index and near_tgt) or name in col:
+            out.append(name)
+    return out
+
+
+def in_the_way(here, z, blockers, peers, team):
+    """Blocking peers whose position or target lies within R + H of ``here`` and whose working band
+    [0, max(layer, W)] comes within c of this UAV's altitude z: this UAV stands in the column they
+    will sweep (rule 7)."""
+    out = []
+    for name in blockers:
+        peer = peers.get(name)
+        if peer is None or name not in team.layers:
+            continue
+        top = max(team.layers[name][1], team.work_top)
+        if not _band_conflict(0.0, top, z, z, team.clearance):
+            continue
+        pts = [p for p in (peer.position, peer.target) if p is not None]
+        if any(dist2(p, here) < team.radius + team.hold for p in pts):
+            out.append(name)
+    return out
+
+
+def clear_point(place, heading, here, offset, avoid_segments, avoid_points, clearance,
+                extra=(0.0, 1.0, 2.0, 3.0, 4.0)):
+    """(x, y) [m] to wait at beside a place: ``offset`` + e (e in ``extra``) perpendicular to the
+    channel heading [rad], on the side of ``here`` first; the first candidate at least
+    ``clearance`` from every avoided segment ((a, b) pairs) and point, else the candidate farthest
+    from them (rule 7)."""
+    nx, ny = -math.sin(heading), math.cos(heading)
+    own = 1.0 if (here[0] - place[0]) * nx + (here[1] - place[1]) * ny >= 0 else -1.0
+    best, best_d = None, -math.inf
+    for e in extra:
+        for side in (own, -own):
+            p = (place[0] + side * (offset + e) * nx, place[1] + side * (offset + e) * ny)
+            d = min([seg_dist(p, a, b) for a, b in avoid_segments] +
+                    [dist2(p, q) for q in avoid_points] + [math.inf])
+            if d >= clearance:
+                return p
+            if d > best_d + 1e-6:
+                best, best_d = p, d
+    return best
+
+
+def transfer_legs(position, goal, margin, min_move):
+    """Waypoints of a transfer from ``position`` to ``goal`` ((x, y, z) [m]) that changes altitude
+    only vertically (rule 2): a climb at the start point, a descent at the end point.  One leg
+    when the altitude change is within ``margin`` or the horizontal move below ``min_move``."""
+    p, g = tuple(float(v) for v in position), tuple(float(v) for v in goal)
+    if abs(g[2] - p[2]) <= margin or dist2(p, g) < min_move:
+        return [g]
+    if g[2] > p[2]:
+        return [(p[0], p[1], g[2]), g]
+    return [(g[0], g[1], p[2]), g]
 
 
 def finished_channels(peers, team_plan=None):

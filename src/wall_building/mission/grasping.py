@@ -124,12 +124,8 @@ class FlyToGrasp(_GraspState):
         goal = (t.x, t.y, ctx.transit_altitude())
         od = port.odometry()
         heading = t.heading if od is None else closest_axis_heading(t.heading, od.heading)
-        ok, msg = ctx.goto(goal, heading)
-        if not ok:
-            return 'failed'
         ctx.info('S10: %s to grasp %s at (%.2f, %.2f)' % (ctx.item.id, t.colour, t.x, t.y))
-        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), 'failed')
-        return r or 'arrived'
+        return self.transfer(goal, heading) or 'arrived'      # team rules 2, 4, 5
 
 
 class AlignGps(_GraspState):

@@ -45,7 +45,8 @@ SCHEMA = {
               'release_lateral_tolerance': POS,
               'release_settle_timeout': POS, 'release_wait': NONNEG, 'check_timeout': POS,
               'check_frames': COUNT, 'stay_margin': NONNEG},
-    'team': {'lock_radius': POS, 'lock_timeout': POS, 'low_margin': NONNEG},
+    'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
+             'vertical_clearance': POS, 'hold_margin': NONNEG},
 }
 
 
@@ -115,6 +116,11 @@ def validate(d, source='mission parameters'):
     if g.touch_height - g.descend_overshoot < 0.0:
         raise ValueError('%s: grasp.touch_height - grasp.descend_overshoot < 0 (BRICK frame '
                          'references must stay >= 0)' % source)
+    t = out['team']
+    if t.layer_margin >= 0.5 * t.vertical_clearance:
+        raise ValueError('%s: team.layer_margin %.2f must be < half team.vertical_clearance %.2f '
+                         '(a UAV on its layer must not claim the next one)'
+                         % (source, t.layer_margin, t.vertical_clearance))
     return SimpleNamespace(**out)
 
 

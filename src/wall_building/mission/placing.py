@@ -24,6 +24,7 @@ let go at the wait position beside the wall and the UAV goes for a fresh one ('f
 import math
 
 from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2
+from .coordination import clear_point
 from .common_states import AreaLock
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
@@ -75,32 +76,29 @@ class _PlaceState(MissionState):
             len(r.get('heading', ())), len(r.get('distance', ())))
 
     def fly(self, goal, heading, tol=None, watch=True):
-        """goto and wait for arrival; None, 'dropped', 'failed' or PREEMPTED / HARD."""
-        ctx = self.ctx
-        ok, _ = ctx.goto(goal, heading)
-        if not ok:
-            return 'failed'
-        t0, timeout = ctx.port.now(), ctx.flight_timeout(goal)
-        while True:
-            r = self.interrupted()
-            if r:
-                return r
-            if watch and not self.holding():
-                return self.dropped()
-            if ctx.arrived(goal, tol):
-                return None
-            if ctx.port.now() - t0 > timeout:
-                return 'failed'
-            ctx.tick()
+        """A transfer by the team rules (MissionState.transfer); None, 'dropped', 'failed' or
+        PREEMPTED / HARD."""
+        each = (lambda: None if self.holding() else self.dropped()) if watch else None
+        return self.transfer(goal, heading, tol, each)
 
 
-def wait_position(item, uav_xy, offset):
+def other_channels(ctx):
+    """[(start, end)] (x, y) [m] of the mapped channels other than this UAV's (the places the
+    other UAVs work at)."""
+    m = ctx.port.arena_map()
+    own = ctx.item.channel if ctx.item is not None else None
+    out = []
+    for i, ch in enumerate(getattr(m, 'channels', None) or ()):
+        if i != own:
+            out.append((tuple(ch.point(-0.5 * ch.length)), tuple(ch.point(0.5 * ch.length))))
+    return out
+
+
+def wait_position(item, uav_xy, offset, avoid=(), clearance=0.0):
     """(x, y) ``offset`` [m] beside the item's place, perpendicular to the channel, on the side of
-    ``uav_xy``."""
-    c, s = math.cos(item.place_heading), math.sin(item.place_heading)
-    nx, ny = -s, c
-    side = 1.0 if (uav_xy[0] - item.place[0]) * nx + (uav_xy[1] - item.place[1]) * ny >= 0 else -1.0
-    return (item.place[0] + side * offset * nx, item.place[1] + side * offset * ny)
+    ``uav_xy`` unless that side is closer than ``clearance`` to a segment of ``avoid`` (another
+    UAV's channel: coordination rule 7), then the other side, then farther out."""
+    return clear_point(item.place, item.place_heading, uav_xy, offset, avoid, (), clearance)
 
 
 class FlyToWait(_PlaceState):
@@ -112,7 +110,8 @@ class FlyToWait(_PlaceState):
         port, it = ctx.port, ctx.item
         port.set_constraints(ctx.p.grasp.transfer_constraints)
         od = port.odometry()
-        w = wait_position(it, od.position, ctx.p.altitudes.wait_offset)
+        w = wait_position(it, od.position, ctx.p.altitudes.wait_offset, other_channels(ctx),
+                          ctx.p.team.lock_radius)
         ctx.place = {'wait': w}
         ctx.target = (it.place[0], it.place[1], it.place[2])
         goal = (w[0], w[1], ctx.transit_altitude())
@@ -135,8 +134,11 @@ class AboveChannel(_PlaceState):
         od = port.odometry()
         h = closest_axis_heading(it.place_heading, od.heading)
         ctx.place['heading'] = h
-        goal = (it.place[0], it.place[1], ctx.p.altitudes.place_height)
-        return self.fly(goal, h) or 'above'
+        # level on the layer to above the place, then vertically to the place height (rule 2)
+        r = self.fly((it.place[0], it.place[1], ctx.transit_altitude()), h)
+        if r:
+            return r
+        return self.fly((it.place[0], it.place[1], ctx.p.altitudes.place_height), h) or 'above'
 
 
 class AlignPlace(_PlaceState):
