@@ -160,7 +160,8 @@ class AlignPlace(_PlaceState):
             od, s, now = port.odometry(), self.spot(), port.now()
             fresh = s is not None and now - s.stamp < 1.0
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
-            if abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2:
+            turning = abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2
+            if turning:
                 wrong0, t_complete = wrong, now        # still turning: count from the new heading
             elif not fresh and wrong - wrong0 >= pp.turn_after and turns < 2:
                 # the detector measures from the channel's end at this heading: turn around
@@ -173,7 +174,7 @@ class AlignPlace(_PlaceState):
             if fresh and s.complete:
                 t_complete = now
                 goal = (s.position[0], s.position[1], z)
-                if dist2(od.position, goal) < pp.align_tolerance:
+                if dist2(od.position, goal) < pp.align_tolerance and not turning:
                     ctx.place['spot'] = (s.position[0], s.position[1])
                     return 'aligned'
             elif fresh:
