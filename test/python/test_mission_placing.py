@@ -56,7 +56,8 @@ def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
     assert placing_machine(ctx).execute() == 'placed'
     b = port.env.brick(bid)
     assert (b.state, b.channel, b.layer) == ('ON_WALL', ctx.item.channel, 1)
-    assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
+    # at the start end (the plant's spot: 0.01 m after the free wall's border), not the far end
+    assert b.along == pytest.approx(0.5 * ctx.item.length + 0.01, abs=0.08)
 
 
 def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):

@@ -163,10 +163,14 @@ class MissionContext:
 
 
 class MissionState(smach.State):
-    """Base of every mission state: ``outcomes`` + preempted + hard_failure; ``path`` is set by the
-    machine builder; subclasses implement :meth:`run` (not execute)."""
+    """Base of every mission state: ``outcomes`` (default: the class's ``OUTCOMES``) + preempted +
+    hard_failure; ``path`` is set by the machine builder; subclasses implement :meth:`run` (not
+    execute)."""
 
-    def __init__(self, ctx, outcomes):
+    OUTCOMES = ()
+
+    def __init__(self, ctx, outcomes=None):
+        outcomes = self.OUTCOMES if outcomes is None else outcomes
         smach.State.__init__(self, outcomes=list(outcomes) + [PREEMPTED, HARD])
         self.ctx = ctx
         self.path = type(self).__name__
@@ -271,6 +275,16 @@ class MissionState(smach.State):
             if timeout is not None and self.ctx.port.now() - t0 > timeout:
                 return on_timeout
             self.ctx.tick()
+
+
+def add_state(prefix, end, label, state, transitions):
+    """Add ``state`` as ``label`` to the StateMachine being built (inside its ``with``): its path
+    ``prefix/label``, the transitions ``end`` (common to the machine) updated by ``transitions``,
+    only those of outcomes the state has."""
+    state.path = '%s/%s' % (prefix, label)
+    trans = dict(end, **transitions)
+    own = state.get_registered_outcomes()
+    smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
 
 
 def dist2(a, b):

@@ -22,9 +22,10 @@
 * ASCEND: up in the BRICK frame, back to GPS, up to the transit altitude.
 Failures go through RECOVER (magnet off, GPS, transit altitude) and end 'failed' (or 'abandoned').
 """
+import functools
 import math
 
-from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2, wrap
+from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2, wrap
 from .common_states import AreaLock
 from .port import BRICK, DET_GRASP, DET_OFF, GPS
 from .smach_compat import smach
@@ -453,12 +454,7 @@ def grasping_machine(ctx, prefix='S10_GRASPING'):
     """The S10 StateMachine: outcomes grasped, failed, abandoned, hard_failure, preempted."""
     sm = smach.StateMachine(outcomes=['grasped', 'failed', 'abandoned', HARD, PREEMPTED])
     end = {HARD: HARD, PREEMPTED: PREEMPTED}
-
-    def add(label, state, transitions):
-        state.path = '%s/%s' % (prefix, label)
-        trans = dict(end, **transitions)
-        own = state.get_registered_outcomes()
-        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    add = functools.partial(add_state, prefix, end)
     with sm:
         add('FLY_TO_GRASP', FlyToGrasp(ctx), {'arrived': 'AREA_LOCK', 'failed': 'RECOVER_FAILED'})
         add('AREA_LOCK', AreaLock(ctx), {'free': 'ALIGN_GPS', 'failed': 'RECOVER_FAILED'})

@@ -21,9 +21,10 @@ The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failur
 let go at the wait position beside the wall and the UAV goes for a fresh one ('failed'; Sec. 7.2:
 "the held brick is dropped and the UAV continues above the brick area").
 """
+import functools
 import math
 
-from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2
+from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2
 from .coordination import clear_point
 from .common_states import AreaLock
 from .grasping import BRICK_TYPE
@@ -35,6 +36,10 @@ class _PlaceState(MissionState):
     def holding(self):
         g = self.ctx.port.gripper()
         return g is not None and any(g.hall)
+
+    def stopped(self):
+        """PREEMPTED / HARD (interrupted), 'dropped' when the brick is lost, else None."""
+        return self.interrupted() or (None if self.holding() else self.dropped())
 
     def dropped(self):
         """Count and report a brick lost before its release; returns 'dropped'."""
@@ -102,8 +107,7 @@ def wait_position(item, uav_xy, offset, avoid=(), clearance=0.0):
 
 
 class FlyToWait(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['arrived', 'dropped', 'failed'])
+    OUTCOMES = ['arrived', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -122,8 +126,7 @@ class FlyToWait(_PlaceState):
 
 
 class AboveChannel(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['above', 'dropped', 'failed'])
+    OUTCOMES = ['above', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -142,8 +145,7 @@ class AboveChannel(_PlaceState):
 
 
 class AlignPlace(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['aligned', 'dropped', 'failed'])
+    OUTCOMES = ['aligned', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -152,11 +154,9 @@ class AlignPlace(_PlaceState):
         t0 = t_complete = port.now()
         last, turns, wrong0, retries = None, 0, 0, 0
         while True:
-            r = self.interrupted()
+            r = self.stopped()
             if r:
                 return r
-            if not self.holding():
-                return self.dropped()
             od, s, now = port.odometry(), self.spot(), port.now()
             fresh = s is not None and now - s.stamp < 1.0
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
@@ -210,8 +210,7 @@ def along(heading, point, origin):
 
 
 class DescendPlace(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['reached', 'dropped', 'failed'])
+    OUTCOMES = ['reached', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -226,11 +225,9 @@ class DescendPlace(_PlaceState):
         t0 = port.now()
         mean, t_last, t_low = list(spot), port.now(), None
         while True:
-            r = self.interrupted()
+            r = self.stopped()
             if r:
                 return r
-            if not self.holding():
-                return self.dropped()
             s, od, now = self.spot(), port.odometry(), port.now()
             if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
                 t_last = s.stamp
@@ -256,8 +253,7 @@ class DescendPlace(_PlaceState):
 
 
 class Release(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['released'])
+    OUTCOMES = ['released']
 
     def run(self):
         ctx = self.ctx
@@ -277,8 +273,7 @@ class CheckPlace(_PlaceState):
     the same instant, so the GPS frame's drift cancels.  No detection at all (the view is covered
     by bricks, e.g. a long brick) counts as stayed.  Then up to ``place_height``."""
 
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['placed', 'bad_place'])
+    OUTCOMES = ['placed', 'bad_place']
 
     def run(self):
         ctx = self.ctx
@@ -329,8 +324,7 @@ class Discard(_PlaceState):
     """A placing failure with the brick still held: let it go at the wait position beside the
     wall (not over the channel), report the brick to be planned again."""
 
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['failed'])
+    OUTCOMES = ['failed']
 
     def run(self):
         ctx = self.ctx
@@ -355,12 +349,7 @@ def placing_machine(ctx, prefix='S12_PLACING'):
     preempted."""
     sm = smach.StateMachine(outcomes=['placed', 'dropped', 'bad_place', 'failed', HARD, PREEMPTED])
     end = {HARD: HARD, PREEMPTED: PREEMPTED, 'dropped': 'dropped', 'failed': 'DISCARD'}
-
-    def add(label, state, transitions):
-        state.path = '%s/%s' % (prefix, label)
-        trans = dict(end, **transitions)
-        own = state.get_registered_outcomes()
-        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    add = functools.partial(add_state, prefix, end)
     with sm:
         add('FLY_TO_WAIT', FlyToWait(ctx), {'arrived': 'AREA_LOCK'})
         add('AREA_LOCK', AreaLock(ctx), {'free': 'ABOVE_CHANNEL'})
