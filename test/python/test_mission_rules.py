@@ -66,6 +66,18 @@ def test_a_peer_placing_above_its_own_layer_is_working():
     assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, peers, TEAM) == []
 
 
+def test_a_grasping_peer_claims_its_column_up_to_its_own_layer_only():
+    # a grasp never rises above the grasper's layer: uav2 (4 m) may pass over uav1 grasping, uav1
+    # (3 m) may not pass over uav2 grasping (uav2 climbs back through 3 m)
+    g1 = {'uav1': Peer('uav1', True, position=(20.0, 30.0, 1.5), target=(20.0, 30.0, 0.0),
+                       state='S10_GRASPING/ALIGN_GPS')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, g1, TEAM) == []
+    g2 = {'uav2': Peer('uav2', True, position=(20.0, 30.0, 1.5), target=(20.0, 30.0, 0.0),
+                       state='S10_GRASPING/ALIGN_GPS')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 3.0, g2, TEAM) == ['uav2']
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, g2, TEAM) == []
+
+
 def test_a_lower_index_peer_with_a_target_nearby_wins_the_tie():
     peers = {'uav1': Peer('uav1', True, position=(2.0, 20.0, 3.0), target=(10.5, 20.0, 0.0))}
     assert lock_blockers(1, (10.0, 20.0), peers, TEAM, (0.0, 4.0)) == ['uav1']

@@ -114,15 +114,10 @@ class TestTrialShort(unittest.TestCase):
         self.assertEqual(pattern_order_violations(rep), [])
 
     def test_1b_no_collision_and_no_crash_with_the_mission(self):
+        # the team separation rules (mission/coordination.py): seed 5 had uav1 placing at 3.5 m
+        # under uav2 hovering at 4.0 m at the W joint (t = 162 s) before them
         self.assertIsNotNone(self.report, 'the first trial wrote no report')
         ev = self.report['events']
-        if HAS_MISSION and not os.environ.get('WB_EXPECT_SAFE'):
-            why = ('known defect (issue 7): the UAVs can still collide where channels meet (seed 5: '
-                   'uav1 placing at 3.5 m under uav2 at 4.0 m at the W joint); this run had %d '
-                   'collisions, %d crashes; set WB_EXPECT_SAFE=1 to check it'
-                   % (ev['collisions'], ev['crashes']))
-            print('SKIP no collision: ' + why, flush=True)
-            self.skipTest(why)
         for k in ('collisions', 'crashes'):
             self.assertEqual(ev[k], 0, ev)
 

@@ -1,6 +1,6 @@
 """States used by both sub-machines (ROS-free): the area lock of coordination.py."""
 from .base import MissionState
-from .coordination import clear_point, in_the_way, lock_blockers
+from .coordination import clear_point, in_the_way, lock_blockers, work_top
 
 
 class AreaLock(MissionState):
@@ -18,7 +18,7 @@ class AreaLock(MissionState):
             return 'free'
         rules = ctx.team_rules()
         z = ctx.transit_altitude()
-        band = (0.0, max(z, ctx.p.altitudes.place_height))
+        band = (0.0, work_top(self.path, z, rules))                # rule 6 (c)
         t0 = ctx.port.now()
         shown, aside = None, None
         while True:

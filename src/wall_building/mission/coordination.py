@@ -17,8 +17,9 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    4 m layer into uav2).
 3. **Claims.**  A live, not landed peer P at altitude z with layer z_P claims a vertical band over
    the discs of radius R around its position (and, while it works, its target) (:func:`claim`):
-   working (a grasping/placing state after its area lock, ``WORKING``): [0, max(z_P, W, z)] (all
-   it sweeps until it is back on its layer); off its layer by more than m (climbing, descending,
+   working (a grasping/placing state after its area lock, ``WORKING``): [0, max(top, z)] with
+   top = z_P when grasping, max(z_P, W) when placing (all it sweeps until it is back on its
+   layer; :func:`work_top`); off its layer by more than m (climbing, descending,
    taking off): [min(z, z_P), max(z, z_P)]; on its layer: [z, z].
 4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
@@ -31,12 +32,13 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    (a) is working or off its layer with its position or target within R of p, or (b) has a lower
    index (UAV1 < UAV2 < UAV3) and a target within R of p, or (c) claims a band within c of this
    UAV's working band [0, max(z_i, W)] within R of p (rule 4 for the whole descent: e.g. uav2
-   hovering at 4.0 m while uav1 would place at 3.5 m under it, trial_short seed 5).
+   hovering at 4.0 m while uav1 would place at 3.5 m under it, trial_short seed 5); the working
+   band is [0, z_i] for a grasp, [0, max(z_i, W)] for a placing.
 7. **Waiting out of the way** (:func:`clear_point`).  The wait position beside the channel is on
    the side whose distance from the other UAVs' channels is at least R (at the W joint the UAV's
    own side can be right above the neighbouring channel: trial_short seed 5); while the area
    lock is refused, a UAV that stands within R + H of a blocker's position or target in a layer
-   within c of the blocker's working band moves (a level leg, rule 5) to a point R + H clear of
+   within c of the blocker's working band (rule 3) moves (a level leg, rule 5) to a point R + H clear of
    them, so it never stands in the column the lock holder will sweep.
 
 No deadlock (waits end anyway after ``lock_timeout`` with a soft failure, but they do not form
@@ -76,6 +78,12 @@ def working(state):
     return state in WORKING
 
 
+def work_top(state, layer, team):
+    """[m] Highest altitude a UAV working in ``state`` sweeps: its layer when grasping (S10 never
+    rises above it), max(layer, W) when placing."""
+    return layer if state.startswith('S10_') else max(layer, team.work_top)
+
+
 def claim(peer, team):
     """(centres [(x, y)], lo, hi) [m] of the space a peer holds (rule 3), or None (dead, landed,
     nothing known)."""
@@ -88,7 +96,7 @@ def claim(peer, team):
         if not centres:
             return None
         z = pos[2] if pos is not None else 0.0
-        return centres, 0.0, max(layer or 0.0, team.work_top, z)
+        return centres, 0.0, max(work_top(peer.state, layer or 0.0, team), z)
     if pos is None:
         return None
     z = float(pos[2])
@@ -175,7 +183,7 @@ def in_the_way(here, z, blockers, peers, team):
         peer = peers.get(name)
         if peer is None or name not in team.layers:
             continue
-        top = max(team.layers[name][1], team.work_top)
+        top = work_top(peer.state, team.layers[name][1], team)
         if not _band_conflict(0.0, top, z, z, team.clearance):
             continue
         pts = [p for p in (peer.position, peer.target) if p is not None]
