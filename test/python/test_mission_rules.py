@@ -152,3 +152,27 @@ def test_finished_channels_include_those_of_gone_peers():
         uavs = {'uav1': Plan(0), 'uav2': Plan(1), 'uav3': Plan(2)}
     peers = {'uav1': Peer('uav1', True, finished_channels=(0,)), 'uav3': Peer('uav3', False)}
     assert finished_channels(peers, Team()) == {0, 2}
+
+
+def test_two_uavs_waiting_in_each_others_columns_resolve_without_deadlock():
+    # the W joint: uav1 wants to place at a, uav2 at b 0.4 m away; each waits on its layer within
+    # R of the other's place: both locks refused (a cycle), both stand in the other's column
+    a, b = (20.0, 30.0, 1.8), (20.3, 30.3, 1.8)
+    p1 = Peer('uav1', True, position=(18.0, 28.0, 3.0), target=a, state='S12_PLACING/AREA_LOCK')
+    p2 = Peer('uav2', True, position=(22.0, 31.5, 4.0), target=b, state='S12_PLACING/AREA_LOCK')
+    band1, band2 = (0.0, 3.5), (0.0, 4.0)
+    assert lock_blockers(0, a, {'uav2': p2}, TEAM, band1) == ['uav2']
+    assert lock_blockers(1, b, {'uav1': p1}, TEAM, band2) == ['uav1']
+    assert in_the_way(p1.position, 3.0, ['uav2'], {'uav2': p2}, TEAM) == ['uav2']
+    assert in_the_way(p2.position, 4.0, ['uav1'], {'uav1': p1}, TEAM) == ['uav1']
+    # rule 7: both step aside, R + H clear of the other's position and target
+    clear = TEAM.radius + TEAM.hold
+    w1 = clear_point(a, 0.0, p1.position, 3.0, [], [p2.position, p2.target], clear)
+    w2 = clear_point(b, 0.0, p2.position, 3.0, [], [p1.position, p1.target], clear)
+    p1 = Peer('uav1', True, position=(w1[0], w1[1], 3.0), target=a, state=p1.state)
+    p2 = Peer('uav2', True, position=(w2[0], w2[1], 4.0), target=b, state=p2.state)
+    # the cycle is gone: uav1 (lower index) may work, uav2 waits for it only (rule 6 b)
+    assert lock_blockers(0, a, {'uav2': p2}, TEAM, band1) == []
+    assert lock_blockers(1, b, {'uav1': p1}, TEAM, band2) == ['uav1']
+    # and uav1 working does not wait for uav2 standing aside: its column is free
+    assert column_blockers(a, 1.8, 3.5, {'uav2': p2}, TEAM) == []
