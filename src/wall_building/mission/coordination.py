@@ -38,8 +38,8 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    the side whose distance from the other UAVs' channels is at least R (at the W joint the UAV's
    own side can be right above the neighbouring channel: trial_short seed 5); while the area
    lock is refused, a UAV that stands within R + H of a blocker's position or target in a layer
-   within c of the blocker's working band (rule 3) moves (a level leg, rule 5) to a point R + H clear of
-   them, so it never stands in the column the lock holder will sweep.
+   within c of the blocker's working band (rule 3) moves (a level leg, rule 5) to a point R + H
+   clear of them, so it never stands in the column the lock holder will sweep.
 
 No deadlock (waits end anyway after ``lock_timeout`` with a soft failure, but they do not form
 cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
