@@ -146,3 +146,7 @@ team:                        # sharing the arena (mission/coordination.py, docs/
   hold_margin: 1.0           # [m] H: a level leg holds this far outside a claimed column: one relay
                              # + one decision period (~0.2 s) at the 2-3 m/s transfer speed plus
                              # the ~0.5 m braking distance of the medium constraints; chosen
+  hold_timeout: 180.0        # [s] a transfer held by the rules longer than this fails (a grasp is
+                             # retried, a held brick let go beside the wall): longer than
+                             # lock_timeout, since the peers it waits for finish their attempt and
+                             # leave (no cycle, coordination.py); only a stuck peer gets here; chosen

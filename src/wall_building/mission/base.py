@@ -198,7 +198,7 @@ class MissionState(smach.State):
     def transfer(self, goal, heading, tol=None, each=None):
         """Fly to ``goal`` by the team rules 2, 4 and 5 (coordination.py): altitude changed only
         vertically (climb at the start, descent at the end); before and during each leg the UAV
-        hovers where it is while a peer blocks it (at most team.lock_timeout in all).  ``each()``
+        hovers where it is while a peer blocks it (at most team.hold_timeout in all).  ``each()``
         is called every tick and may return an outcome that ends the flight (e.g. 'dropped').
         None on arrival; 'failed' (refused, blocked too long, flight timeout), PREEMPTED / HARD."""
         from .coordination import transfer_legs
@@ -247,7 +247,7 @@ class MissionState(smach.State):
                         od.position[0], od.position[1], od.position[2], ', '.join(who),
                         'vertical' if vertical else 'level'))
                     shown = who
-                if held[0] > ctx.p.team.lock_timeout:
+                if held[0] > ctx.p.team.hold_timeout:
                     ctx.warn('transfer blocked for %.0f s by %s' % (held[0], ', '.join(who)))
                     return 'failed'
             else:

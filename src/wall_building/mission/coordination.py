@@ -41,8 +41,8 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    within c of the blocker's working band (rule 3) moves (a level leg, rule 5) to a point R + H
    clear of them, so it never stands in the column the lock holder will sweep.
 
-No deadlock (waits end anyway after ``lock_timeout`` with a soft failure, but they do not form
-cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
+No deadlock (waits end anyway after ``lock_timeout`` / ``hold_timeout`` with a soft failure,
+but they do not form cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
 working UAV (the lock holder) waits only for peers in its own column; waiters of rule 6 have moved
 out of it (rule 7), level legs hold R + H outside every claim (rule 5) and a peer in a vertical
 move started only with the column free (rule 4), so nobody the holder waits for waits for the

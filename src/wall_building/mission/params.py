@@ -46,7 +46,7 @@ SCHEMA = {
               'release_settle_timeout': POS, 'release_wait': NONNEG, 'check_timeout': POS,
               'check_frames': COUNT, 'stay_margin': NONNEG},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
-             'vertical_clearance': POS, 'hold_margin': NONNEG},
+             'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS},
 }
 
 
