@@ -56,7 +56,8 @@ def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
     assert placing_machine(ctx).execute() == 'placed'
     b = port.env.brick(bid)
     assert (b.state, b.channel, b.layer) == ('ON_WALL', ctx.item.channel, 1)
-    assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
+    # at the start end (the plant's spot: 0.01 m after the free wall's border), not the far end
+    assert b.along == pytest.approx(0.5 * ctx.item.length + 0.01, abs=0.08)
 
 
 def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):
@@ -152,3 +153,19 @@ def test_no_brick_is_released_over_the_channel_without_a_confirmed_spot(arena):
     assert math.hypot(b.box.cx - ctx.item.place[0], b.box.cy - ctx.item.place[1]) > 1.0
     assert ctx.plan_state.status[ctx.item.id] != PLACED
     assert ch.index == ctx.item.channel
+
+
+def test_slot_0_of_channel_1_at_the_w_joint_is_placed_not_bounced(arena):
+    # uav2's first brick lies at the W joint, within channel 0's end rectangle too: the sim gave
+    # it to channel 0 (first in index order), which threw it off as 'too wide across the mouth'
+    # whenever its centre was on channel 0's side ("free wall under the UAV", 5 bounces in a row)
+    port = SimPort(arena, 'uav2', seed=2, names=['uav1', 'uav2', 'uav3'], time_limit=300.0)
+    ctx = with_plan(make_context(port))
+    assert (ctx.item.channel, ctx.item.slot) == (1, 0)
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    assert placing_machine(ctx).execute() == 'placed'
+    b = port.env.brick(bid)
+    assert (b.state, b.channel, b.layer) == ('ON_WALL', 1, 1)
+    assert not [e for e in port.world.events if e.kind == 'BRICK_BOUNCED']

@@ -25,9 +25,10 @@ and DESCEND_MAGNET servo in the GPS frame on the detected brick position (as aft
 BRICK frame, docs/mission.md "Close range").
 Failures go through RECOVER (magnet off, GPS, transit altitude) and end 'failed' (or 'abandoned').
 """
+import functools
 import math
 
-from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2, wrap
+from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2, wrap
 from .common_states import AreaLock
 from .port import BRICK, DET_GRASP, DET_OFF, GPS
 from .smach_compat import smach
@@ -130,14 +131,10 @@ class FlyToGrasp(_GraspState):
         goal = (t.x, t.y, ctx.transit_altitude())
         od = port.odometry()
         heading = t.heading if od is None else closest_axis_heading(t.heading, od.heading)
-        ok, msg = ctx.goto(goal, heading)
-        if not ok:
-            return 'failed'
         ctx.info('S10: %s to grasp %s at (%.2f, %.2f)%s' % (
             ctx.item.id, t.colour, t.x, t.y,
             '' if p.grasp.brick_estimator else ' (GPS-only: no BRICK estimator)'))
-        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), 'failed')
-        return r or 'arrived'
+        return self.transfer(goal, heading) or 'arrived'      # team rules 2, 4, 5
 
 
 class AlignGps(_GraspState):
@@ -484,12 +481,7 @@ def grasping_machine(ctx, prefix='S10_GRASPING'):
     """The S10 StateMachine: outcomes grasped, failed, abandoned, hard_failure, preempted."""
     sm = smach.StateMachine(outcomes=['grasped', 'failed', 'abandoned', HARD, PREEMPTED])
     end = {HARD: HARD, PREEMPTED: PREEMPTED}
-
-    def add(label, state, transitions):
-        state.path = '%s/%s' % (prefix, label)
-        trans = dict(end, **transitions)
-        own = state.get_registered_outcomes()
-        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    add = functools.partial(add_state, prefix, end)
     with sm:
         add('FLY_TO_GRASP', FlyToGrasp(ctx), {'arrived': 'AREA_LOCK', 'failed': 'RECOVER_FAILED'})
         add('AREA_LOCK', AreaLock(ctx), {'free': 'ALIGN_GPS', 'failed': 'RECOVER_FAILED'})

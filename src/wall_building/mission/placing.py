@@ -21,9 +21,11 @@ The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failur
 let go at the wait position beside the wall and the UAV goes for a fresh one ('failed'; Sec. 7.2:
 "the held brick is dropped and the UAV continues above the brick area").
 """
+import functools
 import math
 
-from .base import HARD, PREEMPTED, MissionState, closest_axis_heading, dist2
+from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2
+from .coordination import clear_point
 from .common_states import AreaLock
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
@@ -34,6 +36,10 @@ class _PlaceState(MissionState):
     def holding(self):
         g = self.ctx.port.gripper()
         return g is not None and any(g.hall)
+
+    def stopped(self):
+        """PREEMPTED / HARD (interrupted), 'dropped' when the brick is lost, else None."""
+        return self.interrupted() or (None if self.holding() else self.dropped())
 
     def dropped(self):
         """Count and report a brick lost before its release; returns 'dropped'."""
@@ -75,44 +81,41 @@ class _PlaceState(MissionState):
             len(r.get('heading', ())), len(r.get('distance', ())))
 
     def fly(self, goal, heading, tol=None, watch=True):
-        """goto and wait for arrival; None, 'dropped', 'failed' or PREEMPTED / HARD."""
-        ctx = self.ctx
-        ok, _ = ctx.goto(goal, heading)
-        if not ok:
-            return 'failed'
-        t0, timeout = ctx.port.now(), ctx.flight_timeout(goal)
-        while True:
-            r = self.interrupted()
-            if r:
-                return r
-            if watch and not self.holding():
-                return self.dropped()
-            if ctx.arrived(goal, tol):
-                return None
-            if ctx.port.now() - t0 > timeout:
-                return 'failed'
-            ctx.tick()
+        """A transfer by the team rules (MissionState.transfer); None, 'dropped', 'failed' or
+        PREEMPTED / HARD."""
+        each = (lambda: None if self.holding() else self.dropped()) if watch else None
+        return self.transfer(goal, heading, tol, each)
 
 
-def wait_position(item, uav_xy, offset):
+def other_channels(ctx):
+    """[(start, end)] (x, y) [m] of the mapped channels other than this UAV's (the places the
+    other UAVs work at)."""
+    m = ctx.port.arena_map()
+    own = ctx.item.channel if ctx.item is not None else None
+    out = []
+    for i, ch in enumerate(getattr(m, 'channels', None) or ()):
+        if i != own:
+            out.append((tuple(ch.point(-0.5 * ch.length)), tuple(ch.point(0.5 * ch.length))))
+    return out
+
+
+def wait_position(item, uav_xy, offset, avoid=(), clearance=0.0):
     """(x, y) ``offset`` [m] beside the item's place, perpendicular to the channel, on the side of
-    ``uav_xy``."""
-    c, s = math.cos(item.place_heading), math.sin(item.place_heading)
-    nx, ny = -s, c
-    side = 1.0 if (uav_xy[0] - item.place[0]) * nx + (uav_xy[1] - item.place[1]) * ny >= 0 else -1.0
-    return (item.place[0] + side * offset * nx, item.place[1] + side * offset * ny)
+    ``uav_xy`` unless that side is closer than ``clearance`` to a segment of ``avoid`` (another
+    UAV's channel: coordination rule 7), then the other side, then farther out."""
+    return clear_point(item.place, item.place_heading, uav_xy, offset, avoid, (), clearance)
 
 
 class FlyToWait(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['arrived', 'dropped', 'failed'])
+    OUTCOMES = ['arrived', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
         port, it = ctx.port, ctx.item
         port.set_constraints(ctx.p.grasp.transfer_constraints)
         od = port.odometry()
-        w = wait_position(it, od.position, ctx.p.altitudes.wait_offset)
+        w = wait_position(it, od.position, ctx.p.altitudes.wait_offset, other_channels(ctx),
+                          ctx.p.team.lock_radius)
         ctx.place = {'wait': w}
         ctx.target = (it.place[0], it.place[1], it.place[2])
         goal = (w[0], w[1], ctx.transit_altitude())
@@ -123,8 +126,7 @@ class FlyToWait(_PlaceState):
 
 
 class AboveChannel(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['above', 'dropped', 'failed'])
+    OUTCOMES = ['above', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -135,13 +137,15 @@ class AboveChannel(_PlaceState):
         od = port.odometry()
         h = closest_axis_heading(it.place_heading, od.heading)
         ctx.place['heading'] = h
-        goal = (it.place[0], it.place[1], ctx.p.altitudes.place_height)
-        return self.fly(goal, h) or 'above'
+        # level on the layer to above the place, then vertically to the place height (rule 2)
+        r = self.fly((it.place[0], it.place[1], ctx.transit_altitude()), h)
+        if r:
+            return r
+        return self.fly((it.place[0], it.place[1], ctx.p.altitudes.place_height), h) or 'above'
 
 
 class AlignPlace(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['aligned', 'dropped', 'failed'])
+    OUTCOMES = ['aligned', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -150,15 +154,14 @@ class AlignPlace(_PlaceState):
         t0 = t_complete = port.now()
         last, turns, wrong0, retries = None, 0, 0, 0
         while True:
-            r = self.interrupted()
+            r = self.stopped()
             if r:
                 return r
-            if not self.holding():
-                return self.dropped()
             od, s, now = port.odometry(), self.spot(), port.now()
             fresh = s is not None and now - s.stamp < 1.0
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
-            if abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2:
+            turning = abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2
+            if turning:
                 wrong0, t_complete = wrong, now        # still turning: count from the new heading
             elif not fresh and wrong - wrong0 >= pp.turn_after and turns < 2:
                 # the detector measures from the channel's end at this heading: turn around
@@ -171,7 +174,7 @@ class AlignPlace(_PlaceState):
             if fresh and s.complete:
                 t_complete = now
                 goal = (s.position[0], s.position[1], z)
-                if dist2(od.position, goal) < pp.align_tolerance:
+                if dist2(od.position, goal) < pp.align_tolerance and not turning:
                     ctx.place['spot'] = (s.position[0], s.position[1])
                     return 'aligned'
             elif fresh:
@@ -207,8 +210,7 @@ def along(heading, point, origin):
 
 
 class DescendPlace(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['reached', 'dropped', 'failed'])
+    OUTCOMES = ['reached', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -223,11 +225,9 @@ class DescendPlace(_PlaceState):
         t0 = port.now()
         mean, t_last, t_low = list(spot), port.now(), None
         while True:
-            r = self.interrupted()
+            r = self.stopped()
             if r:
                 return r
-            if not self.holding():
-                return self.dropped()
             s, od, now = self.spot(), port.odometry(), port.now()
             if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
                 t_last = s.stamp
@@ -253,8 +253,7 @@ class DescendPlace(_PlaceState):
 
 
 class Release(_PlaceState):
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['released'])
+    OUTCOMES = ['released']
 
     def run(self):
         ctx = self.ctx
@@ -274,8 +273,7 @@ class CheckPlace(_PlaceState):
     the same instant, so the GPS frame's drift cancels.  No detection at all (the view is covered
     by bricks, e.g. a long brick) counts as stayed.  Then up to ``place_height``."""
 
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['placed', 'bad_place'])
+    OUTCOMES = ['placed', 'bad_place']
 
     def run(self):
         ctx = self.ctx
@@ -326,8 +324,7 @@ class Discard(_PlaceState):
     """A placing failure with the brick still held: let it go at the wait position beside the
     wall (not over the channel), report the brick to be planned again."""
 
-    def __init__(self, ctx):
-        MissionState.__init__(self, ctx, ['failed'])
+    OUTCOMES = ['failed']
 
     def run(self):
         ctx = self.ctx
@@ -352,12 +349,7 @@ def placing_machine(ctx, prefix='S12_PLACING'):
     preempted."""
     sm = smach.StateMachine(outcomes=['placed', 'dropped', 'bad_place', 'failed', HARD, PREEMPTED])
     end = {HARD: HARD, PREEMPTED: PREEMPTED, 'dropped': 'dropped', 'failed': 'DISCARD'}
-
-    def add(label, state, transitions):
-        state.path = '%s/%s' % (prefix, label)
-        trans = dict(end, **transitions)
-        own = state.get_registered_outcomes()
-        smach.StateMachine.add(label, state, transitions={k: v for k, v in trans.items() if k in own})
+    add = functools.partial(add_state, prefix, end)
     with sm:
         add('FLY_TO_WAIT', FlyToWait(ctx), {'arrived': 'AREA_LOCK'})
         add('AREA_LOCK', AreaLock(ctx), {'free': 'ABOVE_CHANNEL'})
