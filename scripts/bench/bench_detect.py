@@ -143,10 +143,12 @@ def main():
     static = static_lines(arena)
     vs = [v for v in views(arena, args.quick) if v[0].startswith(args.only)]
     out_text = []
-    for label, mode, colour, layer, carried, rep, extra, uav_line, _ in vs:
+    for label, mode, colour, layer, carried, rep, extra, uav_line, gt in vs:
+        # PLACE: the mapped channel direction, as the mission sends it (SetDetectorMode.heading)
+        hint = ' %r' % gt[1] if mode == 'place' else ''
         with tempfile.NamedTemporaryFile('w', suffix='.scene', delete=False) as f:
-            f.write('\n'.join(static + extra + [uav_line, 'view %s uav1 %s %d %d %d %d' % (
-                label, mode, colour, layer, carried, rep)]) + '\n')
+            f.write('\n'.join(static + extra + [uav_line, 'view %s uav1 %s %d %d %d %d%s' % (
+                label, mode, colour, layer, carried, rep, hint)]) + '\n')
             path = f.name
         res = subprocess.run(['taskset', '-c', '0', EXE, path], capture_output=True, text=True)
         os.unlink(path)

@@ -1,5 +1,7 @@
 #include "detector_params.h"
 
+#include <cmath>
+
 #include <ros/ros.h>
 
 namespace wall_building
@@ -163,6 +165,8 @@ bool modeFromRequest(const SetDetectorMode::Request& r, vision::ModeRequest& m, 
     message = "GRASP needs colour = a BRICK_* type (1-4), got " + std::to_string(r.colour);
   else if (r.mode == SetDetectorMode::Request::PLACE && (!brick(r.carried) || r.layer < 1 || r.layer > 2 || r.channel > 3))
     message = "PLACE needs carried = a BRICK_* type, layer 1 or 2, channel 0-3";
+  else if (r.mode == SetDetectorMode::Request::PLACE && r.has_heading && !std::isfinite(r.heading))
+    message = "PLACE heading must be finite when has_heading is true";
   else
   {
     m.mode = vision::Mode(r.mode);
@@ -170,6 +174,8 @@ bool modeFromRequest(const SetDetectorMode::Request& r, vision::ModeRequest& m, 
     m.channel = r.channel;
     m.layer = r.layer;
     m.carried = r.carried;
+    m.has_heading = r.mode == SetDetectorMode::Request::PLACE && r.has_heading;
+    m.heading = m.has_heading ? r.heading : 0.0;
     static const char* names[] = { "OFF", "SCAN", "GRASP", "PLACE" };
     message = std::string("mode ") + names[r.mode];
     return true;

@@ -1,5 +1,7 @@
 #include "wall_building/vision/pipeline.h"
 
+#include <cmath>
+
 #include <opencv2/imgproc.hpp>
 
 namespace wall_building
@@ -20,6 +22,14 @@ void Pipeline::setParams(const PipelineParams& p)
 void Pipeline::setMode(const ModeRequest& m)
 {
   const bool changed = m.mode != mode_.mode || m.colour != mode_.colour || m.carried != mode_.carried;
+  // A new place request (another channel, layer or direction): the heading continuity restarts.
+  if (changed || m.channel != mode_.channel || m.layer != mode_.layer || m.has_heading != mode_.has_heading ||
+      m.heading != mode_.heading)
+  {
+    place_ctx_ = PlaceContext();
+    place_ctx_.has_heading = m.has_heading && std::isfinite(m.heading);
+    place_ctx_.heading = place_ctx_.has_heading ? m.heading : 0.0;
+  }
   mode_ = m;
   if (changed)
   {
@@ -64,8 +74,13 @@ DepthResult Pipeline::processDepth(const cv::Mat& depth, const Eigen::Isometry3d
       last_depth_t_ = t;
       break;
     case Mode::PLACE:
-      r.place = detectPlace(geo_, frame_, p_.place, mode_.layer, brickLength(mode_.carried), bin_out);
+      r.place = detectPlace(geo_, frame_, p_.place, mode_.layer, brickLength(mode_.carried), bin_out, &place_ctx_);
       r.place_valid = r.place.spot;
+      if (r.place.wall)
+      {
+        place_ctx_.has_previous = true;
+        place_ctx_.previous = r.place.heading;
+      }
       break;
     default:
       break;

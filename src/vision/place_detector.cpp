@@ -21,167 +21,322 @@ void PlaceMask::update(const cv::Mat& reduced, double range, int frames)
   ++frames_;
 }
 
+namespace
+{
+/// Per along-channel bin: what the strip's pixels say.
+struct Bin
+{
+  int left = 0, right = 0;  ///< wall pixels in the two outer thirds of the cross-section
+  int centre = 0;           ///< wall pixels in the middle third
+  int free_left = 0, free_right = 0, free = 0;  ///< rays through the strip (its thirds) that reached the ground
+  int crossing = 0;         ///< wall pixels beside the strip: another wall crosses it here
+  /// Part of the channel: wall seen, and each outer third either wall or unseen (masked, invalid);
+  /// a third seen free (a neighbour at the W joint covers only the other one) is not, nor a bin
+  /// crossed by another wall (the neighbour) unless the whole cross-section is seen.
+  bool wall() const
+  {
+    return left + right + centre > 0 && (left > 0 || free_left == 0) && (right > 0 || free_right == 0) &&
+           (crossing == 0 || (left > 0 && right > 0));
+  }
+  std::vector<int> levels;  ///< surface levels of the central pixels (channel floor width)
+  double high_s = -INFINITY;  ///< [m] largest s of a central pixel on the requested layer or above
+};
+
+enum class Occ
+{
+  UNKNOWN,
+  FREE,
+  OCCUPIED
+};
+}  // namespace
+
 PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const PlaceParams& p, int layer, double length,
-                        cv::Mat* binary)
+                        cv::Mat* binary, const PlaceContext* ctx)
 {
   PlaceResult res;
-  if (!f.ground.valid || length <= 0)
+  if (!f.ground.valid || !(length > 0) || layer < 1)
     return res;
   const int W = f.z.cols, H = f.z.rows;
   const float thr = float(f.ground.ground_z + p.above_ground);
   cv::Mat bin = f.z > thr;  // NaN compares false
   cv::morphologyEx(bin, bin, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.close_px, p.close_px)));
   cv::erode(bin, bin, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px, p.erode_px)));
+  bin &= (f.z == f.z);  // the closing must not invent wall where the depth is invalid or masked
   if (binary)
     bin.copyTo(*binary);
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(bin, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  int best = -1;
-  double best_area = 4;  // pixels
-  for (size_t i = 0; i < contours.size(); ++i)
-  {
-    const double a = cv::contourArea(contours[i]);
-    if (a > best_area)
-    {
-      best_area = a;
-      best = int(i);
-    }
-  }
-  if (best < 0)
+  // The surface levels from the wall itself: the ground estimate carries the bias of the 8 x 8
+  // minimum at the ground's range, the wall is nearer.  The lowest surface of the wall (the lower
+  // quantile of its altitudes) is the channel floor or, when layer 1 is full in view, the top of
+  // its bricks: the expected height tells which.
+  std::vector<float> zs;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (bin.at<uint8_t>(y, x))
+        zs.push_back(f.z.at<float>(y, x));
+  if (zs.size() < 5)
     return res;
-  cv::Mat region(H, W, CV_8UC1, cv::Scalar(0));
-  cv::drawContours(region, contours, best, cv::Scalar(255), cv::FILLED);
-  // The carried brick's mask can cut the channel in two: the other pieces on the line of the
-  // largest one belong to the same wall (the channel's left end may lie in one of them).
-  {
-    std::vector<cv::Point> pts;
-    cv::findNonZero(region, pts);
-    cv::Vec4f line;
-    cv::fitLine(pts, line, cv::DIST_L2, 0, 0.01, 0.01);
-    const cv::Point2f d(line[0], line[1]), o(line[2], line[3]);
-    cv::RotatedRect rr = cv::minAreaRect(contours[best]);
-    const double tol = 0.5 * std::min(rr.size.width, rr.size.height) + 1.0;
-    for (size_t i = 0; i < contours.size(); ++i)
-    {
-      if (int(i) == best || cv::contourArea(contours[i]) < 2)
-        continue;
-      const cv::Moments m = cv::moments(contours[i]);
-      if (!(m.m00 > 0))
-        continue;
-      const cv::Point2f r(float(m.m10 / m.m00) - o.x, float(m.m01 / m.m00) - o.y);
-      const bool on = std::abs(d.x * r.y - d.y * r.x) <= tol;
-      if (on)
-        cv::drawContours(region, contours, int(i), cv::Scalar(255), cv::FILLED);
-    }
-  }
-  region &= bin;
-  // World points of the region on the channel floor plane, their heights.
-  double base_z = f.ground.ground_z + p.wall_height + p.layer_height * (layer - 1);
-  struct Px
-  {
-    Eigen::Vector2d xy;
-    float z;
-    bool edge;
-  };
-  std::vector<Px> px;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  const size_t k = size_t(p.floor_quantile * (zs.size() - 1));
+  std::nth_element(zs.begin(), zs.begin() + k, zs.end());
+  const double low = zs[k], floor_expected = f.ground.ground_z + p.wall_height;
+  const int low_level = std::abs(low - (floor_expected + p.layer_height)) < std::abs(low - floor_expected) ? 1 : 0;
+  const double floor0 = low - p.layer_height * low_level;  // channel floor (level 0)
+  const double base_z = floor0 + p.layer_height * (layer - 1);
+  // Wall pixels on the plane of their own surface level; rays that reached the ground, on the
+  // channel floor's plane (nothing stands there at the wall's height).
+  std::vector<Eigen::Vector2d> wall_xy, free_xy;
+  std::vector<int> wall_level;
+  std::vector<uint8_t> wall_edge;
+  // Unseen: invalid or masked depth, grown by what the erosion removed next to it (+1 px).
+  cv::Mat unseen = f.z != f.z;
+  cv::dilate(unseen, unseen, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px + 2, p.erode_px + 2)));
+  const auto invalid = [&](int x, int y) { return x < 0 || y < 0 || x >= W || y >= H || unseen.at<uint8_t>(y, x); };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
     {
-      if (!region.at<uint8_t>(y, x))
+      const float z = f.z.at<float>(y, x);
+      if (std::isnan(z))
         continue;
-      Px q;
-      if (!geo.onPlane(x, y, f.world_T_cam, base_z, q.xy))
-        continue;
-      q.z = f.z.at<float>(y, x);
-      // At the image border or beside removed/invalid pixels the wall may continue unseen.
-      q.edge = x <= 0 || x >= W - 1 || y <= 0 || y >= H - 1 || std::isnan(f.z.at<float>(y, x - 1)) ||
-               std::isnan(f.z.at<float>(y, x + 1));
-      mean += q.xy;
-      px.push_back(q);
+      Eigen::Vector2d xy;
+      if (bin.at<uint8_t>(y, x))
+      {
+        // Tops on their level's plane; side faces (below the channel floor's level, seen beside
+        // the wall from an offset camera) say nothing about the top and are left out.
+        if (z < floor0 - 0.5 * p.layer_height)
+          continue;
+        const int lev = std::min(4, int(std::lround((z - floor0) / p.layer_height)));
+        if (!geo.onPlane(x, y, f.world_T_cam, floor0 + lev * p.layer_height, xy))
+          continue;
+        wall_xy.push_back(xy);
+        wall_level.push_back(lev);
+        // At the image border or beside removed/invalid pixels the wall may continue unseen.
+        wall_edge.push_back(invalid(x - 1, y) || invalid(x + 1, y) || invalid(x, y - 1) || invalid(x, y + 1));
+      }
+      else if (z <= thr && geo.onPlane(x, y, f.world_T_cam, floor0, xy))
+        free_xy.push_back(xy);
     }
-  if (px.size() < 5)
+  if (wall_xy.size() < 5)
     return res;
-  mean /= double(px.size());
-  // The layer base from the wall itself: the ground estimate carries the bias of the 8 x 8
-  // minimum at the ground's range, the wall is nearer.  The lowest surface of the region (its
-  // lower quantile) is the channel floor or, when layer 1 is full, the top of its bricks: the
-  // expected height tells which.
+  // The channel: the strip of the wall's width with the most wall pixels, near the mapped or the
+  // previous direction when known (the W's neighbours meet it at 90 +- 15 deg).
+  const bool narrow = ctx && (ctx->has_heading || ctx->has_previous);
+  const double centre = !ctx ? 0.5 * M_PI : ctx->has_heading ? ctx->heading : ctx->has_previous ? ctx->previous : 0.5 * M_PI;
+  double axis = 0, offset = 0;
+  if (!findStrip(wall_xy, p.wall_width, centre, narrow ? p.search_angle : 0.5 * M_PI, narrow ? 0.01 : 0.02, axis,
+                 offset, &wall_edge))
+    return res;
+  Eigen::Vector2d u(std::cos(axis), std::sin(axis)), n(-u.y(), u.x());
+  // Orientation (place_detector.h): away from the channel's start end.
+  Eigen::Vector2d ref;
+  if (ctx && ctx->has_heading)
+    ref = Eigen::Vector2d(std::cos(ctx->heading), std::sin(ctx->heading));
+  else if (ctx && ctx->has_previous)
+    ref = Eigen::Vector2d(std::cos(ctx->previous), std::sin(ctx->previous));
+  else
   {
-    std::vector<float> zs;
-    zs.reserve(px.size());
-    for (const Px& q : px)
-      if (std::isfinite(q.z))
-        zs.push_back(q.z);
-    if (zs.size() >= 5)
-    {
-      const size_t k = size_t(p.floor_quantile * (zs.size() - 1));
-      std::nth_element(zs.begin(), zs.begin() + k, zs.end());
-      const double low = zs[k], floor1 = f.ground.ground_z + p.wall_height;
-      const int low_layer = std::abs(low - (floor1 + p.layer_height)) < std::abs(low - floor1) ? 2 : 1;
-      base_z = low + p.layer_height * (layer - low_layer);
-    }
+    const Eigen::Vector2d cx = f.world_T_cam.linear().col(0).head<2>(), cy = f.world_T_cam.linear().col(1).head<2>();
+    ref = std::abs(u.dot(cx)) >= std::abs(u.dot(cy)) ? cx : Eigen::Vector2d(-cy);
   }
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Px& q : px)
-    cov += (q.xy - mean) * (q.xy - mean).transpose();
-  double axis = 0.5 * std::atan2(2 * cov(0, 1), cov(0, 0) - cov(1, 1));
-  Eigen::Vector2d u(std::cos(axis), std::sin(axis));
-  // Point the axis to the image's right (the camera's +x seen in the world).
-  const Eigen::Vector2d cam_x = f.world_T_cam.linear().col(0).head<2>();
-  if (u.dot(cam_x) < 0)
+  if (u.dot(ref) < 0)
   {
     u = -u;
-    axis += M_PI;
+    n = -n;
+    offset = -offset;
   }
   res.wall = true;
-  res.heading = wrapPi(axis);
-  double s_min = INFINITY, s_max = -INFINITY;
-  bool left_edge = false;
-  for (const Px& q : px)
+  res.heading = std::atan2(u.y(), u.x());
+  // The strip's pixels in its frame.
+  const double half = 0.5 * p.wall_width, third = p.wall_width / 6.0, centre_half = 0.5 * p.floor_width - 0.02;
+  std::vector<StripPoint> pts;
+  std::vector<double> beside;  // s of wall pixels beside the strip
+  double s_lo = INFINITY, s_hi = -INFINITY;
+  for (size_t i = 0; i < wall_xy.size(); ++i)
   {
-    const double s = u.dot(q.xy - mean);
-    if (s < s_min)
+    StripPoint q;
+    q.l = n.dot(wall_xy[i]) - offset;
+    if (std::abs(q.l) > half + 0.04)
     {
-      s_min = s;
-      left_edge = q.edge;
-    }
-    s_max = std::max(s_max, s);
-  }
-  // The erosion shortened the region by erode_px / 2 reduced pixels at each end.
-  // Footprint of one reduced pixel at the channel [m].
-  const double pix = std::max(0.1, f.world_T_cam.translation().z() - base_z) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
-  const double grow = 0.5 * (p.erode_px - 1) * pix;
-  s_min -= grow;
-  s_max += grow;
-  res.left_end_visible = !left_edge;
-  res.left_end.head<2>() = mean + s_min * u;
-  res.left_end.z() = base_z;
-  // Bins along the channel: free (surface at the layer base) or occupied (a brick on it).
-  const int nb = std::max(1, int(std::ceil((s_max - s_min) / p.bin)));
-  std::vector<int> nfree(nb, 0), nocc(nb, 0);
-  for (const Px& q : px)
-  {
-    const int b = std::min(nb - 1, std::max(0, int((u.dot(q.xy - mean) - s_min) / p.bin)));
-    if (q.z > base_z + p.occupied_margin)
-      ++nocc[b];
-    else
-      ++nfree[b];
-  }
-  // The spot starts after the last occupied bin of the leftmost run of bricks (or at the end).
-  double start = s_min;
-  const double need = length + p.end_gap;
-  int run = 0;
-  for (int b = 0; b < nb; ++b)
-  {
-    if (nocc[b] > nfree[b])
-    {
-      run = 0;
-      start = s_min + (b + 1) * p.bin;
+      if (std::abs(q.l) > half + 0.06 && std::abs(q.l) < half + 0.4)
+        beside.push_back(u.dot(wall_xy[i]));
       continue;
     }
-    ++run;
-    if (run * p.bin >= need)
+    q.s = u.dot(wall_xy[i]);
+    q.level = wall_level[i];
+    q.edge = wall_edge[i];
+    s_lo = std::min(s_lo, q.s);
+    s_hi = std::max(s_hi, q.s);
+    pts.push_back(q);
+  }
+  if (pts.size() < 5)
+    return res;
+  const int nb = int((s_hi - s_lo) / p.bin) + 1;
+  const auto binOf = [&](double s) { return int(std::floor((s - s_lo) / p.bin)); };
+  std::vector<Bin> bins(nb);
+  for (const StripPoint& q : pts)
+  {
+    Bin& b = bins[std::min(nb - 1, binOf(q.s))];
+    if (q.l < -third)
+      ++b.left;
+    else if (q.l > third)
+      ++b.right;
+    else
+      ++b.centre;
+    if (std::abs(q.l) <= centre_half)
+    {
+      b.levels.push_back(q.level);
+      if (q.level >= layer)
+        b.high_s = std::max(b.high_s, q.s);
+    }
+  }
+  for (double sb : beside)
+  {
+    const int b = binOf(sb);
+    if (b >= 0 && b < nb)
+      ++bins[b].crossing;
+  }
+  for (const Eigen::Vector2d& xy : free_xy)
+  {
+    const double l = n.dot(xy) - offset;
+    if (std::abs(l) > half - 0.03)
+      continue;
+    const int b = binOf(u.dot(xy));
+    if (b < 0 || b >= nb)
+      continue;
+    ++bins[b].free;
+    if (l < -third)
+      ++bins[b].free_left;
+    else if (l > third)
+      ++bins[b].free_right;
+  }
+  // The channel run: bins of the channel (Bin::wall); gaps without any ray reaching the ground
+  // (masked, invalid) do not end it.  The longest run is the channel.
+  int best_first = -1, best_last = -1, best_full = 0;
+  for (int b = 0; b < nb;)
+  {
+    if (!bins[b].wall())
+    {
+      ++b;
+      continue;
+    }
+    int last = b, full = 0, e = b;
+    for (; e < nb; ++e)
+    {
+      if (bins[e].wall())
+      {
+        last = e;
+        ++full;
+      }
+      else if (bins[e].free > 0)
+        break;
+    }
+    if (full > best_full)
+    {
+      best_full = full;
+      best_first = b;
+      best_last = last;
+    }
+    b = e;
+  }
+  if (best_first < 0)
+    return res;
+  // The start end: where the outer thirds seen in the run's first bin begin (a neighbour at the
+  // W joint covers one of them before the channel starts, the larger start is the channel's),
+  // grown back by what the erosion removed.
+  const double from = s_lo + (best_first - 1) * p.bin, to = s_lo + (best_first + 1) * p.bin;
+  double start_left = INFINITY, start_right = INFINITY, start_any = INFINITY;
+  for (const StripPoint& q : pts)
+    if (q.s >= from && q.s < to)
+    {
+      if (q.l < -third)
+        start_left = std::min(start_left, q.s);
+      else if (q.l > third)
+        start_right = std::min(start_right, q.s);
+      if (q.s >= from + p.bin)
+        start_any = std::min(start_any, q.s);
+    }
+  const Bin& first = bins[best_first];
+  double wall_start = start_any;
+  if (first.left && first.right)
+    wall_start = std::max(start_left, start_right);
+  else if (first.left)
+    wall_start = start_left;
+  else if (first.right)
+    wall_start = start_right;
+  // At a W joint the neighbour crosses the strip's start: the channels' centre lines meet there
+  // (docs/arena_format.md), so the start is the middle of the neighbour's top across the strip.
+  int cross_lo = -1, cross_hi = -1;
+  for (int b = std::max(0, best_first - 2); b <= std::min(nb - 1, best_first + 3) && cross_lo < 0; ++b)
+    if (bins[b].crossing > 0)
+    {
+      cross_lo = cross_hi = b;
+      while (cross_lo > 0 && bins[cross_lo - 1].crossing > 0)
+        --cross_lo;
+      while (cross_hi + 1 < nb && bins[cross_hi + 1].crossing > 0)
+        ++cross_hi;
+    }
+  if (cross_lo >= 0)
+  {
+    std::vector<double> c;
+    for (double sb : beside)
+      if (sb >= s_lo + cross_lo * p.bin && sb < s_lo + (cross_hi + 1) * p.bin)
+        c.push_back(sb);
+    if (c.size() >= 3)
+    {
+      std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+      wall_start = c[c.size() / 2];
+    }
+  }
+  // Footprint of one reduced pixel at the channel [m].
+  const double pix = std::max(0.1, f.world_T_cam.translation().z() - floor0) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
+  const double s0 = cross_lo >= 0 ? wall_start : wall_start - 0.5 * (p.erode_px - 1) * pix;
+  bool edge = false;
+  for (const StripPoint& q : pts)
+    edge = edge || (q.edge && q.s >= from && q.s < s0 + 2 * p.bin);
+  res.left_end_visible = !edge;
+  const Eigen::Vector2d lateral = offset * n;
+  res.left_end.head<2>() = lateral + s0 * u;
+  res.left_end.z() = base_z;
+  // Free spot: after the last brick of the leftmost run on the layer; stretches not seen after a
+  // brick move the start to where the free layer is seen again (never a spot in the unseen).
+  double start = s0;
+  bool pending = false;  // a brick was seen and its end is not confirmed yet
+  Occ prev = Occ::FREE;
+  // Each bin of the run: free (median level = the layer's base), occupied (on the layer or above)
+  // or unknown (too few pixels seen).  A single occupied bin between others is noise (the 8 x 8
+  // minimum of the stereo error): a brick is >= 0.3 m long, so occupied bins come in runs.
+  std::vector<Occ> occ(nb, Occ::UNKNOWN);
+  for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
+  {
+    Bin& bn = bins[b];
+    if (int(bn.levels.size()) < p.min_bin_px)
+      continue;
+    std::nth_element(bn.levels.begin(), bn.levels.begin() + bn.levels.size() / 2, bn.levels.end());
+    const int med = bn.levels[bn.levels.size() / 2];
+    occ[b] = med >= layer ? Occ::OCCUPIED : med == layer - 1 ? Occ::FREE : Occ::UNKNOWN;
+  }
+  for (int b = 0; b < nb; ++b)
+    if (occ[b] == Occ::OCCUPIED && (b == 0 || occ[b - 1] != Occ::OCCUPIED) && (b + 1 >= nb || occ[b + 1] != Occ::OCCUPIED))
+      occ[b] = Occ::UNKNOWN;
+  for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
+  {
+    const Bin& bn = bins[b];
+    const Occ o = occ[b];
+    const double b_lo = s_lo + b * p.bin, b_hi = b_lo + p.bin;
+    if (o == Occ::OCCUPIED)
+    {
+      start = std::max(start, std::min(b_hi, bn.high_s));
+      pending = true;
+    }
+    else if (o == Occ::FREE && pending)
+    {
+      if (prev == Occ::UNKNOWN)
+        start = std::max(start, b_lo);
+      pending = false;
+    }
+    if (o != Occ::UNKNOWN)
+      prev = o;
+    else if (pending)
+      prev = Occ::UNKNOWN;
+    if (!pending && b_hi - start >= length + p.end_gap)
     {
       res.spot = true;
       break;
@@ -189,8 +344,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   }
   if (!res.spot)
     return res;
-  const double s = start + p.end_gap + 0.5 * length;
-  res.position.head<2>() = mean + s * u;
+  res.position.head<2>() = lateral + (start + p.end_gap + 0.5 * length) * u;
   res.position.z() = base_z;
   return res;
 }

@@ -37,6 +37,8 @@ struct ModeRequest
   int channel = 0;                 ///< PLACE: channel index (reported back)
   int layer = 1;                   ///< PLACE: 1 or 2
   uint8_t carried = TYPE_UNKNOWN;  ///< PLACE: the carried brick type
+  bool has_heading = false;        ///< PLACE: `heading` is given
+  double heading = 0;              ///< PLACE: [rad] mapped direction of the channel from its start end
 };
 
 struct PipelineParams
@@ -104,6 +106,7 @@ private:
   PipelineParams p_;
   ModeRequest mode_;
   PlaceMask mask_;
+  PlaceContext place_ctx_;
   BrickRelativePose tracker_;
   DepthFrame frame_;
   std::vector<Detection> last_depth_bricks_;

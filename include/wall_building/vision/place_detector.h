@@ -4,8 +4,19 @@
  *        carried brick and the UAV leg, the wall is thresholded, closed against the tiled top and
  *        eroded to remove the acrylic wings; the place is the leftmost free spot of the active
  *        layer at the carried brick's length, measured from the leftmost border of the wall
- *        region.  "Left" is the image's left (the planner aligns the wall with the image's wider
- *        axis, Sec. 7.1).
+ *        region.
+ *
+ * Beyond the paper (docs/detectors.md "Place detection"): the channel is the strip of the wall
+ * width holding the most wall pixels (near the mapped channel direction when it is given), so a
+ * neighbour meeting it at the W joint is not part of it; its start end is where the channel's
+ * full cross-section begins; every pixel is put on the plane of its own surface level (channel
+ * floor, layer-1 top, ...); unobserved stretches (masked, invalid, out of view) are never free.
+ *
+ * Heading convention of the result: the channel axis pointing away from the channel's start end
+ * (the end the spot is measured from, "left" in Sec. 7.1): along the mapped channel direction
+ * when the request gives it; otherwise toward the image's right (toward the image's top when the
+ * axis lies within 45 deg of the image's vertical) on the first detection of a request and, after
+ * that, the orientation nearest to the previous detection's (it never flips between frames).
  */
 #pragma once
 
@@ -30,6 +41,10 @@ struct PlaceParams
   double floor_quantile = 0.2;   ///< lower quantile of the wall's altitudes: its lowest surface
   double end_gap = 0.05;      ///< [m] gap left at the channel end and between bricks (arena slots)
   double bin = 0.05;          ///< [m] along-channel bins
+  double wall_width = 0.30;   ///< [m] width of the wall block top (arena constants)
+  double floor_width = 0.24;  ///< [m] width of the channel floor (arena constants)
+  double search_angle = 0.35; ///< [rad] axis search around the mapped/previous direction
+  int min_bin_px = 2;         ///< [px] central pixels a bin needs to be observed (free or occupied)
   double mask_range = 0.8;    ///< [m] automatic mask: depth nearer than this right after a grasp
   int mask_frames = 5;        ///< frames accumulated into the mask
 };
@@ -41,7 +56,16 @@ struct PlaceResult
   bool spot = false;              ///< a free spot was found
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] world: centre of the brick's bottom at the spot
   Eigen::Vector3d left_end = Eigen::Vector3d::Zero();  ///< [m] leftmost wall point
-  double heading = 0;             ///< [rad] channel axis, pointing right in the image
+  double heading = 0;             ///< [rad] channel axis pointing away from its start end (see above)
+};
+
+/// What the detector knows besides the image: the mapped channel direction, the last frame's axis.
+struct PlaceContext
+{
+  bool has_heading = false;  ///< the request gave the mapped channel's direction
+  double heading = 0;        ///< [rad] direction of the channel from its start end
+  bool has_previous = false; ///< a previous frame of this request found the channel
+  double previous = 0;       ///< [rad] its heading
 };
 
 /// The automatic mask of the carried brick and legs (reduced resolution, 0 = removed).
@@ -70,8 +94,24 @@ private:
 };
 
 /// Leftmost free spot of `layer` (1, 2) for a brick of `length` [m] on the wall in frame `f`.
+/// `ctx` (optional): the mapped direction and the previous heading (continuity).
 PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const PlaceParams& p, int layer, double length,
-                        cv::Mat* binary = nullptr);
+                        cv::Mat* binary = nullptr, const PlaceContext* ctx = nullptr);
+
+/// A point of the channel strip in its frame: s along the axis, l across it [m].
+struct StripPoint
+{
+  double s = 0, l = 0;
+  int level = 0;       ///< surface level: 0 channel floor, 1 layer-1 top, ...
+  bool edge = false;   ///< next to the image border or to invalid/masked depth
+};
+
+/// The straight strip of width `width` [m] holding most of `xy`: axis angle (mod pi) searched in
+/// [centre - half_range, centre + half_range] by `step` [rad], refined on the strip's mid-line.
+/// Returns false when fewer than 5 points.  `offset`: lateral position of the strip's centre.
+/// `unseen_next` (optional, per point): next to unseen depth, so not an edge of the wall.
+bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double centre, double half_range, double step,
+               double& axis, double& offset, const std::vector<uint8_t>* unseen_next = nullptr);
 
 }  // namespace vision
 }  // namespace wall_building

@@ -5,7 +5,8 @@
  *
  * Usage: vision_bench SCENE_FILE   (VB_DUMP=DIR/ writes the first colour image and depth mask of each view)
  * Scene file: the records of render_bench (depth, noise, ocam, mount, leg, body) plus
- *   view label uav_name mode colour layer carried repeats   (mode: scan | grasp | place)
+ *   view label uav_name mode colour layer carried repeats [heading]   (mode: scan | grasp | place;
+ *                                         heading [rad]: PLACE, the mapped channel direction)
  * Output, one record per line:
  *   frame label rep depth_ms colour_ms            CPU time of this thread per detector call
  *   det label rep type x y z heading length weight source
@@ -35,6 +36,8 @@ struct View
 {
   std::string label, uav, mode;
   int colour = 0, layer = 1, carried = 0, repeats = 1;
+  bool has_heading = false;
+  double heading = 0;
 };
 
 double cpuMs()
@@ -201,6 +204,17 @@ int main(int argc, char** argv)
     {
       View v;
       s >> v.label >> v.uav >> v.mode >> v.colour >> v.layer >> v.carried >> v.repeats;
+      double h;
+      if (!s.fail())
+      {
+        if (s >> h)
+        {
+          v.has_heading = true;
+          v.heading = h;
+        }
+        else if (s.eof() && !s.bad())
+          s.clear();  // no heading given
+      }
       views.push_back(v);
     }
     if (!kind.empty() && kind[0] != '#' && s.fail())
@@ -250,6 +264,8 @@ int main(int argc, char** argv)
     req.colour = uint8_t(v.colour);
     req.layer = v.layer;
     req.carried = uint8_t(v.carried);
+    req.has_heading = v.has_heading;
+    req.heading = v.heading;
     pipe.setMode(vision::ModeRequest());
     pipe.setMode(req);
     for (const Body& b : scene_bodies)

@@ -1,0 +1,196 @@
+// Place detection (paper Sec. 7.1) on depth images rendered by the camera simulation: the channel
+// kept apart from its neighbour at the W joint, the start end where the channel begins, the heading
+// along the mapped direction and never flipping between frames, no spot in a stretch not seen,
+// the spot under the stereo noise.  Scenes built here (docs/detectors.md "Place detection").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "render_test_util.h"
+#include "wall_building/render/depth_camera.h"
+#include "wall_building/vision/pipeline.h"
+
+using namespace wall_building;
+using namespace wall_building::render::test;
+namespace rd = wall_building::render;
+namespace vn = wall_building::vision;
+
+namespace
+{
+vn::DepthIntrinsics depthK()
+{
+  const rd::PinholeIntrinsics k = d435();
+  vn::DepthIntrinsics v;
+  v.width = k.width;
+  v.height = k.height;
+  v.fx = k.fx;
+  v.fy = k.fy;
+  v.cx = k.cx;
+  v.cy = k.cy;
+  return v;
+}
+
+Eigen::Vector2d dirOf(double h)
+{
+  return Eigen::Vector2d(std::cos(h), std::sin(h));
+}
+
+/// A channel's base block (4 m x 0.3 m x 1.7 m) starting at `start` with heading `h`.
+rd::Body block(const std::string& name, const Eigen::Vector2d& start, double h)
+{
+  const Eigen::Vector2d c = start + 2.0 * dirOf(h);
+  return body(uint8_t(rd::BodyType::UAV_WALL), name, { c.x(), c.y(), 0.85 }, { 4.0, 0.3, 1.7 }, h);
+}
+
+/// A RED brick in layer 1 of that channel, its centre `along` [m] from the start.
+rd::Body placed(const Eigen::Vector2d& start, double h, double along)
+{
+  const Eigen::Vector2d c = start + along * dirOf(h);
+  return brick(rd::BodyType::BRICK_RED, { c.x(), c.y(), 1.8 }, h);
+}
+
+double wrap(double a)
+{
+  return std::remainder(a, 2.0 * M_PI);
+}
+
+struct PlaceRun
+{
+  std::vector<vn::PlaceResult> results;
+};
+
+/// PLACE frames of a RED brick on layer 1; camera 1.6 m above the channel floor over `above`,
+/// image x at yaw[i] (one frame each).
+PlaceRun place(const rd::Scene& s, const Eigen::Vector2d& above, const std::vector<double>& yaws, bool has_heading,
+          double heading, bool noise = false, uint64_t seed = 1)
+{
+  rd::DepthNoiseParams np;
+  np.noise = noise;
+  rd::DepthCameraSim sim(d435(), np, 0.0, seed);
+  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+  vn::ModeRequest m;
+  m.mode = vn::Mode::PLACE;
+  m.layer = 1;
+  m.carried = vn::TYPE_RED;
+  m.has_heading = has_heading;
+  m.heading = heading;
+  pipe.setMode(m);
+  cv::Mat mm(480, 848, CV_16UC1);
+  PlaceRun r;
+  for (size_t i = 0; i < yaws.size(); ++i)
+  {
+    const Eigen::Isometry3d T = downCamera(Eigen::Vector3d(above.x(), above.y(), 3.3), yaws[i]);
+    sim.render(s, T, mm);
+    r.results.push_back(pipe.processDepth(mm, T, 0.1 * double(i)).place);
+  }
+  return r;
+}
+}  // namespace
+
+// Channel i starts where channel i-1 ends, at 90 deg (the W joint).  The neighbour's block covers
+// half of the channel's width before its start: the old detector took the merged region's
+// leftmost point and a tilted axis.  The spot must be 0.05 m after the start (slot layout).
+TEST(PlacePipeline, ChannelKeptApartFromItsNeighbourAtTheWJoint)
+{
+  const double h = M_PI / 4, h_prev = -M_PI / 4;
+  const Eigen::Vector2d joint(0.0, 0.0), d = dirOf(h);
+  const rd::Scene s = rd::buildScene({ block("prev", joint - 4.0 * dirOf(h_prev), h_prev), block("this", joint, h) }, "",
+                                     rd::SceneConfig());
+  for (bool hint : { true, false })
+  {
+    const PlaceRun r = place(s, joint + 1.0 * d, std::vector<double>(3, h), hint, h);
+    for (const vn::PlaceResult& p : r.results)
+    {
+      ASSERT_TRUE(p.wall);
+      EXPECT_TRUE(p.left_end_visible);
+      ASSERT_TRUE(p.spot) << "hint " << hint;
+      EXPECT_LT(std::abs(wrap(p.heading - h)), 0.03) << "hint " << hint;
+      EXPECT_NEAR(d.dot(p.left_end.head<2>() - joint), 0.0, 0.05) << "hint " << hint;
+      const Eigen::Vector2d gt = joint + (0.05 + 0.15) * d;
+      EXPECT_LT(std::abs(d.dot(p.position.head<2>() - gt)), 0.05) << "hint " << hint;
+      EXPECT_LT(std::abs(Eigen::Vector2d(-d.y(), d.x()).dot(p.position.head<2>() - gt)), 0.05) << "hint " << hint;
+    }
+  }
+}
+
+// The mission flies along the channel, so the depth camera's x axis lies across it: the old rule
+// (axis toward the image's right) flipped with every small yaw change.  With the mapped direction
+// the heading runs along it; without, it keeps the first frame's orientation.
+TEST(PlacePipeline, HeadingAlongTheMappedDirectionAndNeverFlipping)
+{
+  const double h = 0.3;
+  const Eigen::Vector2d start(0.0, 0.0), d = dirOf(h);
+  const rd::Scene s = rd::buildScene({ block("this", start, h) }, "", rd::SceneConfig());
+  std::vector<double> yaws;
+  for (int i = 0; i < 8; ++i)
+    yaws.push_back(h + M_PI / 2 + (i % 2 ? 0.04 : -0.04));  // image x across the channel, jittering
+  const PlaceRun with = place(s, start + 0.8 * d, yaws, true, h);
+  for (const vn::PlaceResult& p : with.results)
+  {
+    ASSERT_TRUE(p.wall);
+    EXPECT_LT(std::abs(wrap(p.heading - h)), 0.03);
+    // Measured from the mapped start end: the spot right after it.
+    if (p.spot)
+    {
+      EXPECT_LT(std::abs(d.dot(p.position.head<2>() - start) - 0.2), 0.05);
+    }
+  }
+  const PlaceRun without = place(s, start + 0.8 * d, yaws, false, 0.0);
+  ASSERT_TRUE(without.results[0].wall);
+  for (const vn::PlaceResult& p : without.results)
+  {
+    ASSERT_TRUE(p.wall);
+    EXPECT_LT(std::abs(wrap(p.heading - without.results[0].heading)), 0.05);
+  }
+  // The mapped direction reversed: the other end is the start (the detector measures from it).
+  const PlaceRun reversed = place(s, start + 3.2 * d, std::vector<double>(2, h), true, h + M_PI);
+  for (const vn::PlaceResult& p : reversed.results)
+  {
+    ASSERT_TRUE(p.wall);
+    EXPECT_LT(std::abs(wrap(p.heading - h - M_PI)), 0.03);
+    ASSERT_TRUE(p.spot);
+    EXPECT_LT(std::abs(d.dot(p.position.head<2>() - start) - (4.0 - 0.2)), 0.05);
+  }
+}
+
+// Two bricks lie in layer 1; a box near the camera (the carried brick) hides the channel from
+// 0.55 m to 1.15 m along it, where the second brick ends.  The old detector counted the unseen bins
+// as free and put the spot on the hidden brick; the spot must lie where the free floor is seen.
+TEST(PlacePipeline, NoSpotInAStretchNotSeen)
+{
+  const double h = 0.0;
+  const Eigen::Vector2d start(0.0, 0.0);
+  std::vector<rd::Body> bodies = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55),
+                                   placed(start, h, 0.9) };
+  // Occluder 0.4 m below the camera above 0.85 m along (seen 1.2 m above the floor: ~0.6 m wide there).
+  bodies.push_back(body(uint8_t(rd::BodyType::BRICK_GREEN), "occluder", { 0.85, 0.0, 2.9 }, { 0.2, 0.8, 0.05 }, h));
+  const rd::Scene s = rd::buildScene(bodies, "", rd::SceneConfig());
+  const PlaceRun r = place(s, Eigen::Vector2d(0.85, 0.0), std::vector<double>(2, h), true, h);
+  for (const vn::PlaceResult& p : r.results)
+  {
+    ASSERT_TRUE(p.wall);
+    if (!p.spot)
+      continue;
+    // The third brick ends at 1.05 m: a spot must start after it, never inside the hidden stretch.
+    EXPECT_GE(p.position.x() - 0.15 - 0.05, 1.05 - 0.03);
+  }
+}
+
+// The stereo error of the D435 (seeded): the start end of an empty channel found within 0.05 m in
+// most frames (the old detector: a ~0.1 m shift from noise bins taken as bricks).
+TEST(PlacePipeline, SpotUnderStereoNoise)
+{
+  const double h = -0.5;
+  const Eigen::Vector2d start(1.0, 2.0), d = dirOf(h);
+  const rd::Scene s = rd::buildScene({ block("this", start, h) }, "", rd::SceneConfig());
+  const PlaceRun r = place(s, start + 1.0 * d, std::vector<double>(12, h), true, h, true, 21);
+  std::vector<double> err;
+  for (const vn::PlaceResult& p : r.results)
+    if (p.spot && p.left_end_visible)
+      err.push_back(std::abs(d.dot(p.position.head<2>() - start) - 0.2));
+  ASSERT_GE(err.size(), 10u);
+  std::sort(err.begin(), err.end());
+  EXPECT_LT(err[err.size() / 2], 0.05);
+  EXPECT_LT(err[err.size() * 9 / 10], 0.1);
+}
