@@ -273,6 +273,9 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       while (cross_hi + 1 < nb && bins[cross_hi + 1].crossing > 0)
         ++cross_hi;
     }
+  // (Only when the run's first bin lacks an outer third; otherwise both thirds give it directly.)
+  if (first.left && first.right)
+    cross_lo = -1;
   if (cross_lo >= 0)
   {
     std::vector<double> c;
@@ -287,7 +290,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   }
   // Footprint of one reduced pixel at the channel [m].
   const double pix = std::max(0.1, f.world_T_cam.translation().z() - floor0) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
-  const double s0 = cross_lo >= 0 ? wall_start : wall_start - 0.5 * (p.erode_px - 1) * pix;
+  const double s0 = wall_start - (cross_lo >= 0 ? 0.0 : 0.5 * (p.erode_px - 1) * pix);
   bool edge = false;
   for (const StripPoint& q : pts)
     edge = edge || (q.edge && q.s >= from && q.s < s0 + 2 * p.bin);
@@ -301,8 +304,8 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   bool pending = false;  // a brick was seen and its end is not confirmed yet
   Occ prev = Occ::FREE;
   // Each bin of the run: free (median level = the layer's base), occupied (on the layer or above)
-  // or unknown (too few pixels seen).  A single occupied bin between others is noise (the 8 x 8
-  // minimum of the stereo error): a brick is >= 0.3 m long, so occupied bins come in runs.
+  // or unknown (too few pixels seen).  Shorter runs of occupied bins than min_brick_bins are noise
+  // (the 8 x 8 minimum of the stereo error lifts a few pixels): a brick is >= 0.3 m long.
   std::vector<Occ> occ(nb, Occ::UNKNOWN);
   for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
   {
@@ -313,9 +316,16 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     const int med = bn.levels[bn.levels.size() / 2];
     occ[b] = med >= layer ? Occ::OCCUPIED : med == layer - 1 ? Occ::FREE : Occ::UNKNOWN;
   }
-  for (int b = 0; b < nb; ++b)
-    if (occ[b] == Occ::OCCUPIED && (b == 0 || occ[b - 1] != Occ::OCCUPIED) && (b + 1 >= nb || occ[b + 1] != Occ::OCCUPIED))
-      occ[b] = Occ::UNKNOWN;
+  for (int b = 0; b < nb;)
+  {
+    int e = b;
+    while (e < nb && occ[e] == Occ::OCCUPIED)
+      ++e;
+    if (e - b < p.min_brick_bins)
+      for (int k = b; k < e; ++k)
+        occ[k] = Occ::UNKNOWN;
+    b = std::max(e, b + 1);
+  }
   for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
   {
     const Bin& bn = bins[b];

@@ -163,8 +163,8 @@ TEST(PlacePipeline, NoSpotInAStretchNotSeen)
   const Eigen::Vector2d start(0.0, 0.0);
   std::vector<rd::Body> bodies = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55),
                                    placed(start, h, 0.9) };
-  // Occluder 0.4 m below the camera above 0.85 m along (seen 1.2 m above the floor: ~0.6 m wide there).
-  bodies.push_back(body(uint8_t(rd::BodyType::BRICK_GREEN), "occluder", { 0.85, 0.0, 2.9 }, { 0.2, 0.8, 0.05 }, h));
+  // A plain box 0.4 m below the camera above 0.85 m along: its shadow on the floor is ~0.6 m long.
+  bodies.push_back(body(uint8_t(rd::BodyType::UGV_WALL), "occluder", { 0.85, 0.0, 2.9 }, { 0.15, 0.8, 0.05 }, h));
   const rd::Scene s = rd::buildScene(bodies, "", rd::SceneConfig());
   const PlaceRun r = place(s, Eigen::Vector2d(0.85, 0.0), std::vector<double>(2, h), true, h);
   for (const vn::PlaceResult& p : r.results)

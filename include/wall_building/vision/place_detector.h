@@ -45,6 +45,7 @@ struct PlaceParams
   double floor_width = 0.24;  ///< [m] width of the channel floor (arena constants)
   double search_angle = 0.35; ///< [rad] axis search around the mapped/previous direction
   int min_bin_px = 2;         ///< [px] central pixels a bin needs to be observed (free or occupied)
+  int min_brick_bins = 3;     ///< occupied bins in a row that make a brick (shorter runs: noise)
   double mask_range = 0.8;    ///< [m] automatic mask: depth nearer than this right after a grasp
   int mask_frames = 5;        ///< frames accumulated into the mask
 };
