@@ -52,3 +52,12 @@ place:
   end_gap: 0.05              # [m] arena slot layout: gap at the channel end and between bricks
   mask_range: 0.8            # [m] Sec. 7.1 automatic mask: depth nearer than this after the grasp
   mask_frames: 5             # [-]
+  wall_width: 0.30           # [m] wall block top width (arena constants WALL_BLOCK_WIDTH): the channel strip
+  floor_width: 0.24          # [m] channel floor width (arena constants CHANNEL_FLOOR_WIDTH): its middle holds
+                             #     the layer's surface heights
+  search_angle: 0.35         # [rad] strip axis searched this far around the mapped (or previous frame's)
+                             #     direction; the W's neighbours meet at 90 +- 15 deg (arena constants W_ANGLE_TOL)
+  min_bin_px: 2              # [px] central pixels a 0.05 m bin needs to be seen free/occupied (measured: 4-12
+                             #     px per bin at 1.6 m, docs/detectors.md)
+  min_brick_bins: 3          # [bins] occupied 0.05 m bins in a row that make a brick: half the shortest (0.3 m)
+                             #     brick; shorter runs are the 8 x 8 minimum of the stereo noise (measured)
