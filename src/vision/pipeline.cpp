@@ -81,6 +81,11 @@ DepthResult Pipeline::processDepth(const cv::Mat& depth, const Eigen::Isometry3d
         place_ctx_.has_previous = true;
         place_ctx_.previous = r.place.heading;
       }
+      if (r.place.row_end_seen)
+      {
+        place_ctx_.has_row_end = true;
+        place_ctx_.row_end = r.place.row_end;
+      }
       break;
     default:
       break;

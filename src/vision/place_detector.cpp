@@ -299,7 +299,8 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   res.left_end.head<2>() = lateral + s0 * u;
   res.left_end.z() = base_z;
   // Free spot: after the last brick of the leftmost run on the layer; stretches not seen after a
-  // brick move the start to where the free layer is seen again (never a spot in the unseen).
+  // brick move the start to where the free layer is seen again (never a spot in the unseen),
+  // unless an earlier frame saw the bricks end there.
   double start = s0;
   bool pending = false;  // a brick was seen and its end is not confirmed yet
   Occ prev = Occ::FREE;
@@ -339,7 +340,17 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     else if (o == Occ::FREE && pending)
     {
       if (prev == Occ::UNKNOWN)
-        start = std::max(start, b_lo);
+      {
+        // The end of the bricks was not seen in this frame: where an earlier frame of this
+        // request saw it, if that lies in the unseen stretch; else where the free layer shows.
+        const double s_re = ctx && ctx->has_row_end ? u.dot(ctx->row_end) : -INFINITY;
+        start = s_re >= start - p.bin && s_re <= b_lo + p.bin ? std::max(start, s_re) : std::max(start, b_lo);
+      }
+      else
+      {
+        res.row_end_seen = true;
+        res.row_end = lateral + start * u;
+      }
       pending = false;
     }
     if (o != Occ::UNKNOWN)

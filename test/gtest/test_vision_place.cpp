@@ -194,3 +194,41 @@ TEST(PlacePipeline, SpotUnderStereoNoise)
   EXPECT_LT(err[err.size() / 2], 0.05);
   EXPECT_LT(err[err.size() * 9 / 10], 0.1);
 }
+
+// The same wall seen first with the bricks' end in view (camera 1.0 m further along), then from
+// above it, where the carried brick hides that end: the end seen before is kept (the mission
+// hovers over the spot while it descends), so the spot stays at the slot after the third brick.
+TEST(PlacePipeline, BrickRowEndRememberedWhenHidden)
+{
+  const double h = 0.0;
+  const Eigen::Vector2d start(0.0, 0.0);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55),
+                                       placed(start, h, 0.9) };
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  rd::DepthCameraSim sim(d435(), np, 0.0, 1);
+  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+  vn::ModeRequest m;
+  m.mode = vn::Mode::PLACE;
+  m.layer = 1;
+  m.carried = vn::TYPE_RED;
+  m.has_heading = true;
+  m.heading = h;
+  pipe.setMode(m);
+  cv::Mat mm(480, 848, CV_16UC1);
+  std::vector<vn::PlaceResult> res;
+  for (int i = 0; i < 8; ++i)
+  {
+    const double x = i < 4 ? 1.85 : 0.85;
+    std::vector<rd::Body> bodies = wall;
+    bodies.push_back(body(uint8_t(rd::BodyType::UGV_WALL), "carried", { x, 0.0, 2.9 }, { 0.15, 0.8, 0.05 }, h));
+    const Eigen::Isometry3d T = downCamera(Eigen::Vector3d(x, 0.0, 3.3), h);
+    sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+    res.push_back(pipe.processDepth(mm, T, 0.1 * i).place);
+  }
+  for (int i = 0; i < 8; ++i)
+  {
+    ASSERT_TRUE(res[i].spot) << "frame " << i;
+    EXPECT_NEAR(res[i].position.x(), 1.05 + 0.05 + 0.15, 0.05) << "frame " << i;
+  }
+}

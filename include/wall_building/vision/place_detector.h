@@ -58,6 +58,8 @@ struct PlaceResult
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] world: centre of the brick's bottom at the spot
   Eigen::Vector3d left_end = Eigen::Vector3d::Zero();  ///< [m] leftmost wall point
   double heading = 0;             ///< [rad] channel axis pointing away from its start end (see above)
+  bool row_end_seen = false;      ///< the end of the bricks before the spot was seen in this frame
+  Eigen::Vector2d row_end = Eigen::Vector2d::Zero();  ///< [m] world: that end (on the channel axis)
 };
 
 /// What the detector knows besides the image: the mapped channel direction, the last frame's axis.
@@ -67,6 +69,8 @@ struct PlaceContext
   double heading = 0;        ///< [rad] direction of the channel from its start end
   bool has_previous = false; ///< a previous frame of this request found the channel
   double previous = 0;       ///< [rad] its heading
+  bool has_row_end = false;  ///< an earlier frame saw where the layer's bricks end
+  Eigen::Vector2d row_end = Eigen::Vector2d::Zero();  ///< [m] world: there (hidden later, e.g. by the carried brick)
 };
 
 /// The automatic mask of the carried brick and legs (reduced resolution, 0 = removed).
