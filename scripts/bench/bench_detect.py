@@ -265,6 +265,19 @@ def main():
                 label, r, p[3], p[4], p[8], gt[0], gt[1], heading, pe[-1]))
     rows.append(('place: spot found', '%d/%d frames' % (nspot, ntot), ''))
     rows.append(('place: median spot error along the channel', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
+    # split: empty channel / two bricks in layer 1 (their end hidden by the carried brick in these
+    # static views: the detector then starts the spot where the free layer is seen, never on a brick)
+    for name, suffix in (('empty channel', '_0'), ('2 bricks in layer 1', '_2')):
+        e = []
+        for (label, r), p in places.items():
+            if label.endswith(suffix) and p[1] >= 0.5:
+                gt, heading = info[label][8]
+                e.append(abs(math.cos(heading) * (p[3] - gt[0]) + math.sin(heading) * (p[4] - gt[1])))
+        rows.append(('place: median spot error, %s' % name, '%.3f m (%d frames)' % (
+            statistics.median(e) if e else float('nan'), len(e)), '<= 0.05 m'))
+    # heading: along the mapped channel direction (the request's), never reversed
+    he = [abs(math.remainder(p[8] - info[label][8][1], 2 * math.pi)) for (label, r), p in places.items() if p[0] > 0.5]
+    rows.append(('place: max heading error (from the start end)', '%.3f rad (%d frames)' % (max(he) if he else float('nan'), len(he)), 'never reversed'))
     print('\n%-48s %-28s %s' % ('accuracy (rendered, ground truth)', 'measured', 'target'))
     for r in rows:
         print('%-48s %-28s %s' % r)
