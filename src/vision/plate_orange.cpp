@@ -82,6 +82,15 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
                                  const std::vector<Plate>& plates, double ground_z, bool grasp, std::vector<Detection>& out)
 {
   const double s = p_.orange_spacing;
+  // A partner plate is white at the spacing and not a plate typed as another brick's (in the UGV
+  // stack a BLUE brick's plate lies 0.8 m beyond an ORANGE end plate: the end plate looked like a
+  // middle one, a second ORANGE brick 0.8 m along the first).
+  const auto partner = [&](const Eigen::Vector3d& w) {
+    for (const Plate& o : plates)
+      if (o.colour != TYPE_ORANGE && o.colour != TYPE_UNKNOWN && (o.centre - w.head<2>()).norm() < 0.12)
+        return 0;
+    return whiteAt(cam_T_world, w);
+  };
   std::vector<Detection> found;
   for (const Plate& pl : plates)
   {
@@ -96,7 +105,7 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     {
       const double a = pl.heading + k * M_PI / 2;
       const Eigen::Vector3d u(std::cos(a), std::sin(a), 0);
-      const int plus = whiteAt(cam_T_world, c + s * u), minus = whiteAt(cam_T_world, c - s * u);
+      const int plus = partner(c + s * u), minus = partner(c - s * u);
       if (plus == 1 && minus == 1)
       {
         d.position = c;
@@ -107,8 +116,7 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
       for (int sign = -1; sign <= 1 && !ok; sign += 2)
       {
         const Eigen::Vector3d dir = double(sign) * u;
-        if (whiteAt(cam_T_world, c + s * dir) == 1 && whiteAt(cam_T_world, c + 2 * s * dir) == 1 &&
-            whiteAt(cam_T_world, c - s * dir) == 0)
+        if (partner(c + s * dir) == 1 && partner(c + 2 * s * dir) == 1 && partner(c - s * dir) == 0)
         {
           d.position = c + s * dir;
           d.heading = wrapHalf(a);
