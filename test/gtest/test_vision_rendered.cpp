@@ -198,3 +198,32 @@ TEST(RenderedDepth, WallUnderScanningNoise)
   }
   EXPECT_GE(found, 9);
 }
+
+// An ORANGE brick with a BLUE brick end to end beyond it (0.22 m gap, as in the UGV stack): the
+// BLUE brick's middle plate lies 0.805 m beyond the ORANGE end plate, where a partner plate would
+// be; it is typed BLUE, so the end plate is not taken for a middle one (no second ORANGE brick).
+TEST(RenderedPlates, OrangePartnerPlateNotAnotherBricks)
+{
+  const rd::OcamModel model(bluefox());
+  rd::FisheyeRenderer r(model, rd::FisheyeParams(), 9);
+  vn::PlateDetector det(model, vn::PlateParams());
+  cv::Mat img(480, 752, CV_8UC3);
+  const rd::Scene s = rd::buildScene({ brick(rd::BodyType::BRICK_ORANGE, { 0.0, 0.0, 0.1 }, 0.0),
+                                       brick(rd::BodyType::BRICK_BLUE, { 1.72, 0.0, 0.1 }, 0.0) },
+                                     "", rd::SceneConfig());
+  for (const Eigen::Vector3d& c : { Eigen::Vector3d(0.8, -1.0, 4.5), Eigen::Vector3d(0.5, 1.5, 4.5) })
+  {
+    const Eigen::Isometry3d T = cam(c, 0.1);
+    r.render(s, T, img);
+    std::vector<vn::Detection> out;
+    det.detect(img, T, 0.0, vn::TYPE_UNKNOWN, out);
+    int orange = 0;
+    for (const vn::Detection& d : out)
+      if (d.type == vn::TYPE_ORANGE)
+      {
+        ++orange;
+        EXPECT_LT(d.position.head<2>().norm(), 0.1) << "camera " << c.transpose();
+      }
+    EXPECT_EQ(orange, 1) << "camera " << c.transpose();
+  }
+}
