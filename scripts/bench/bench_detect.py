@@ -143,10 +143,12 @@ def main():
     static = static_lines(arena)
     vs = [v for v in views(arena, args.quick) if v[0].startswith(args.only)]
     out_text = []
-    for label, mode, colour, layer, carried, rep, extra, uav_line, _ in vs:
+    for label, mode, colour, layer, carried, rep, extra, uav_line, gt in vs:
+        # PLACE: the mapped channel direction, as the mission sends it (SetDetectorMode.heading)
+        hint = ' %r' % gt[1] if mode == 'place' else ''
         with tempfile.NamedTemporaryFile('w', suffix='.scene', delete=False) as f:
-            f.write('\n'.join(static + extra + [uav_line, 'view %s uav1 %s %d %d %d %d' % (
-                label, mode, colour, layer, carried, rep)]) + '\n')
+            f.write('\n'.join(static + extra + [uav_line, 'view %s uav1 %s %d %d %d %d%s' % (
+                label, mode, colour, layer, carried, rep, hint)]) + '\n')
             path = f.name
         res = subprocess.run(['taskset', '-c', '0', EXE, path], capture_output=True, text=True)
         os.unlink(path)
@@ -263,6 +265,19 @@ def main():
                 label, r, p[3], p[4], p[8], gt[0], gt[1], heading, pe[-1]))
     rows.append(('place: spot found', '%d/%d frames' % (nspot, ntot), ''))
     rows.append(('place: median spot error along the channel', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
+    # split: empty channel / two bricks in layer 1 (their end hidden by the carried brick in these
+    # static views: the detector then starts the spot where the free layer is seen, never on a brick)
+    for name, suffix in (('empty channel', '_0'), ('2 bricks in layer 1', '_2')):
+        e = []
+        for (label, r), p in places.items():
+            if label.endswith(suffix) and p[1] >= 0.5:
+                gt, heading = info[label][8]
+                e.append(abs(math.cos(heading) * (p[3] - gt[0]) + math.sin(heading) * (p[4] - gt[1])))
+        rows.append(('place: median spot error, %s' % name, '%.3f m (%d frames)' % (
+            statistics.median(e) if e else float('nan'), len(e)), '<= 0.05 m'))
+    # heading: along the mapped channel direction (the request's), never reversed
+    he = [abs(math.remainder(p[8] - info[label][8][1], 2 * math.pi)) for (label, r), p in places.items() if p[0] > 0.5]
+    rows.append(('place: max heading error (from the start end)', '%.3f rad (%d frames)' % (max(he) if he else float('nan'), len(he)), 'never reversed'))
     print('\n%-48s %-28s %s' % ('accuracy (rendered, ground truth)', 'measured', 'target'))
     for r in rows:
         print('%-48s %-28s %s' % r)

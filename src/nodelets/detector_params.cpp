@@ -1,5 +1,7 @@
 #include "detector_params.h"
 
+#include <cmath>
+
 #include <ros/ros.h>
 
 namespace wall_building
@@ -64,6 +66,11 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.place.end_gap = params::range(pc, "end_gap", 0, 1);
   p.place.mask_range = params::range(pc, "mask_range", 0, 5);
   p.place.mask_frames = int(params::range(pc, "mask_frames", 1, 1000));
+  p.place.wall_width = params::range(pc, "wall_width", 0.05, 2);
+  p.place.floor_width = params::range(pc, "floor_width", 0.05, p.place.wall_width);
+  p.place.search_angle = params::range(pc, "search_angle", 0.01, 1.5);
+  p.place.min_bin_px = int(params::range(pc, "min_bin_px", 1, 100));
+  p.place.min_brick_bins = int(params::range(pc, "min_brick_bins", 1, 100));
   return p;
 }
 
@@ -163,6 +170,8 @@ bool modeFromRequest(const SetDetectorMode::Request& r, vision::ModeRequest& m, 
     message = "GRASP needs colour = a BRICK_* type (1-4), got " + std::to_string(r.colour);
   else if (r.mode == SetDetectorMode::Request::PLACE && (!brick(r.carried) || r.layer < 1 || r.layer > 2 || r.channel > 3))
     message = "PLACE needs carried = a BRICK_* type, layer 1 or 2, channel 0-3";
+  else if (r.mode == SetDetectorMode::Request::PLACE && r.has_heading && !std::isfinite(r.heading))
+    message = "PLACE heading must be finite when has_heading is true";
   else
   {
     m.mode = vision::Mode(r.mode);
@@ -170,6 +179,8 @@ bool modeFromRequest(const SetDetectorMode::Request& r, vision::ModeRequest& m, 
     m.channel = r.channel;
     m.layer = r.layer;
     m.carried = r.carried;
+    m.has_heading = r.mode == SetDetectorMode::Request::PLACE && r.has_heading;
+    m.heading = m.has_heading ? r.heading : 0.0;
     static const char* names[] = { "OFF", "SCAN", "GRASP", "PLACE" };
     message = std::string("mode ") + names[r.mode];
     return true;
