@@ -60,6 +60,8 @@ class SimPort(MissionPort):
         self.map = map_from_arena(arena) if given_map else None
         self.stop, self.time_limit = stop, time_limit
         self.mode = (DET_OFF, 0, 0, 1, 0)
+        self.mode_heading = None
+        self.detector_requests = []   # [(t, mode tuple, heading)]
         self.tracked = None           # brick id
         self.eta = None               # eq. 6 memory
         self._brick = self._spot = None
@@ -171,8 +173,10 @@ class SimPort(MissionPort):
     def set_constraints(self, name):
         return self._cmd('constraints', self.uav.set_constraints(name))
 
-    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0):
+    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0, heading=None):
         self.mode = (mode, colour, channel, layer, carried)
+        self.mode_heading = heading
+        self.detector_requests.append((self.world.t, self.mode, heading))
         self.tracked, self.eta, self._brick, self._spot = None, None, None, None
         return True, 'mode %d' % mode
 

@@ -44,6 +44,12 @@ def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
     assert ctx.status.counters['placed'] == 1 and ctx.status.counters['bounced'] == 0
     assert not port.gripper().magnet_on
     assert ch.index == it.channel
+    # the place request carries the mapped channel direction (the detector orients its spot
+    # along it and measures from the start end)
+    from wall_building.mission.port import DET_PLACE
+    place = [(m, h) for _, m, h in port.detector_requests if m[0] == DET_PLACE]
+    assert place and all(h == pytest.approx(it.place_heading) for _, h in place)
+    assert math.cos(place[0][1] - ch.heading) > 0.99
 
 
 def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):

@@ -131,8 +131,10 @@ class AboveChannel(_PlaceState):
     def run(self):
         ctx = self.ctx
         port, it = ctx.port, ctx.item
+        # the mapped direction from the channel's start end: the detector orients its spot along
+        # it and measures from that end (docs/detectors.md), so no detection runs the wrong way
         port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer,
-                          carried=BRICK_TYPE[it.colour])
+                          carried=BRICK_TYPE[it.colour], heading=it.place_heading)
         port.set_constraints(ctx.p.grasp.grasp_constraints)
         od = port.odometry()
         h = closest_axis_heading(it.place_heading, od.heading)

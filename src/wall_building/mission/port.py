@@ -186,9 +186,11 @@ class MissionPort:
     def set_constraints(self, name):
         raise NotImplementedError
 
-    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0):
+    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0, heading=None):
         """Detector mode (DET_*) with the wanted colour / channel / layer / carried brick type
-        (wall_building/Detection BRICK_* numbers)."""
+        (wall_building/Detection BRICK_* numbers); PLACE: ``heading`` [rad] the mapped channel's
+        direction from its start end (None: the detector's own image rule), along which the
+        detector orients its place output and from whose start end it measures the spot."""
         raise NotImplementedError
 
     def build_map(self):

@@ -345,10 +345,12 @@ class RosPort(P.MissionPort):
     def set_constraints(self, name):
         return self._call('constraints', name)
 
-    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0):
+    def set_detector(self, mode, colour=0, channel=0, layer=1, carried=0, heading=None):
         self._wanted = colour if mode == P.DET_GRASP else None
         self._mode_t = rospy.get_time()
-        return self._call('detector', mode, colour, channel, layer, carried)
+        has = heading is not None and math.isfinite(heading)
+        return self._call('detector', mode, colour, channel, layer, carried, has,
+                          float(heading) if has else 0.0)
 
     def build_map(self):
         try:
