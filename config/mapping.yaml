@@ -50,7 +50,12 @@ bricks:                    # topological map of the UAV brick stack (Sec. 5.5, 8
   median_outlier_distance: 8.0   # [m] iterative median: drop bricks farther from the median (Sec. 5.5)
   median_max_iterations: 10      # [-] (Sec. 5.5 "limited number of iterations"; issue 5)
   median_tolerance: 0.01         # [m] the median has converged when it moves less (project)
-  min_width_ratio: 1.3           # [-] the UAV stack must be this much wider (PCA minor std) than the other cluster (project; Sec. 5.5 "the wider one")
+  # which GMM cluster is the UAV stack (mapping/stack_choice.py): three cues, each votes when clear
+  stack_size_ratio: 1.5          # [-] PCA std product (Sec. 5.5's width x length) ratio for a size vote; 8 x 4 vs 5 x 1.5 m stacks (Sec. 1.2) give ~4, the scattered UGV pillar tops of the sim ~2 (project)
+  stack_layout_margin: 0.5       # [-] layout score difference (eta^2 across - along: colour rows along the UAV stack, Sec. 1.2; pillars of one colour along the UGV stack) for a vote; ideal 2, sim seeds 1-2: 1.1-1.6 (project)
+  stack_colour_margin: 0.15      # [nats/brick] colour log-likelihood ratio difference (24/12/6/4 UAV bricks, Sec. 1.2, vs one UGV pillar per colour) for a vote; ideal 0.45 (project)
+  stack_cue_min_bricks: 8        # [-] the two colour cues vote only when both clusters have this many bricks: the UGV stack shows 8 pillar tops (2 lanes x 4 colours, arena/constants.py) (project)
+  stack_layout_weight: 2.0       # [-] the layout vote counts this much, size and colours once: rows vs pillars is what defines the stacks (Sec. 1.2), and it alone overrules one other cue, not both (project)
   min_stack_gap: 1.5             # [m] two GMM clusters closer than this are one stack split in two (project)
   stack_size_tolerance: 1.5      # [m] allowed excess of the brick-centre extent over the 8 x 4 m stack (Sec. 1.2)
   stack_pad: 0.4                 # [m] the stack polygon extends this far beyond the outermost brick centres (project)

@@ -48,6 +48,10 @@ class ScanConfig:
     wall_bricks_depth: bool = False  # their detections carry the true height (depth) or 0.1 m
     missing_channel: int = -1        # a channel never detected (-1: none)
     ugv_stack: bool = True
+    ugv_spread: float = 0.0          # [m] sigma of a UGV pillar top's displacement, one per pillar and
+                                     # lane (the simulated detector's UGV hypotheses lie up to 2.4 m
+                                     # from the pillars, evaluate_mapping seed 1: the UGV cluster as
+                                     # wide as the UAV one)
     merge_period: float = 2.0        # [s]
 
 
@@ -122,6 +126,9 @@ def frames(arena, cfg, seed=0):
     T, P, H = scan_path(arena, cfg)
     bricks = stack_bricks(arena, cfg)
     bxyz = np.array([b[1] for b in bricks])
+    n_uav = len(arena.uav_bricks())
+    ugv_idx = range(n_uav, n_uav + len(stack_bricks(arena, replace(cfg, wall_bricks=0))) - n_uav)
+    spread, lane, last_h = {}, 0, None
     phase = rng.uniform(0, 2 * math.pi, 2)
     ugv = [(w.center - 0.5 * w.length * np.array([math.cos(w.heading), math.sin(w.heading)]),
             w.center + 0.5 * w.length * np.array([math.cos(w.heading), math.sin(w.heading)]), 0.2)
@@ -130,6 +137,9 @@ def frames(arena, cfg, seed=0):
     take = arena.takeoff_area
     wait = np.array(arena.uav_start[1][:2])
     for t, p, h in zip(T, P, H):
+        if last_h is not None and h != last_h:
+            lane += 1
+        last_h = h
         drift = cfg.drift * np.sin(2 * math.pi * t / cfg.drift_period + phase)
         out = []
         loc = _local(bxyz[:, :2], p, h)
@@ -140,6 +150,10 @@ def frames(arena, cfg, seed=0):
                 continue
             colour, xyz, bh = bricks[k]
             xyz = xyz.copy()
+            if cfg.ugv_spread > 0 and k in ugv_idx:    # seen displaced, the same way along a lane
+                if (k, lane) not in spread:
+                    spread[(k, lane)] = rng.normal(0, cfg.ugv_spread, 2)
+                xyz = np.array([*(xyz[:2] + spread[(k, lane)]), 0.1])
             if xyz[2] > 1.0 and not cfg.wall_bricks_depth:      # on the wall: projected to the ground
                 scale = (cfg.altitude - 0.2) / (cfg.altitude - xyz[2] - 0.1)
                 xyz = np.array([*(p + (xyz[:2] - p) * scale), 0.1])

@@ -8,11 +8,12 @@ import pytest
 
 from wall_building.arena import generate_arena, load_arena
 from wall_building.arena.geometry import line_angle_diff, wrap_angle
-from wall_building.mapping import (TYPE_OF_COLOUR, MapChannel, MapObject, MappingError,
+from wall_building.mapping import (BRICK_TYPE_IDS, TYPE_OF_COLOUR, MapChannel, MapObject, MappingError,
                                    load_mapping_params, with_changes)
 from wall_building.mapping.bricks_topology import (Brick, BrickDiagnostics, filter_bricks,
                                                    group_bricks, map_bricks, split_stacks)
 from wall_building.mapping.robust import iterative_median, pca2
+from wall_building.mapping.stack_choice import cluster_cues
 
 PARAMS = load_mapping_params()
 P = PARAMS.bricks
@@ -111,6 +112,87 @@ def test_split_stacks_picks_the_wider_uav_stack():
         assert set(idx) == {k for k, b in enumerate(bricks) if arena.uav_stack.contains(b.xy, -0.3)}
         w = diag.widths
         assert w[diag.uav_cluster] > 2 * w[1 - diag.uav_cluster]     # PCA minor std (Fig. 22a)
+
+
+SCATTERED_SEEDS = [0, 2, 7, 8]      # seeds whose two clusters are within x1.3 in width
+
+
+def scattered_ugv_scene(seed):
+    """The UAV stack and the UGV pillar tops, each top also seen at 5 places scattered by 0.9 m
+    (the simulated detector's UGV hypotheses, evaluate_mapping seed 1): the two clusters are
+    about equally wide."""
+    arena = layout(seed)
+    rng = np.random.default_rng(seed)
+    tops = hyps(arena.ugv_bricks(), rng, top_only=True)
+    ghosts = [obj(BRICK_TYPE_IDS[o.type], o.position[:2] + rng.normal(0, 0.9, 2)) for o in tops
+              for _ in range(5)]
+    return arena, hyps(arena.uav_bricks(), rng) + tops + ghosts
+
+
+@pytest.mark.parametrize('seed', SCATTERED_SEEDS)
+def test_scattered_ugv_stack_as_wide_as_the_uav_stack(seed):
+    """Paper Sec. 5.5 picks the wider cluster; here both are ~1.1 m wide (PCA minor std), the
+    old width rule refused the map.  The colour layout (rows along the UAV stack, one pillar per
+    colour along the UGV stack) and the colour counts (Sec. 1.2) tell them apart."""
+    arena, objs = scattered_ugv_scene(seed)
+    bricks = group_bricks(objs, P.same_brick_distance)
+    xy = np.array([b.xy for b in bricks])
+    diag = BrickDiagnostics()
+    idx = split_stacks(xy, P, diag, [b.colour for b in bricks])
+    assert max(diag.widths) < 1.3 * min(diag.widths)                # the ambiguous case
+    uav = {k for k, b in enumerate(bricks) if arena.uav_stack.contains(b.xy, -0.3)}
+    assert uav <= set(idx) and len(set(idx) - uav) <= 2
+    ch = diag.stack_choice
+    k = diag.uav_cluster
+    assert ch.cues[k].layout > 0.5 > -0.3 > ch.cues[1 - k].layout
+    assert ch.cues[k].colours > ch.cues[1 - k].colours
+    check_stack(*map_bricks(objs, P), arena)
+
+
+def test_stack_cues_of_the_ideal_layouts():
+    """Layout score ~ +1 for the UAV stack's colour rows, ~ -1 for the UGV pillars; the colour
+    log-likelihood ratios are the compositions' KL divergences (+0.22 / -0.23 nats)."""
+    arena = layout(9)
+    uav = [(b.center[:2], b.colour) for b in arena.uav_bricks()]
+    tops = {}
+    for b in arena.ugv_bricks():
+        tops[(round(b.center[0], 2), round(b.center[1], 2))] = b
+    ugv = [(b.center[:2], b.colour) for b in tops.values()]
+    cu = cluster_cues(np.array([p for p, _ in uav]), [c for _, c in uav])
+    cg = cluster_cues(np.array([p for p, _ in ugv]), [c for _, c in ugv])
+    assert cu.n == 46 and cg.n == 8
+    assert cu.layout > 0.9 and cg.layout < -0.9
+    assert cu.colours == pytest.approx(0.218, abs=0.01) and cg.colours == pytest.approx(-0.234, abs=0.01)
+    assert cu.size > 3 * cg.size
+
+
+def _rows_and_red_blob(blob_size):
+    """The UAV stack's six colour rows (8 x 4 m) and an all-RED blob of blob_size (x, y) [m]."""
+    rng = np.random.default_rng(3)
+    rows = [obj(c, (x, y)) for y, c in ((0, 'RED'), (0.67, 'RED'), (1.33, 'GREEN'), (2, 'GREEN'),
+                                        (2.67, 'BLUE'), (3.33, 'ORANGE')) for x in np.arange(0, 8, 0.67)]
+    blob = [obj('RED', (30 + x + rng.normal(0, 0.02), y + rng.normal(0, 0.02)))
+            for x in np.arange(0, blob_size[0], 0.6) for y in np.arange(0, blob_size[1], 0.6)]
+    return rows + blob
+
+
+def test_a_disagreeing_stack_cue_is_reported():
+    """Same size; the colour counts (all RED: the UAV stack's majority colour) vote for the blob,
+    the colour rows for the stack: the layout counts twice and wins, the disagreement is named."""
+    diag = BrickDiagnostics()
+    stack, _ = map_bricks(_rows_and_red_blob((8, 4)), P, diag=diag)
+    assert diag.stack_choice.votes['size'] == 0 and diag.stack_choice.disagreeing == ('colours',)
+    assert stack.center[0] < 10
+    assert any('colours disagreed' in w for w in diag.warnings)
+
+
+def test_layout_against_size_and_colours_refuses_the_map():
+    """A larger all-RED blob: size and colours vote for it, the colour rows for the stack: a tie."""
+    diag = BrickDiagnostics()
+    with pytest.raises(MappingError, match=r'cannot tell the UAV stack from the UGV stack \(the cues disagree'):
+        map_bricks(_rows_and_red_blob((9, 5.5)), P, diag=diag)
+    v = diag.stack_choice.votes
+    assert v['size'] == v['colours'] == -v['layout'] != 0
 
 
 def test_two_stacks_of_equal_width_fail_clearly():

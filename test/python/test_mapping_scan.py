@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from mapping_synth import cfg_with, evaluate, map_scan, run_scan, truth_arena
-from wall_building.mapping import WALL, MappingError, build_arena_map
+from wall_building.mapping import WALL, MapDiagnostics, MappingError, build_arena_map
 from wall_building.mapping.kalman import axial_diff
 
 DEG = math.radians
@@ -69,6 +69,20 @@ def test_everything_at_once():
         arena, amap = map_scan(seed, cfg_with(drift=0.3, shadow_gain=0.3, p_blue_as_green=0.6,
                                               takeoff_fp_rate=1.0, waiting_uav_fp=0.7, wall_bricks=10))
         check(evaluate(amap, arena), centre=0.6, stack=0.6, lateral=0.5)
+
+
+def test_scattered_ugv_pillars_as_wide_as_the_uav_stack():
+    """evaluate_mapping seed 1: the UGV pillar tops seen scattered by ~1 m, one displacement per
+    pillar and lane; the two GMM clusters are equally wide (the paper's width rule, Sec. 5.5, with
+    the old x1.3 margin refused the map); the colour layout and counts pick the UAV stack."""
+    arena = truth_arena(43)
+    dm, params = run_scan(arena, cfg_with(ugv_spread=1.0), seed=43)
+    diag = MapDiagnostics()
+    amap = build_arena_map(dm.objects(), params, 'uav1', [arena.takeoff_polygon()], diag)
+    w = diag.bricks.widths
+    assert len(w) == 2 and max(w) < 1.3 * min(w), w
+    assert diag.bricks.stack_choice.votes['layout'] == (1 if diag.bricks.uav_cluster == 0 else -1)
+    check(evaluate(amap, arena))
 
 
 def test_missing_channel_fails_instead_of_guessing():

@@ -7,8 +7,9 @@ Steps (each a function, tested on its own):
     than min_corrections, bricks on the wall (too high, or near a mapped channel: bricks placed
     before a restart, Sec. 8.5) and false positives in the take-off area (Sec. 8.1);
  2. ``split_stacks``: a two-component Gaussian mixture on (x, y) separates the UAV and UGV stacks;
-    bricks within keep_distance of their cluster mean are kept; PCA per cluster; the UAV stack is
-    the wider one (larger minor std); clusters that touch are one stack;
+    bricks within keep_distance of their cluster mean are kept; PCA per cluster; the paper takes
+    the wider one as the UAV stack, here stack_choice weighs its size, colour layout and colour
+    counts against the UGV stack's (Sec. 1.2); clusters that touch are one stack;
  3. ``robust.iterative_median`` with outlier removal on the UAV stack;
  4. ``stack_frame`` + ``brick_lines``: the median heading of the remaining bricks gives the rows;
     colour rows are checked against the stack layout (constants.UAV_STACK_ROWS) and a row of
@@ -19,7 +20,7 @@ Frame ``world`` [m]; headings [rad].  Failures raise MappingError(reason, 'brick
 from collections import Counter
 from dataclasses import dataclass, field
 import math
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import numpy as np
 from sklearn.mixture import GaussianMixture
@@ -30,6 +31,7 @@ from .detection_map import BRICK_TYPE_IDS, is_brick
 from .kalman import axial_diff, axial_median, axial_mean
 from .map_types import BrickLine, MappingError, StackMap
 from .robust import checked_median, gaps_1d, pca2
+from .stack_choice import StackChoice, choose_uav_stack
 
 EXPECTED_ROWS = Counter(c for c, _ in UAV_STACK_ROWS)      # colour -> rows in the UAV stack
 
@@ -83,6 +85,7 @@ class BrickDiagnostics:
     widths: List[float] = field(default_factory=list)        # PCA minor std [m] per cluster
     lengths: List[float] = field(default_factory=list)       # PCA major std [m] per cluster
     uav_cluster: int = -1
+    stack_choice: Optional[StackChoice] = None               # the cues of the two clusters
     stack: List[int] = field(default_factory=list)           # indices into bricks: final UAV stack
     warnings: List[str] = field(default_factory=list)
 
@@ -157,10 +160,17 @@ def _min_gap(a, b):
     return float(np.min(np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1])))
 
 
-def split_stacks(xy, params, diag):
-    """Indices (into xy (N, 2)) of the UAV stack from a 2-component GMM (Sec. 5.5).  Fills diag's
-    clusters, widths, lengths, uav_cluster; raises MappingError when ambiguous."""
+def _votes(votes):
+    return ', '.join('%s %+d' % kv for kv in votes.items())
+
+
+def split_stacks(xy, params, diag, colours=None):
+    """Indices (into xy (N, 2)) of the UAV stack from a 2-component GMM (Sec. 5.5); which cluster
+    is the UAV stack: stack_choice.choose_uav_stack (size, colour layout, colour counts; colours
+    (N,) colour names, default all unknown).  Fills diag's clusters, widths, lengths, uav_cluster,
+    stack_choice; raises MappingError when ambiguous."""
     p = params
+    colours = np.array(['?'] * len(xy) if colours is None else list(colours))
     if len(xy) < p.min_bricks:
         raise _fail('only %d bricks left after filtering (>= %d needed for the stacks)'
                     % (len(xy), p.min_bricks))
@@ -187,11 +197,17 @@ def split_stacks(xy, params, diag):
     if len(clusters) == 1:
         diag.uav_cluster = 0
         return clusters[0]
-    w = diag.widths
-    k = int(np.argmax(w))
-    if w[k] < p.min_width_ratio * w[1 - k]:
-        raise _fail('cannot tell the UAV stack from the UGV stack: cluster widths (PCA minor std) '
-                    '%.2f m and %.2f m differ by less than x%.2f' % (w[0], w[1], p.min_width_ratio))
+    choice = choose_uav_stack(xy, colours, clusters, p)
+    diag.stack_choice = choice
+    if choice.uav is None:
+        raise _fail('cannot tell the UAV stack from the UGV stack (%s; votes %s): cluster 0: %s; '
+                    'cluster 1: %s' % (choice.reason, _votes(choice.votes), choice.cues[0].describe(),
+                                       choice.cues[1].describe()))
+    k = choice.uav
+    if choice.disagreeing:
+        diag.warnings.append('UAV stack chosen by %s; %s disagreed (UAV: %s; other: %s)'
+                             % (_votes(choice.votes), ', '.join(choice.disagreeing),
+                                choice.cues[k].describe(), choice.cues[1 - k].describe()))
     diag.uav_cluster = k
     return clusters[k]
 
@@ -340,7 +356,7 @@ def map_bricks(objects, params, channels=(), exclusions=(), diag=None):
                            exclusions, diag.dropped)
     diag.bricks = bricks
     xy = np.array([b.xy for b in bricks]).reshape(-1, 2)
-    idx = split_stacks(xy, params, diag)
+    idx = split_stacks(xy, params, diag, [b.colour for b in bricks])
     stack_bricks = [bricks[k] for k in idx]
     center, heading, keep = stack_frame(stack_bricks, params, diag)
     diag.stack = [int(k) for k, ok in zip(idx, keep) if ok]

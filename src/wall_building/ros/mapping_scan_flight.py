@@ -14,7 +14,8 @@ Parameters (private): ~arena (str, required), ~result_file (str, required; JSON)
   merge period 2 s and publication 1 s, twice), ~timeout [s sim] (scan duration + 120),
   ~period [s sim] (0.1: decision period, lockstep).
 Result JSON: {ok, failure, map (the GetArenaMap message), gps_offset [dx, dy] (mean estimate -
-  truth of the UAV during the scan), gps_offset_max, scan: {planned_duration, flown_duration,
+  truth of the UAV during the scan), gps_offset_max, track [[t, truth x, truth y, offset x,
+  offset y]] (every ~1 s of the scan: where the GPS frame stood while each place was seen), scan: {planned_duration, flown_duration,
   lanes, length}, hypotheses: {type: count}, sim_time}.
 """
 import json
@@ -95,6 +96,8 @@ class ScanFlight:
         self.dmap = None
         self.sub = rospy.Subscriber(ns + 'detection_map', DetectionArray, self._on_dmap, queue_size=1)
         self.offsets = []
+        self.track = []             # [t, truth x, truth y, offset x, offset y] every ~1 s of the scan
+        self.track_every = max(1, int(round(1.0 / self.period)))
         self.result = {'ok': False, 'failure': '', 'arena': g('~arena'),
                        'scan': {'planned_duration': self.plan.duration, 'lanes': self.plan.lanes,
                                 'length': self.plan.length}}
@@ -161,7 +164,10 @@ class ScanFlight:
             t_start = t
             while True:
                 t = next(steps)
-                self.offsets.append(_xy(c.odom) - _xy(c.truth))
+                off = _xy(c.odom) - _xy(c.truth)
+                self.offsets.append(off)
+                if len(self.offsets) % self.track_every == 1:
+                    self.track.append([round(float(v), 4) for v in (t - t_start, *_xy(c.truth), *off)])
                 done = (t - t_start >= tt[-1] and not c.diag.has_goal and
                         np.linalg.norm(_xy(c.odom) - xyz[-1][:2]) < 0.5)
                 if done:
@@ -215,6 +221,7 @@ class ScanFlight:
             o = np.array(self.offsets)
             self.result['gps_offset'] = [float(v) for v in o.mean(axis=0)]
             self.result['gps_offset_max'] = float(np.max(np.hypot(*(o - o.mean(axis=0)).T)))
+            self.result['track'] = self.track
         try:
             self.record_detection_map()
         except (OSError, yaml.YAMLError) as e:
