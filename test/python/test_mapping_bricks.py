@@ -13,7 +13,9 @@ from wall_building.mapping import (BRICK_TYPE_IDS, TYPE_OF_COLOUR, MapChannel, M
 from wall_building.mapping.bricks_topology import (Brick, BrickDiagnostics, filter_bricks,
                                                    group_bricks, map_bricks, split_stacks)
 from wall_building.mapping.robust import iterative_median, pca2
+from wall_building.arena.constants import UAV_STACK_ROWS
 from wall_building.mapping.stack_choice import cluster_cues
+from wall_building.mapping.stack_rows import fit_rows, row_offsets
 
 PARAMS = load_mapping_params()
 P = PARAMS.bricks
@@ -264,20 +266,68 @@ def test_blue_read_as_green_is_relabelled():
             objs.append(o)
     diag = BrickDiagnostics()
     stack, lines = map_bricks(objs, P, diag=diag)
-    assert any('relabelled BLUE' in w for w in diag.warnings)
+    assert any('6 GREEN-labelled brick(s) lie in a BLUE row: counted as BLUE' in w for w in diag.warnings)
     check_stack(stack, lines, arena)
     assert {ln.colour: ln.count for ln in lines} == {'RED': 24, 'GREEN': 12, 'BLUE': 6, 'ORANGE': 4}
 
 
 def test_blue_always_read_as_green_is_reported():
+    """Every BLUE brick labelled GREEN: the layout still puts the BLUE line on the BLUE row."""
     rng = np.random.default_rng(6)
     arena = layout(6)
     objs = [obj('GREEN' if b.colour == 'BLUE' else b.colour, b.center[:2] + rng.normal(0, 0.05, 2),
                 h=b.heading) for b in arena.uav_bricks()]
     diag = BrickDiagnostics()
     stack, lines = map_bricks(objs, P, diag=diag)
-    assert 'BLUE' not in {ln.colour for ln in lines}
-    assert any('GREEN: 3 brick rows found, 2 expected' in w for w in diag.warnings)
+    check_stack(stack, lines, arena)
+    assert {ln.colour: ln.count for ln in lines} == {'RED': 24, 'GREEN': 12, 'BLUE': 6, 'ORANGE': 4}
+    assert any('6 GREEN-labelled brick(s) lie in a BLUE row' in w for w in diag.warnings)
+
+
+def _stack_local(arena, objs):
+    st = arena.uav_stack
+    return st.to_local(np.array([o.position[:2] for o in objs]))
+
+
+def test_row_fit_survives_whole_rows_misread_and_a_displaced_colour():
+    """evaluate_mapping seed 2: a GREEN row read RED, the BLUE row mostly GREEN, the ORANGE row
+    mostly BLUE and seen 0.6 m outward.  The per-label means of the old mapper were up to 0.8 m
+    off across the rows; the fitted layout keeps every line on its row (< 0.15 m)."""
+    arena = layout(11)
+    rng = np.random.default_rng(11)
+    st = arena.uav_stack
+    v = np.array([-math.sin(st.heading), math.cos(st.heading)])
+    rows = sorted({round(float(x), 2) for x in _stack_local(arena, [obj('RED', b.center[:2]) for b in
+                                                                   arena.uav_bricks()])[:, 1]})
+    objs = []
+    for b in arena.uav_bricks():
+        across = float(st.to_local(b.center[:2])[1])
+        label, xy = b.colour, b.center[:2] + rng.normal(0, 0.08, 2)
+        if b.colour == 'GREEN' and abs(across - rows[3]) < 0.1:
+            label = 'RED'                                     # a whole GREEN row read as RED
+        elif b.colour == 'BLUE' and rng.random() < 0.7:
+            label = 'GREEN'
+        elif b.colour == 'ORANGE':
+            label = 'BLUE' if rng.random() < 0.6 else 'ORANGE'
+            xy = xy + 0.3 * v * np.sign(across)               # seen off its row, outward
+        objs.append(obj(label, xy, h=b.heading + rng.normal(0, 0.03)))
+    check_stack(*map_bricks(objs, P), arena)
+
+
+def test_row_fit_orientation_and_outliers():
+    """The fitted layout flips with the colours; a brick off every row is in no line."""
+    offs = row_offsets()
+    assert np.allclose(offs, [-5 / 3, -1, -1 / 3, 1 / 3, 1, 5 / 3])
+    cols = [c for c, _ in UAV_STACK_ROWS]
+    across = np.concatenate([np.full(4, o) for o in offs]) + 0.4
+    votes = [{cols[i // 4]: 10} for i in range(len(across))]
+    f = fit_rows(across, votes, P)
+    assert f.flip == 1 and f.shift == pytest.approx(0.4, abs=0.02) and list(f.rows) == [i // 4 for i in range(24)]
+    r = fit_rows(-across, votes, P)                          # mirrored: the layout flips
+    assert r.flip == -1 and r.shift == pytest.approx(-0.4, abs=0.02)
+    assert r.colour_across('ORANGE') == pytest.approx(-5 / 3 - 0.4, abs=0.02)
+    out = fit_rows(np.append(across, 0.4 + 5 / 3 + 0.5), votes + [{'RED': 5}], P)
+    assert out.rows[-1] == -1 and list(out.rows[:-1]) == list(f.rows)
 
 
 def test_false_positives_at_takeoff_and_under_the_waiting_uav():

@@ -12,8 +12,10 @@ Steps (each a function, tested on its own):
     counts against the UGV stack's (Sec. 1.2); clusters that touch are one stack;
  3. ``robust.iterative_median`` with outlier removal on the UAV stack;
  4. ``stack_frame`` + ``brick_lines``: the median heading of the remaining bricks gives the rows;
-    colour rows are checked against the stack layout (constants.UAV_STACK_ROWS) and a row of
-    mislabelled bricks is relabelled or dropped; a line per colour from the colour's mean position.
+    the stack layout (constants.UAV_STACK_ROWS) is fitted across them (stack_rows.fit_rows: the
+    positions fix the rows, the colour votes which row is which, so mislabelled bricks count in
+    their row: blue read as green, Sec. 8.1); a line per colour on its rows, along them at the
+    mean of their bricks (the paper: the colour's mean position).
 
 Frame ``world`` [m]; headings [rad].  Failures raise MappingError(reason, 'bricks').
 """
@@ -25,28 +27,17 @@ from typing import Dict, List, Optional
 import numpy as np
 from sklearn.mixture import GaussianMixture
 
-from ..arena.constants import UAV_STACK_ROWS, UAV_STACK_SIZE
+from ..arena.constants import UAV_STACK_SIZE
 from ..arena.geometry import ccw, inside_depth
 from .detection_map import BRICK_TYPE_IDS, is_brick
 from .kalman import axial_diff, axial_median, axial_mean
 from .map_types import BrickLine, MappingError, StackMap
-from .robust import checked_median, gaps_1d, pca2
+from .robust import checked_median, pca2
 from .stack_choice import StackChoice, choose_uav_stack
-
-EXPECTED_ROWS = Counter(c for c, _ in UAV_STACK_ROWS)      # colour -> rows in the UAV stack
-
+from .stack_rows import ROW_COLOURS, fit_rows
 
 def _fail(reason):
     return MappingError(reason, 'bricks')
-
-
-def _row_offsets():
-    """colour -> mean lateral offset [m] of its rows in the layout (constants.UAV_STACK_ROWS)."""
-    n, W = len(UAV_STACK_ROWS), UAV_STACK_SIZE[1]
-    offs = {}
-    for r, (c, _) in enumerate(UAV_STACK_ROWS):
-        offs.setdefault(c, []).append(-0.5 * W + W / n * (r + 0.5))
-    return {c: float(np.mean(v)) for c, v in offs.items()}
 
 
 @dataclass
@@ -236,96 +227,28 @@ def stack_frame(bricks, params, diag):
     return med.median, heading, keep & inside
 
 
-def _orient(heading, colour_across):
-    """heading or heading + pi so that the colours' mean lateral offsets (colour -> (offset, n))
-    correlate positively with the layout's; (heading, determined?)."""
-    exp = _row_offsets()
-    score = sum(n * exp.get(c, 0.0) * off for c, (off, n) in colour_across.items())
-    determined = abs(score) > 0.05 * sum(n for _, n in colour_across.values())
-    return (heading + math.pi if score < 0 else heading), determined
-
-
-def _rows_of(across, idx, gap):
-    return [idx[g] for g in gaps_1d(across[idx], gap)]
-
-
-def _foreign_votes(bricks, rows, colour):
-    foreign = Counter()
-    for k in rows:
-        for c, v in bricks[k].votes.items():
-            if c != colour:
-                foreign[c] += v
-    return foreign
-
-
-def relabel_rows(bricks, across, labels, params, warnings):
-    """Fix colour labels row by row (labels: colour per brick, changed in place and returned).
-
-    Only a colour with more rows than the layout has (EXPECTED_ROWS) is examined; its rows are
-    taken in order of increasing vote share.  A row with >= relabel_min_votes of its votes for
-    another colour that is missing a row, or whose other bricks lie in this same row, is relabelled
-    to that colour (blue read as green, Sec. 8.1); else a row with less than row_min_share of its
-    own colour's votes is dropped (label None).  Rows that remain beyond the layout's count are kept
-    with a warning: nothing tells which of them is mislabelled."""
-    p = params
-    for colour in sorted(set(labels) - {None}):
-        idx = np.array([k for k, c in enumerate(labels) if c == colour])
-        rows = _rows_of(across, idx, p.row_gap)
-        if len(rows) <= EXPECTED_ROWS.get(colour, 0):
-            continue
-        share = [float(np.mean([bricks[k].votes.get(colour, 0.0) / bricks[k].total for k in r]))
-                 for r in rows]
-        left = len(rows)
-        for r in sorted(range(len(rows)), key=lambda r: (share[r], len(rows[r]))):
-            foreign = _foreign_votes(bricks, rows[r], colour)
-            total = sum(bricks[k].total for k in rows[r])
-            centre = float(np.mean(across[rows[r]]))
-            best = None
-            for c in sorted(foreign, key=lambda c: (-foreign[c], c)):
-                if foreign[c] < p.relabel_min_votes * total:
-                    break
-                others = np.array([k for k, lab in enumerate(labels) if lab == c])
-                if len(others) == 0 or np.any(np.abs(across[others] - centre) <= p.row_gap) or \
-                        len(_rows_of(across, others, p.row_gap)) < EXPECTED_ROWS.get(c, 0):
-                    best = c
-                    break
-            if best is not None:
-                for k in rows[r]:
-                    labels[k] = best
-                warnings.append('a row of %d %s-labelled bricks relabelled %s (%.0f%% %s votes: %s '
-                                'read as %s)' % (len(rows[r]), colour, best,
-                                                 100 * foreign[best] / total, best, best, colour))
-                left -= 1
-            elif share[r] < p.row_min_share:
-                for k in rows[r]:
-                    labels[k] = None
-                warnings.append('dropped a row of %d %s bricks (only %.0f%% %s votes)'
-                                % (len(rows[r]), colour, 100 * share[r], colour))
-                left -= 1
-        if left > EXPECTED_ROWS.get(colour, 0):
-            warnings.append('%s: %d brick rows found, %d expected; kept (no vote tells a '
-                            'mislabelled row)' % (colour, left, EXPECTED_ROWS.get(colour, 0)))
-    return labels
-
-
 def brick_lines(bricks, center, heading, params, warnings):
-    """(StackMap, [BrickLine]) of the UAV stack bricks (Sec. 5.5): the rows run along heading; each
-    colour's line has the mean position of its bricks, the stack heading and the extent of its
-    bricks along it."""
+    """(StackMap, [BrickLine]) of the UAV stack bricks: the rows run along heading; which brick is
+    in which row, and the rows' lateral positions, come from the layout fitted to the bricks
+    (stack_rows.fit_rows); each colour's line lies on its rows, along them at the mean of their
+    bricks, with the stack heading (oriented so that the rows follow constants.UAV_STACK_ROWS
+    along +lateral) and the extent of those bricks along it."""
     p = params
     xy = np.array([b.xy for b in bricks])
     u = np.array([math.cos(heading), math.sin(heading)])
     v = np.array([-u[1], u[0]])
-    across = (xy - center) @ v
-    labels = relabel_rows(bricks, across, [b.colour for b in bricks], p, warnings)
-    per = {c: np.array([k for k, lab in enumerate(labels) if lab == c])
-           for c in sorted(set(labels) - {None})}
-    heading, determined = _orient(heading, {c: (float(np.mean(across[i])), len(i)) for c, i in per.items()})
-    if not determined:
-        warnings.append('UAV stack orientation (which side the colour rows are) undetermined')
-    u = np.array([math.cos(heading), math.sin(heading)])
-    v = np.array([-u[1], u[0]])
-    along, across = (xy - center) @ u, (xy - center) @ v
+    fit = fit_rows((xy - center) @ v, [b.votes for b in bricks], p)
+    if fit.loglik - fit.loglik_other_flip < p.row_flip_margin:
+        warnings.append('UAV stack orientation (which side the colour rows are) barely determined: '
+                        'log-likelihood %.1f vs %.1f reversed' % (fit.loglik, fit.loglik_other_flip))
+    for (label, colour), n in sorted(fit.relabelled.items()):
+        warnings.append('%d %s-labelled brick(s) lie in a %s row: counted as %s' % (n, label, colour, colour))
+    if np.any(fit.rows < 0):
+        warnings.append('%d brick(s) lie off every row (> %.2f m): in no line'
+                        % (int(np.sum(fit.rows < 0)), p.row_gap))
+    ff = float(fit.flip)
+    u2, v2 = ff * u, ff * v                 # the frame in which the rows follow the layout
+    along, across = (xy - center) @ u2, (xy - center) @ v2
     ext = np.array([[along.min(), along.max()], [across.min(), across.max()]])
     size = ext[:, 1] - ext[:, 0]
     L, W = UAV_STACK_SIZE
@@ -335,15 +258,17 @@ def brick_lines(bricks, center, heading, params, warnings):
     if size[1] < 0.25 * W or size[0] < 0.25 * L:
         raise _fail('UAV stack bricks span only %.1f x %.1f m: not the %.0f x %.0f m stack'
                     % (size[0], size[1], L, W))
-    mid = center + 0.5 * (ext[0, 0] + ext[0, 1]) * u + 0.5 * (ext[1, 0] + ext[1, 1]) * v
-    stack = StackMap(mid, math.atan2(u[1], u[0]), size + 2 * p.stack_pad)
+    mid = center + 0.5 * (ext[0, 0] + ext[0, 1]) * u2 + 0.5 * (ext[1, 0] + ext[1, 1]) * v2
+    stack = StackMap(mid, math.atan2(u2[1], u2[0]), size + 2 * p.stack_pad)
     lines = []
-    for c, i in per.items():
+    for colour in sorted(set(ROW_COLOURS)):
+        rows = [r for r, c in enumerate(ROW_COLOURS) if c == colour]
+        i = np.nonzero(np.isin(fit.rows, rows))[0]
         if len(i) < p.min_line_bricks:
-            warnings.append('%s: only %d brick(s), no line' % (c, len(i)))
+            warnings.append('%s: only %d brick(s) in its row(s), no line' % (colour, len(i)))
             continue
-        lines.append(BrickLine(c, xy[i].mean(axis=0), stack.heading,
-                               float(along[i].max() - along[i].min()), int(len(i))))
+        c = center + float(np.mean(along[i])) * u2 + fit.colour_across(colour) * v
+        lines.append(BrickLine(colour, c, stack.heading, float(along[i].max() - along[i].min()), int(len(i))))
     return stack, lines
 
 
