@@ -7,7 +7,9 @@ records the summary next to the acceptance of issue 5 (over 20 arenas there; N =
 to keep `make bench` short, BENCH_MAPPING_SEEDS=20 for the acceptance run).  Figures:
 mapping_map_rate (runs that gave a map), mapping_w_order_rate, mapping_uav_stack_rate,
 mapping_channel_center_median_m, mapping_channel_center_max_m, mapping_channel_heading_median_rad,
-mapping_brick_line_max_m (errors in the scanning UAV's GPS frame; NaN -> not recorded).
+mapping_brick_line_max_m (errors in the scanning UAV's GPS frame in which each object was seen,
+mapping.evaluation.seen_offsets; NaN -> not recorded), and mapping_mean_frame_channel_center_median_m,
+mapping_mean_frame_brick_line_max_m (the same in the mean GPS frame of each whole scan).
 """
 import json
 import math
@@ -45,6 +47,10 @@ def main():
                   % (k, s['runs'] - s['maps'], s['runs'], target))
             continue
         record('mapping_' + k, v, '', 'issue 5: %s' % target)
+    for k in ('channel_center_median_m', 'brick_line_max_m'):
+        v = s.get('mean_frame', {}).get('values', {}).get(k)
+        if v is not None and math.isfinite(v):
+            record('mapping_mean_frame_' + k, v, '', 'issue 5: %s (in the seen frame)' % TARGETS[k])
     return 0
 
 

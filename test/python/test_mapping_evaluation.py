@@ -10,9 +10,9 @@ import pytest
 from mapping_synth import map_scan
 from wall_building.arena import generate_arena, load_arena
 from wall_building.mapping import ArenaMap, BrickLine, MapChannel, StackMap
-from wall_building.mapping.evaluation import (ACCEPTANCE, evaluate_map, failed_evaluation,
-                                              format_evaluation, format_table, hypothesis_stats,
-                                              summarize, truth_lines)
+from wall_building.mapping.evaluation import (ACCEPTANCE, SEEN_RADIUS, evaluate_map,
+                                              failed_evaluation, format_evaluation, format_table,
+                                              hypothesis_stats, seen_offsets, summarize, truth_lines)
 
 
 @pytest.fixture(scope='module')
@@ -84,6 +84,57 @@ def test_offset_removes_a_common_shift(arena):
     assert max(fixed.channel_center_error_m) < 1e-9 and max(fixed.brick_line_error_m.values()) < 1e-9
     assert fixed.uav_stack_center_error_m < 1e-9
     assert not evaluate_map(amap, arena, offset=[float('nan'), 0.0]).map_ok
+
+
+def drifting_track(arena, rate=(0.01, -0.006)):
+    """A scan track [t, x, y, dx, dy] over the arena in lanes along x, 1 sample/s at 3 m/s, its
+    GPS offset drifting linearly by rate [m/s]."""
+    lo, hi = arena.border.min(axis=0) + 2, arena.border.max(axis=0) - 2
+    pts = []
+    for k, y in enumerate(np.arange(lo[1], hi[1], 4.0)):
+        xs = np.arange(lo[0], hi[0], 3.0)
+        pts += [(x, y) for x in (xs if k % 2 == 0 else xs[::-1])]
+    t = np.arange(len(pts), dtype=float)
+    return np.column_stack([t, np.array(pts), np.outer(t, rate)]).tolist()
+
+
+def test_seen_offsets_follow_the_drift(arena):
+    """evaluate_mapping seed 2: the GPS offset drifted 1.3 m during the scan and every channel was
+    0.26-0.35 m off in the scan's mean frame although each sat where the drifting frame had seen
+    it.  A map built so (each object shifted by the offset while the UAV was near it) is exact in
+    the frame each object was seen in, and not in the mean frame."""
+    track = drifting_track(arena)
+    offs = seen_offsets(track, arena)
+    assert offs['unseen'] == [] and len(offs['channels']) == 4
+    amap = perfect_map(arena)
+    for c, o in zip(amap.channels, offs['channels']):
+        c.center = c.center + o
+    for ln in amap.lines:
+        ln.center = ln.center + offs['stack']
+    amap.uav_stack.center = amap.uav_stack.center + offs['stack']
+    mean = np.array(track)[:, 3:5].mean(axis=0)
+    in_mean = evaluate_map(amap, arena, offset=mean)
+    seen = evaluate_map(amap, arena, offset=mean, offsets=offs)
+    assert max(seen.channel_center_error_m) < 1e-9 and max(seen.brick_line_error_m.values()) < 1e-9
+    assert seen.uav_stack_center_error_m < 1e-9
+    assert max(in_mean.channel_center_error_m) > 0.1 or in_mean.uav_stack_center_error_m > 0.1
+    # the offsets are those of the samples near each object
+    tr = np.array(track)
+    c0 = arena.channels[0]
+    near = np.array([np.hypot(*(p - (c0.start + np.clip((p - c0.start) @ c0.direction, 0, c0.length)
+                                     * c0.direction))) <= SEEN_RADIUS for p in tr[:, 1:3]])
+    assert np.allclose(offs['channels'][0], tr[near, 3:5].mean(axis=0))
+
+
+def test_seen_offsets_unseen_objects_and_bad_tracks(arena):
+    far = [[0.0, -100.0, -100.0, 0.5, 0.5], [1.0, -100.0, -100.0, 0.7, 0.5]]
+    offs = seen_offsets(far, arena)
+    assert offs['unseen'] == ['channel 0', 'channel 1', 'channel 2', 'channel 3', 'UAV stack']
+    assert np.allclose(offs['stack'], [0.6, 0.5])
+    for bad in ([], [[0.0, 1.0, 2.0]], [[0.0, 1.0, 2.0, float('inf'), 0.0]]):
+        with pytest.raises(ValueError, match='track'):
+            seen_offsets(bad, arena)
+    assert not evaluate_map(perfect_map(arena), arena, offsets={'channels': [[0, 0]] * 3}).map_ok
 
 
 def test_mirrored_w_is_wrong_order(arena):
@@ -228,15 +279,23 @@ def test_cli_evaluates_result_files_and_survives_bad_ones(arena):
     amap = perfect_map(arena)
     back = map_from_result(result_of(amap)['map'])
     assert np.allclose(back.uav_stack.size, [8.0, 4.0])
-    ev, raw = evaluate_result(result_of(amap, offset=(0.0, 0.0)), arena)
+    ev, mean, raw = evaluate_result(result_of(amap, offset=(0.0, 0.0)), arena)
     assert ev.map_ok and ev.w_order_correct and max(ev.channel_center_error_m) < 1e-9
-    ev, raw = evaluate_result(result_of(amap, offset=(1.0, 0.0)), arena)   # a UAV 1 m east of its estimate
+    ev, mean, raw = evaluate_result(result_of(amap, offset=(1.0, 0.0)), arena)   # a UAV 1 m east of its estimate
     assert ev.channel_center_error_m == pytest.approx([1.0] * 4) and max(raw.channel_center_error_m) < 1e-9
-    ev, _ = evaluate_result({'ok': False, 'failure': 'no map: walls: only 1 wall clusters found'}, arena)
+    assert mean.channel_center_error_m == ev.channel_center_error_m          # no track: the mean frame
+    res = result_of(amap, offset=(1.0, 0.0))
+    res['track'] = drifting_track(arena)
+    ev, mean, _ = evaluate_result(res, arena)
+    assert ev.channel_center_error_m != mean.channel_center_error_m
+    res['track'] = [[0.0, 1.0, float('nan'), 0.0, 0.0]]
+    ev, mean, _ = evaluate_result(res, arena)
+    assert not ev.map_ok and 'bad track' in ev.failure and mean.map_ok
+    ev, _, _ = evaluate_result({'ok': False, 'failure': 'no map: walls: only 1 wall clusters found'}, arena)
     assert not ev.map_ok and 'only 1 wall clusters' in ev.failure
     broken = result_of(amap)
     del broken['map']['channels'][2]['heading']
-    ev, _ = evaluate_result(broken, arena)
+    ev, _, _ = evaluate_result(broken, arena)
     assert not ev.map_ok and 'malformed map' in ev.failure
-    ev, _ = evaluate_result({}, arena)
+    ev, _, _ = evaluate_result({}, arena)
     assert not ev.map_ok and ev.failure == 'no map'

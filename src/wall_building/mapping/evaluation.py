@@ -5,7 +5,9 @@ the ``arena.Arena`` it was made from; ``failed_evaluation(arena, reason)`` is th
 that produced no map (the failure is reported, never hidden); ``summarize`` aggregates several
 runs and checks them against the acceptance thresholds of issue 5; ``format_*`` print them.
 
-Definitions (frame world [m], headings [rad] ccw from +x):
+Definitions (frame world [m], headings [rad] ccw from +x).  Every mapped position is first moved
+by an offset: none (raw), the scanning UAV's mean GPS offset during the scan (``offset``), or per
+object the offset while the UAV was seen near it (``offsets`` from ``seen_offsets``):
 
 * ``w_order_correct``: strict, by the arena format's numbering rule: for every i the true channel
   nearest to mapped channel i is true channel i (so the four are a permutation, not mirrored),
@@ -42,6 +44,10 @@ ACCEPTANCE = {'w_order_rate': 1.0, 'uav_stack_rate': 1.0,
               'channel_center_median_m': 0.15, 'channel_center_max_m': 0.40,
               'channel_heading_median_rad': 0.03, 'brick_line_max_m': 0.30}
 NAN = float('nan')
+# A place counts as seen while the scanning UAV's true position is this close [m]: the cameras'
+# ground footprint from the 4.5 m scanning altitude reaches 2.5-2.8 m across the track (paper
+# Sec. 8.1: robust detection in a 5 x 3 m area; mapping_synth.ScanConfig).
+SEEN_RADIUS = 3.0
 
 
 @dataclass
@@ -104,6 +110,38 @@ def failed_evaluation(arena, reason, warnings=()):
                          missing_lines=lines, warnings=list(warnings))
 
 
+def seen_offsets(track, arena, radius=SEEN_RADIUS):
+    """The GPS frame in which the objects of the arena were measured: the scanning UAV's offset
+    (estimate - truth) [m] averaged over the scan samples while its true position was within
+    radius [m] of the object: each channel's segment, and the UAV stack's bricks (the brick lines
+    are placed by the layout fitted across the whole stack, bricks_topology.brick_lines, so they
+    are in the stack's frame).  The offset drifts during the scan (evaluate_mapping seed 2: by
+    1.3 m in x), so its mean over the whole scan is not the frame a given object was seen in.
+    track: (T, 5) rows [t, truth x, truth y, offset x, offset y] (ros/mapping_scan_flight).
+    Returns {'channels': [(2,)], 'stack': (2,), 'unseen': [names]}; an object never within
+    radius gets the track's mean offset and is named in 'unseen'.  Raises ValueError on a bad
+    track."""
+    tr = np.asarray(track, dtype=float)
+    if tr.ndim != 2 or tr.shape[1] != 5 or len(tr) == 0 or not np.all(np.isfinite(tr)):
+        raise ValueError('track: expected rows [t, x, y, dx, dy] of finite numbers, got shape %s'
+                         % (tr.shape,))
+    pos, off = tr[:, 1:3], tr[:, 3:5]
+    unseen = []
+
+    def avg(near, name):
+        if not np.any(near):
+            unseen.append(name)
+            return off.mean(axis=0)
+        return off[near].mean(axis=0)
+
+    chans = [avg(_segment_distance(pos, c.start, c.end) <= radius, 'channel %d' % c.index)
+             for c in arena.channels]
+    pts = np.array([b.center[:2] for b in arena.uav_bricks()], dtype=float).reshape(-1, 2)
+    near = np.min(np.hypot(pos[:, None, 0] - pts[None, :, 0], pos[:, None, 1] - pts[None, :, 1]),
+                  axis=1) <= radius if len(pts) else np.zeros(len(pos), bool)
+    return {'channels': chans, 'stack': avg(near, 'UAV stack'), 'unseen': unseen}
+
+
 def _finite(*v):
     try:
         flat = np.concatenate([np.ravel(np.asarray(x, dtype=float)) for x in v])
@@ -112,17 +150,24 @@ def _finite(*v):
     return bool(np.all(np.isfinite(flat)))
 
 
-def evaluate_map(amap, arena, offset=None):
+def evaluate_map(amap, arena, offset=None, offsets=None):
     """MapEvaluation of ``amap`` (mapping.ArenaMap) against ``arena`` (arena.Arena).  A map that
     is malformed (not 4 channels, non-finite numbers) is evaluated as a failure, not an error.
 
     :param offset: (2,) [m] subtracted from every mapped position before the comparison: the
         scanning UAV's mean position error (estimate - truth) during the scan.  The map lives in
         the UAV's drifting GPS frame, the frame every UAV flies in; without it the errors contain
-        that drift (0.7 m per axis in the simulator, config/control.yaml)."""
+        that drift (0.7 m per axis in the simulator, config/control.yaml).
+    :param offsets: per object instead, {'channels': [(2,)] * 4, 'stack': (2,) (also the lines')}
+        (seen_offsets: the frame each object was seen in); overrides offset for the keys it has."""
     off = np.zeros(2) if offset is None else np.asarray(offset, dtype=float)[:2]
     if not _finite(off):
         return failed_evaluation(arena, 'offset %r is not finite' % (offset,))
+    offsets = offsets or {}
+    ch_off = [np.asarray(o, dtype=float)[:2] for o in offsets.get('channels', [off] * len(arena.channels))]
+    stack_off = np.asarray(offsets.get('stack', off), dtype=float)[:2]      # also the lines'
+    if len(ch_off) != len(arena.channels) or not _finite(stack_off, *ch_off):
+        return failed_evaluation(arena, 'per-object offsets are malformed or not finite')
     chans = list(getattr(amap, 'channels', None) or [])
     if len(chans) != len(arena.channels):
         return failed_evaluation(arena, 'map has %d channels, expected %d' % (len(chans), len(arena.channels)))
@@ -135,7 +180,7 @@ def evaluate_map(amap, arena, offset=None):
     truth_c = np.array([t.center[:2] for t in arena.channels])
     ev = MapEvaluation(map_ok=True, warnings=list(getattr(amap, 'warnings', []) or []))
     for i, (m, t) in enumerate(zip(chans, arena.channels)):
-        c = np.asarray(m.center, dtype=float)[:2] - off
+        c = np.asarray(m.center, dtype=float)[:2] - ch_off[i]
         ev.channel_center_error_m[i] = float(np.hypot(*(c - t.center[:2])))
         ev.channel_heading_error_rad[i] = abs(wrap_angle(m.heading - t.heading))
         ev.channel_length_error_m[i] = abs(float(m.length) - float(t.length))
@@ -143,7 +188,7 @@ def evaluate_map(amap, arena, offset=None):
     ev.w_order_correct = (ev.nearest_truth_channel == list(range(len(chans))) and
                           all(h < ORDER_HEADING_TOLERANCE for h in ev.channel_heading_error_rad))
     ts = arena.uav_stack
-    centre = np.asarray(st.center, dtype=float)[:2] - off
+    centre = np.asarray(st.center, dtype=float)[:2] - stack_off
     ev.uav_stack_center_error_m = float(np.hypot(*(centre - ts.center[:2])))
     ev.uav_stack_axis_error_rad = float(line_angle_diff(st.heading, ts.heading))
     ev.uav_stack_correct = bool(ts.contains(centre)) and ev.uav_stack_axis_error_rad < STACK_AXIS_TOLERANCE
@@ -156,7 +201,7 @@ def evaluate_map(amap, arena, offset=None):
                 errs[colour] = NAN
             ev.missing_lines.append(colour)
             continue
-        d = np.asarray(ln.center, dtype=float)[:2] - off - tc
+        d = np.asarray(ln.center, dtype=float)[:2] - stack_off - tc
         ev.brick_line_error_m[colour] = abs(float(d @ v))
         ev.brick_line_along_error_m[colour] = abs(float(d @ u))
         ev.brick_line_center_error_m[colour] = float(np.hypot(*d))

@@ -10,8 +10,11 @@ result file.  This script (no rospy) then compares the map with the arena (mappi
 and prints it; ``--seeds M`` runs seeds N .. N+M-1 (generated arenas) and prints a summary table
 with the acceptance of issue 5.  ``--json`` prints one JSON object per arena instead (and the
 summary as a last object with ``"summary": true``).  Errors are given in the scanning UAV's GPS
-frame (the map minus the UAV's mean estimate - truth offset during the scan, the frame the team
-flies in); the same errors against the raw truth are under ``raw``.
+frame in which each object was seen (the map minus the UAV's estimate - truth offset averaged
+while it flew within mapping.evaluation.SEEN_RADIUS of the object, evaluation.seen_offsets: the
+GPS offset drifts by up to ~1 m during the scan, and the map cannot know that drift); the same
+errors in the mean GPS frame of the whole scan are under ``mean_frame`` and against the raw
+truth under ``raw``.
 
 Exit status: 0 when every run produced a map and the acceptance passed, 1 otherwise (every
 failure is reported), 2 on bad arguments.
@@ -31,8 +34,9 @@ import yaml
 from wall_building.arena import generate_arena, load_arena
 from wall_building.arena.loader import dump_arena_yaml
 from wall_building.mapping import ArenaMap, BrickLine, MapChannel, StackMap
-from wall_building.mapping.evaluation import (evaluate_map, failed_evaluation, format_evaluation,
-                                              format_table, hypothesis_stats, jsonable, summarize)
+from wall_building.mapping.evaluation import (SEEN_RADIUS, evaluate_map, failed_evaluation,
+                                              format_evaluation, format_table, hypothesis_stats,
+                                              jsonable, seen_offsets, summarize)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..', '..'))
 
@@ -110,17 +114,30 @@ def _stop(proc):
 
 
 def evaluate_result(res, arena):
-    """(evaluation in the GPS frame, raw evaluation) of a result dict; failures never raise."""
+    """(evaluation in the GPS frame each object was seen in, evaluation in the scan's mean GPS
+    frame, raw evaluation) of a result dict; without a track (older result files) the first is
+    the second.  Failures never raise."""
     if not res.get('ok') or 'map' not in res:
         e = failed_evaluation(arena, res.get('failure') or 'no map')
-        return e, e
+        return e, e, e
     try:
         amap = map_from_result(res['map'])
     except (KeyError, TypeError, ValueError, IndexError) as err:
         e = failed_evaluation(arena, 'malformed map in the result file: %r' % (err,))
-        return e, e
+        return e, e, e
     offset = res.get('gps_offset')
-    return evaluate_map(amap, arena, offset=offset), evaluate_map(amap, arena)
+    mean = evaluate_map(amap, arena, offset=offset)
+    seen = mean
+    if res.get('track'):
+        try:
+            offs = seen_offsets(res['track'], arena)
+        except ValueError as err:
+            seen = failed_evaluation(arena, 'bad track in the result file: %s' % err)
+        else:
+            seen = evaluate_map(amap, arena, offset=offset, offsets=offs)
+            seen.warnings += ['never within %.0f m of the scanning UAV: %s' % (SEEN_RADIUS, u)
+                              for u in offs['unseen']]
+    return seen, mean, evaluate_map(amap, arena)
 
 
 def detection_map_stats(path, arena, offset):
@@ -167,27 +184,35 @@ def main(argv=None):
             with open(path, 'w') as f:
                 f.write(dump_arena_yaml(generate_arena(s), header='generated arena, seed %d' % s))
             runs.append(('seed %d' % s, path, s))
-    labels, evals = [], []
+    labels, evals, means = [], [], []
     for label, path, seed in runs:
         print('evaluate_mapping: %s (arena %s, sim seed %d) ...' % (label, path, seed), file=sys.stderr, flush=True)
         arena = load_arena(path)
         run_dir = os.path.join(a.out, label.replace(' ', '_'))
         res = run_once(path, seed, run_dir, a.rtf, a.timeout, a.json)
-        ev, raw = evaluate_result(res, arena)
+        ev, mean, raw = evaluate_result(res, arena)
         stats = detection_map_stats(os.path.join(run_dir, 'detection_map.yaml'), arena, res.get('gps_offset'))
         labels.append(label)
         evals.append(ev)
+        means.append(mean)
         extra = {'arena': path, 'seed': seed, 'gps_offset_m': res.get('gps_offset'),
                  'hypotheses': res.get('hypotheses'), 'detection_map_truth': stats, 'scan': res.get('scan'),
                  'wall_time_s': round(res['wall_time'], 1)}
         if a.json:
             d = json.loads(ev.to_json(**extra))
-            d['raw'] = {k: v for k, v in raw.to_dict().items()
-                        if k.endswith('_m') or k.endswith('_rad') or k.endswith('_correct')}
+            for key, e in (('mean_frame', mean), ('raw', raw)):
+                d[key] = {k: v for k, v in e.to_dict().items()
+                          if k.endswith('_m') or k.endswith('_rad') or k.endswith('_correct')}
             print(json.dumps(d), flush=True)
         else:
-            for line in format_evaluation(ev, '%s, GPS frame of the scan' % label):
+            for line in format_evaluation(ev, '%s, GPS frame in which each object was seen' % label):
                 print(line)
+            if mean.map_ok:
+                print('  in the mean GPS frame of the whole scan (offset %s m): centre error %s m, '
+                      'brick line error max %.3f m' % (
+                          np.round(res.get('gps_offset', [0, 0]), 3).tolist(),
+                          ' '.join('%.3f' % x for x in mean.channel_center_error_m),
+                          max(mean.brick_line_error_m.values(), default=float('nan'))))
             if ev.map_ok:
                 print('  raw (vs truth, GPS offset %s m not removed): centre error max %.3f m, '
                       'W order %s, stack %s' % (np.round(res.get('gps_offset', [0, 0]), 3).tolist(),
@@ -196,11 +221,15 @@ def main(argv=None):
             print('  detection map: hypotheses %s; against the truth %s' % (res.get('hypotheses'), stats))
             print('  scan %s' % res.get('scan'), flush=True)
     s = summarize(evals)
+    sm = summarize(means)
     if a.json:
-        print(json.dumps(jsonable({'summary': True, **s}), allow_nan=False))
+        print(json.dumps(jsonable({'summary': True, **s, 'mean_frame': sm}), allow_nan=False))
     elif len(evals) > 1:
         for line in format_table(labels, evals, s):
             print(line)
+        print('the same in the mean GPS frame of each scan (not the frame the objects were seen in):')
+        for k, v in sm['values'].items():
+            print('  %-28s %.3f' % (k, v))
     return 0 if s['maps'] == s['runs'] and s['all_passed'] else 1
 
 
