@@ -15,8 +15,8 @@ Parameters (private): ~arena (str, required), ~result_file (str, required; JSON)
   ~period [s sim] (0.1: decision period, lockstep).
 Result JSON: {ok, failure, map (the GetArenaMap message), gps_offset [dx, dy] (mean estimate -
   truth of the UAV during the scan), gps_offset_max, track [[t, truth x, truth y, offset x,
-  offset y]] (every ~1 s of the scan: where the GPS frame stood while each place was seen), scan: {planned_duration, flown_duration,
-  lanes, length}, hypotheses: {type: count}, sim_time}.
+  offset y]] (every ~1 s of the scan: where the GPS frame stood while each place was seen),
+  scan: {planned_duration, flown_duration, lanes, length}, hypotheses: {type: count}, sim_time}.
 """
 import json
 import math
