@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wall_building.arena.geometry import wrap_angle
-from wall_building.arena.w_shape import canonical_w
+from wall_building.arena.w_shape import WSegment, canonical_w
 from wall_building.mapping import WALL, MapObject, MappingError, load_mapping_params
 from wall_building.mapping.kalman import axial_diff
 from wall_building.mapping.walls_topology import (WallDiagnostics, chain_w, cluster_walls,
@@ -47,6 +47,28 @@ def assert_matches(mapped, truth, pos=0.15, ang=math.radians(2)):
         assert np.hypot(*(m.center - t.center)) < pos, (m, t)
         assert abs(wrap_angle(m.heading - t.heading)) < ang, (m, t)
         assert abs(m.length - t.length) < 2 * pos
+
+
+def test_end_channels_are_4_m_from_their_intersection():
+    """Inner channels measured 4.3 m long between their intersections (evaluate_mapping seed 5:
+    3.75-3.85 m): the end channels, with one intersection each, keep the known 4 m (Sec. 1.2)
+    instead of the inner channels' length, which put seed 5's channel 0 0.1 m further off."""
+    rng = np.random.default_rng(3)
+    st = canonical_w((20.0, 20.0), 0.4, length=4.3)
+    truth = []
+    for k, s in enumerate(st):
+        u = np.array([math.cos(s.heading), math.sin(s.heading)])
+        if k == 0:
+            truth.append(WSegment(s.end - 2.0 * u, s.heading, 4.0))
+        elif k == 3:
+            truth.append(WSegment(s.start + 2.0 * u, s.heading, 4.0))
+        else:
+            truth.append(s)
+    objs = w_objects(truth, rng, lateral=0.0, heading=0.0)
+    mapped = map_walls(objs, P)
+    assert [round(m.length, 2) for m in mapped] == [4.0, 4.3, 4.3, 4.0]
+    for m, t in zip(mapped, truth):
+        assert np.hypot(*(m.center - t.center)) < 0.03, (m, t)
 
 
 def test_cluster_walls_groups_pieces_and_separates_channels():

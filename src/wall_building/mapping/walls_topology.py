@@ -195,7 +195,7 @@ def channels_from_chain(clusters, chain, edges, length_tolerance):
     """Four WSegments in chain order from the intersections of consecutive clusters (Sec. 5.5).
 
     Inner channels run between their two intersections.  An end channel keeps its cluster's line,
-    ends at its one intersection and has the mean length of the inner channels; it points away from
+    ends at its one intersection and has the known channel length (4 m, Sec. 1.2); it points away from
     the chain the way a W zigzag requires (parallel to the channel two places along).  Raises
     MappingError when a length is off 4 m by more than length_tolerance [m] or an end channel's
     detections lie on the wrong side of its intersection."""
@@ -210,7 +210,8 @@ def channels_from_chain(clusters, chain, edges, length_tolerance):
         if abs(ln - CHANNEL_LENGTH) > length_tolerance:
             raise _fail('chained channel %d spans %.2f m between its intersections, expected '
                         '%.1f +- %.1f m: not a W' % (k + 1, ln, CHANNEL_LENGTH, length_tolerance))
-    end_len = float(np.mean(inner))
+    end_len = CHANNEL_LENGTH    # one intersection only: the known 4 m (Sec. 1.2), not the inner
+    # channels' measured lengths (3.75-4.2 m in the simulated scans, evaluate_mapping seeds 1-5)
     segs = [None] * len(chain)
     for k in range(1, len(chain) - 1):
         d = V[k] - V[k - 1]
