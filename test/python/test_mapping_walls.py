@@ -7,12 +7,13 @@ import pytest
 
 from wall_building.arena.geometry import wrap_angle
 from wall_building.arena.w_shape import WSegment, canonical_w
-from wall_building.mapping import WALL, MapObject, MappingError, load_mapping_params
+from wall_building.mapping import WALL, MapObject, MappingError, load_mapping_params, with_changes
 from wall_building.mapping.kalman import axial_diff
 from wall_building.mapping.walls_topology import (WallDiagnostics, chain_w, cluster_walls,
                                                   intersections, map_walls, Intersection)
 
-P = load_mapping_params().walls
+PARAMS = load_mapping_params()
+P = PARAMS.walls
 
 
 def piece(seg, a, b, corrections=5, lateral=0.0, dh=0.0, z=1.7, flip=False):
@@ -69,6 +70,27 @@ def test_end_channels_are_4_m_from_their_intersection():
     assert [round(m.length, 2) for m in mapped] == [4.0, 4.3, 4.3, 4.0]
     for m, t in zip(mapped, truth):
         assert np.hypot(*(m.center - t.center)) < 0.03, (m, t)
+
+
+def test_a_channel_seen_once_is_used_only_if_the_w_holds():
+    """evaluate_mapping seeds 4 and 7: one channel's only hypothesis has no correction (seen in a
+    single frame; Sec. 5.5 drops those).  The retry with fallback_min_corrections keeps it because
+    the W checks pass, with a warning; a stray uncorrected wall that makes no W changes nothing."""
+    rng = np.random.default_rng(4)
+    segs = canonical_w((15.0, 25.0), -0.7)
+    objs = w_objects(segs, rng, skip=(2,))
+    objs.append(piece(segs[2], 0.1, 0.6, corrections=0, lateral=0.05))
+    diag = WallDiagnostics()
+    assert_matches(map_walls(objs, P, diag), segs, pos=0.3)
+    assert any('only 3 wall clusters found' in w and 'the W checks pass' in w for w in diag.warnings)
+    stray = w_objects(segs, rng, skip=(2,))
+    far = WSegment(segs[2].center + [15.0, 0.0], segs[2].heading + 0.3, 4.0)
+    stray.append(piece(far, 0.0, 1.0, corrections=0))
+    with pytest.raises(MappingError, match='only 3 wall clusters found'):
+        map_walls(stray, P)
+    off = with_changes(PARAMS, walls={'fallback_min_corrections': 1}).walls     # = min: disabled
+    with pytest.raises(MappingError, match='only 3 wall clusters found'):
+        map_walls(objs, off)
 
 
 def test_cluster_walls_groups_pieces_and_separates_channels():

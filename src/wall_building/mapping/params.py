@@ -100,6 +100,7 @@ class WallTopologyParams:
     intersection_min_angle: float = _p('rad', 0.0, math.pi / 2)
     length_tolerance: float = _p('m', 0.0, 10.0)
     weak_cluster_ratio: float = _p('-', 0.0, 1.0)
+    fallback_min_corrections: int = _p('-', 0, 100000, int)
 
 
 @dataclass(frozen=True)

@@ -252,13 +252,41 @@ def number_channels(segs):
 def map_walls(objects, params, diag=None):
     """The four channels (list of MapChannel in W order) from detection-map objects (MapObject-like:
     type, position, heading, length, corrections).  params: WallTopologyParams.  diag: optional
-    WallDiagnostics filled in along the way.  Raises MappingError with the reason."""
+    WallDiagnostics filled in along the way.  Raises MappingError with the reason.
+
+    When too few channels are found among the hypotheses with min_corrections (Sec. 5.5), the
+    mapping is tried once more with fallback_min_corrections (a channel seen in one pass only:
+    evaluate_mapping seeds 4 and 7); that map is kept only if it passes every W check (chain,
+    4 m +- length_tolerance, angles, w_shape.check_w), with a warning, else the first reason is
+    raised."""
     p = params
     diag = WallDiagnostics() if diag is None else diag
-    idx = filter_walls(objects, p.min_corrections)
+    try:
+        return _map_walls(objects, p, diag, p.min_corrections)
+    except MappingError as e:
+        first = e
+    if p.fallback_min_corrections >= p.min_corrections or not first.reason.startswith(_TOO_FEW):
+        raise first
+    retry = WallDiagnostics()
+    try:
+        out = _map_walls(objects, p, retry, p.fallback_min_corrections)
+    except MappingError:
+        raise first from None
+    retry.warnings.insert(0, '%s; with hypotheses of >= %d corrections the W checks pass'
+                          % (first.reason, p.fallback_min_corrections))
+    for f in ('used', 'clusters', 'intersections', 'removed', 'chain', 'warnings'):
+        setattr(diag, f, getattr(retry, f))
+    return out
+
+
+_TOO_FEW = ('only ',)       # the reasons of too few detections / clusters (not of a wrong W)
+
+
+def _map_walls(objects, p, diag, min_corrections):
+    idx = filter_walls(objects, min_corrections)
     if len(idx) < N_CHANNELS:
         raise _fail('only %d wall detections with >= %d corrections (%d channels needed)'
-                    % (len(idx), p.min_corrections, N_CHANNELS))
+                    % (len(idx), min_corrections, N_CHANNELS))
     xy = np.array([objects[k].position[:2] for k in idx], dtype=float)
     med = checked_median(xy, p, 'wall detections', _fail, diag.warnings)
     idx = [k for k, keep in zip(idx, med.keep) if keep]
