@@ -7,30 +7,18 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render_test_util.h"
+#include "vision_test_util.h"
 #include "wall_building/render/depth_camera.h"
 #include "wall_building/vision/pipeline.h"
 
 using namespace wall_building;
 using namespace wall_building::render::test;
+using wall_building::vision::test::depthK;
 namespace rd = wall_building::render;
 namespace vn = wall_building::vision;
 
 namespace
 {
-vn::DepthIntrinsics depthK()
-{
-  const rd::PinholeIntrinsics k = d435();
-  vn::DepthIntrinsics v;
-  v.width = k.width;
-  v.height = k.height;
-  v.fx = k.fx;
-  v.fy = k.fy;
-  v.cx = k.cx;
-  v.cy = k.cy;
-  return v;
-}
-
 Eigen::Vector2d dirOf(double h)
 {
   return Eigen::Vector2d(std::cos(h), std::sin(h));

@@ -3,31 +3,19 @@
 // spot at the left end of an empty channel.
 #include <gtest/gtest.h>
 
-#include "render_test_util.h"
+#include "vision_test_util.h"
 #include "wall_building/render/depth_camera.h"
 #include "wall_building/render/fisheye_renderer.h"
 #include "wall_building/vision/pipeline.h"
 
 using namespace wall_building;
 using namespace wall_building::render::test;
+using wall_building::vision::test::depthK;
 namespace rd = wall_building::render;
 namespace vn = wall_building::vision;
 
 namespace
 {
-vn::DepthIntrinsics depthK()
-{
-  const rd::PinholeIntrinsics k = d435();
-  vn::DepthIntrinsics v;
-  v.width = k.width;
-  v.height = k.height;
-  v.fx = k.fx;
-  v.fy = k.fy;
-  v.cx = k.cx;
-  v.cy = k.cy;
-  return v;
-}
-
 /// A down camera with image x = world x rotated by yaw.
 Eigen::Isometry3d cam(const Eigen::Vector3d& p, double yaw)
 {
