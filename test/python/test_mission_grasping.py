@@ -214,3 +214,30 @@ def test_a_brick_attaching_while_the_plate_is_hidden_is_not_let_go(arena):
     released = [e for e in port.world.events if e.kind == 'BRICK_RELEASED']
     assert released == [], released             # no just-attached brick let go on the stack
     assert len(attached(port)) == 1 and port.gripper().gripping
+
+
+def test_the_climb_out_waits_while_a_peer_hovers_above(arena):
+    """Team rule 4b: a peer hovers 0.5 m beside the column at 3.5 m (the placing height, within
+    the clearance of uav1's 3 m layer) while uav1 is in ASCEND; the climb holds below it until it
+    has left (trial_short seed 5: uav3 climbed from the stack into uav2 above it)."""
+    from wall_building.mission.port import Peer
+    seen = {}
+
+    def setup(port, ctx):
+        def peer_above(p):
+            if ctx.status.path == 'S10_GRASPING/ASCEND' and 'start' not in seen:
+                seen['start'] = p.now()
+            if 'start' in seen and p.now() - seen['start'] < 20.0:
+                od = p.odometry()
+                p.peers = {'uav2': Peer('uav2', True, (od.position[0] + 0.5, od.position[1], 3.5),
+                                        state='S12_PLACING/FLY_TO_WAIT')}
+                seen['max_z'] = max(seen.get('max_z', 0.0), p.uav.truth.position[2])
+            else:
+                p.peers = {}
+            return False
+        port.stop = peer_above
+    port, ctx, outcome = grasp(arena, seed=3, setup=setup)
+    assert outcome == 'grasped'
+    assert seen['max_z'] < 2.5                   # held below the peer (3.5 m less the clearance)
+    assert any('holding the climb' in t and 'uav2' in t for _, _, t in port.log)
+    assert port.odometry().position[2] == pytest.approx(ctx.plan.altitude, abs=0.3)

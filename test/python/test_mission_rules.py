@@ -5,7 +5,7 @@ import os
 import pytest
 
 from wall_building.arena import load_arena
-from wall_building.mission.coordination import (Team, clear_point, column_blockers,
+from wall_building.mission.coordination import (Team, above_blockers, clear_point, column_blockers,
                                                 finished_channels, in_the_way, lock_blockers,
                                                 path_blockers, seg_dist, transfer_legs)
 from wall_building.planning.task_split import map_from_arena
@@ -176,3 +176,20 @@ def test_two_uavs_waiting_in_each_others_columns_resolve_without_deadlock():
     assert lock_blockers(1, b, {'uav1': p1}, TEAM, band2) == ['uav1']
     # and uav1 working does not wait for uav2 standing aside: its column is free
     assert column_blockers(a, 1.8, 3.5, {'uav2': p2}, TEAM) == []
+
+
+def test_the_climb_out_of_a_grasp_waits_for_a_peer_above_only():
+    """Rule 4b (trial_short seed 5: uav3 climbed from the stack into uav2 holding at 4 m)."""
+    q = (20.0, 14.0)
+    above = {'uav2': Peer('uav2', True, (20.5, 14.3, 4.0), state='S12_PLACING/FLY_TO_WAIT')}
+    assert above_blockers(q, 1.0, 5.0, above, TEAM) == ['uav2']
+    # beside it but outside R, below it, or far above the goal: no wait
+    assert above_blockers(q, 1.0, 5.0, {'uav2': Peer('uav2', True, (23.5, 14.0, 4.0))}, TEAM) == []
+    assert above_blockers(q, 2.0, 5.0, {'uav1': Peer('uav1', True, (20.5, 14.0, 1.0),
+                                                     state='S10_GRASPING/DESCEND_MAGNET')}, TEAM) == []
+    assert above_blockers(q, 1.0, 3.0, {'uav3': Peer('uav3', True, (20.0, 14.0, 5.0))}, TEAM) == []
+    # within the clearance above the goal layer still blocks; dead and landed peers never do
+    assert above_blockers(q, 1.0, 3.0, {'uav2': Peer('uav2', True, (20.0, 14.0, 3.9))}, TEAM) == ['uav2']
+    assert above_blockers(q, 1.0, 5.0, {'uav2': Peer('uav2', False, (20.0, 14.0, 4.0))}, TEAM) == []
+    assert above_blockers(q, 1.0, 5.0, {'uav2': Peer('uav2', True, (20.0, 14.0, 4.0),
+                                                     landed=True)}, TEAM) == []

@@ -215,6 +215,45 @@ class MissionState(smach.State):
                 return r
         return None
 
+    def climb_out(self, goal, heading):
+        """The vertical climb out of a grasp to ``goal`` (team rule 4b): hover while a peer is
+        above in the column, then climb; None on arrival, 'failed' (blocked for
+        team.hold_timeout, refused, flight timeout), PREEMPTED / HARD."""
+        from .coordination import above_blockers
+        ctx, port = self.ctx, self.ctx.port
+        rules = ctx.team_rules()
+        moving, shown, held, t_last = False, None, 0.0, port.now()
+        t_end = port.now() + ctx.flight_timeout(goal)
+        while True:
+            r = self.interrupted()
+            if r:
+                return r
+            od, now = port.odometry(), port.now()
+            who = above_blockers(od.position, od.position[2], goal[2], port.team(), rules)
+            if who:
+                held += now - t_last
+                t_end += now - t_last
+                if moving or shown is None:
+                    ctx.goto(od.position, heading)
+                    moving = False
+                if shown != who:
+                    ctx.info('holding the climb at (%.1f, %.1f, %.1f) for %s above' % (
+                        od.position[0], od.position[1], od.position[2], ', '.join(who)))
+                    shown = who
+                if held > ctx.p.team.hold_timeout:
+                    ctx.warn('climb blocked for %.0f s by %s' % (held, ', '.join(who)))
+                    return 'failed'
+            elif not moving:
+                if not ctx.goto(goal, heading)[0]:
+                    return 'failed'
+                moving, shown = True, []
+            elif ctx.arrived(goal):
+                return None
+            if now > t_end:
+                return 'failed'
+            t_last = now
+            ctx.tick()
+
     def _leg(self, leg, heading, tol, each, held):
         from .coordination import column_blockers, path_blockers
         ctx, port = self.ctx, self.ctx.port

@@ -23,6 +23,8 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    taking off): [min(z, z_P), max(z, z_P)]; on its layer: [z, z].
 4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
+   (4b) The climb out of a grasp (S10 ASCEND, RECOVER) waits while a peer is physically above it
+   in that column (:func:`above_blockers`), at most ``hold_timeout``.
 5. **Level legs** (:func:`path_blockers`): before and during a level leg at z_i, a UAV holds
    (hovers where it is) while the rest of the leg comes within R + H of a claim whose band is
    within c of z_i, unless the leg leads away from it (never nearer than the UAV already is).
@@ -121,6 +123,23 @@ def column_blockers(q, a, b, peers, team):
         centres, lo, hi = cl
         if _band_conflict(lo, hi, lo_q, hi_q, team.clearance) and \
                 any(dist2(ct, q) < team.radius for ct in centres):
+            out.append(name)
+    return out
+
+
+def above_blockers(q, z, z_top, peers, team):
+    """Peers physically in the column a working climb at q from z to z_top [m] would sweep
+    (rule 4b): alive, not landed, within R of q horizontally, between z + m and z_top + c.  The
+    climb out of a grasp (S10 ASCEND, RECOVER) waits for them; a working peer's claim alone does
+    not stop it (that peer is below or beside it and climbs by the same rule).  Trial_short
+    seed 5: uav3 climbed from the stack into uav2, which was holding at 4 m above it."""
+    out = []
+    for name in sorted(peers):
+        peer = peers[name]
+        if not peer.alive or peer.landed or peer.position is None:
+            continue
+        pz = float(peer.position[2])
+        if z + team.margin < pz < z_top + team.clearance and dist2(peer.position, q) < team.radius:
             out.append(name)
     return out
 

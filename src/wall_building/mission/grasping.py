@@ -432,8 +432,7 @@ class Ascend(_GraspState):
             ctx.warn('the odometry is not in the GPS frame after the switch')
         od = port.odometry()
         goal = (od.position[0], od.position[1], ctx.transit_altitude())
-        ctx.goto(goal, od.heading)
-        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+        r = self.climb_out(goal, od.heading)           # team rule 4b: never into a peer above
         if r:
             return r
         gr = port.gripper()
@@ -472,9 +471,8 @@ class Recover(_GraspState):
         self.frame_is(GPS)
         od = port.odometry()
         goal = (od.position[0], od.position[1], ctx.transit_altitude())
-        ctx.goto(goal, od.heading)
-        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
-        return r if r else self.outcome
+        r = self.climb_out(goal, od.heading)           # team rule 4b, as in ASCEND
+        return r if r and r != 'failed' else self.outcome
 
 
 def grasping_machine(ctx, prefix='S10_GRASPING'):
