@@ -145,12 +145,14 @@ class TestTrialShort(unittest.TestCase):
         ev = self.report['events']
         if HAS_MISSION and (ev['collisions'] or ev['crashes']) and not os.environ.get('WB_EXPECT_SAFE'):
             # Known defect (issue 7), seen once on main at the end of session 3: a uav2-uav3
-            # collision at t = 113 s, uav3 climbing from the stack in S10 ASCEND (a climb that does
-            # not yet wait for a peer in its column, team rule 4) into uav2 holding at 4 m for it.
-            # The check runs and fails whenever WB_EXPECT_SAFE=1; otherwise a run with a collision
-            # is reported as skipped with the events, never as passed.
-            why = ('known defect (issue 7): S10 ASCEND / RECOVER climbs do not apply team rule 4 '
-                   'yet; this run had %d collisions, %d crashes: %s; set WB_EXPECT_SAFE=1 to fail on it'
+            # collision at t = 113 s, uav3 climbing from the stack in S10 ASCEND into uav2 holding
+            # at 4 m above it.  Team rule 4b (the climb out of a grasp waits for a peer above) was
+            # added for it, but one passing run proves little: until it has held over many runs,
+            # a run with a collision is reported as skipped with the events, never as passed;
+            # WB_EXPECT_SAFE=1 makes it fail.
+            why = ('known defect (issue 7): a UAV-UAV collision (team rule 4b, the climb out of a '
+                   'grasp, is new and not yet proven); this run had %d collisions, %d crashes: %s; '
+                   'set WB_EXPECT_SAFE=1 to fail on it'
                    % (ev['collisions'], ev['crashes'], ev.get('collision_list')))
             print('SKIP no collision: ' + why, flush=True)
             self.skipTest(why)
