@@ -19,6 +19,18 @@ namespace vn = wall_building::vision;
 
 namespace
 {
+/// PLACE, layer 1, a RED brick carried, with or without the mapped channel heading [rad].
+vn::ModeRequest placeRequest(bool has_heading, double heading)
+{
+  vn::ModeRequest m;
+  m.mode = vn::Mode::PLACE;
+  m.layer = 1;
+  m.carried = vn::TYPE_RED;
+  m.has_heading = has_heading;
+  m.heading = heading;
+  return m;
+}
+
 Eigen::Vector2d dirOf(double h)
 {
   return Eigen::Vector2d(std::cos(h), std::sin(h));
@@ -57,13 +69,7 @@ PlaceRun place(const rd::Scene& s, const Eigen::Vector2d& above, const std::vect
   np.noise = noise;
   rd::DepthCameraSim sim(d435(), np, 0.0, seed);
   vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
-  vn::ModeRequest m;
-  m.mode = vn::Mode::PLACE;
-  m.layer = 1;
-  m.carried = vn::TYPE_RED;
-  m.has_heading = has_heading;
-  m.heading = heading;
-  pipe.setMode(m);
+  pipe.setMode(placeRequest(has_heading, heading));
   cv::Mat mm(480, 848, CV_16UC1);
   PlaceRun r;
   for (size_t i = 0; i < yaws.size(); ++i)
@@ -196,13 +202,7 @@ TEST(PlacePipeline, BrickRowEndRememberedWhenHidden)
   np.noise = false;
   rd::DepthCameraSim sim(d435(), np, 0.0, 1);
   vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
-  vn::ModeRequest m;
-  m.mode = vn::Mode::PLACE;
-  m.layer = 1;
-  m.carried = vn::TYPE_RED;
-  m.has_heading = true;
-  m.heading = h;
-  pipe.setMode(m);
+  pipe.setMode(placeRequest(true, h));
   cv::Mat mm(480, 848, CV_16UC1);
   std::vector<vn::PlaceResult> res;
   for (int i = 0; i < 8; ++i)

@@ -17,15 +17,7 @@ namespace test
 /// The D435 model of the renderer tests as the detector's DepthIntrinsics.
 inline DepthIntrinsics depthK()
 {
-  const render::PinholeIntrinsics k = render::test::d435();
-  DepthIntrinsics v;
-  v.width = k.width;
-  v.height = k.height;
-  v.fx = k.fx;
-  v.fy = k.fy;
-  v.cx = k.cx;
-  v.cy = k.cy;
-  return v;
+  return depthIntrinsicsOf(render::test::d435());
 }
 }  // namespace test
 }  // namespace vision

@@ -24,6 +24,21 @@ struct DepthIntrinsics
   bool valid() const;
 };
 
+/// DepthIntrinsics of any pinhole model with width, height, fx, fy, cx, cy (e.g. the renderer's
+/// render::PinholeIntrinsics in the benchmarks and tests).
+template <class Pinhole>
+DepthIntrinsics depthIntrinsicsOf(const Pinhole& k)
+{
+  DepthIntrinsics v;
+  v.width = k.width;
+  v.height = k.height;
+  v.fx = k.fx;
+  v.fy = k.fy;
+  v.cx = k.cx;
+  v.cy = k.cy;
+  return v;
+}
+
 /// Minimum valid (> 0) value of every block x block sub-image (paper: 848 x 480 -> 106 x 60).
 /// `depth` is CV_16UC1 [mm] or CV_32FC1 [m] (NaN and <= 0 invalid); `out` CV_32FC1 [m], 0 = no
 /// valid value in the block.  The size must be a multiple of `block`.

@@ -230,14 +230,7 @@ int main(int argc, char** argv)
   }
   DepthCameraSim depth(k, np, wing_prob, 1);
   FisheyeRenderer fish(OcamModel(op), FisheyeParams(), 1);
-  vision::DepthIntrinsics dk;
-  dk.width = k.width;
-  dk.height = k.height;
-  dk.fx = k.fx;
-  dk.fy = k.fy;
-  dk.cx = k.cx;
-  dk.cy = k.cy;
-  vision::Pipeline pipe(dk, OcamModel(op), vision::PipelineParams());
+  vision::Pipeline pipe(vision::depthIntrinsicsOf(k), OcamModel(op), vision::PipelineParams());
   cv::Mat mm(k.height, k.width, CV_16UC1), bgr(op.height, op.width, CV_8UC3);
   std::cout.precision(5);
   for (const View& v : views)
