@@ -14,7 +14,9 @@ Figures: detect_scan_ms, detect_brick_ms, detect_place_ms (medians over >= 200 f
 accuracy table (recall, false positives per frame, position / heading errors) next to the targets.
 Usage: bench_detect.py [--quick] [--only PREFIX] [--list-fp]
   --only PREFIX  only the views whose label starts with PREFIX (diagnosis; figures not recorded)
-  --list-fp      print every scanning false positive and missed brick (diagnosis)
+  --list-fp      print every scanning false positive (with the nearest arena object: UGV pillar
+                 top / lower brick, UAV stack brick, wall, take-off rectangle) and missed brick,
+                 and a count of the false positives by nearest object (diagnosis)
 """
 import argparse
 import math
@@ -108,6 +110,65 @@ def views(arena, quick):
     return out
 
 
+def _rect_distance(xy, center, heading, length, width):
+    """Horizontal distance [m] from xy to an oriented rectangle (0 inside)."""
+    d = np.asarray(xy[:2], dtype=float) - np.asarray(center[:2], dtype=float)
+    u = np.array([math.cos(heading), math.sin(heading)])
+    a, b = abs(float(d @ u)), abs(float(d @ np.array([-u[1], u[0]])))
+    return math.hypot(max(0.0, a - 0.5 * length), max(0.0, b - 0.5 * width))
+
+
+class ArenaObjects:
+    """What a scanning false positive lies next to: every brick of the arena described by where
+    it stands (UGV pillar lane and level, UAV stack), the wall blocks, UGV walls and the take-off
+    rectangle (diagnosis only, --list-fp)."""
+
+    def __init__(self, arena):
+        self.bricks = []
+        columns = {}
+        for b in arena.bricks():
+            columns.setdefault((round(b.center[0], 2), round(b.center[1], 2)), []).append(b)
+        for col in columns.values():
+            col.sort(key=lambda b: b.center[2])
+            for i, b in enumerate(col):
+                if b.id.startswith('ugv'):
+                    where = 'UGV pillar %s (%d of %d)' % ('top' if i == len(col) - 1 else 'lower brick', i + 1, len(col))
+                else:
+                    where = 'UAV stack brick'
+                self.bricks.append((b, where))
+        self.boxes = [(bx.name, bx.kind, bx.center, bx.heading, bx.size) for bx in arena.static_boxes()
+                      if bx.kind in ('uav_wall_block', 'ugv_wall')]
+        self.takeoff = arena.takeoff_area
+
+    def nearest(self, p, cam):
+        """(category, text) of the object nearest to detection position p (x, y, z) seen from
+        cam (x, y, z): the brick whose top centre lies nearest to the camera ray through the
+        detection's top (a plate put on the wrong layer slides along that ray)."""
+        cam = np.asarray(cam, dtype=float)
+        ray = np.array([p[0], p[1], p[2] + 0.5 * K.BRICK_HEIGHT]) - cam
+        ray /= np.linalg.norm(ray)
+
+        def off_ray(b):
+            q = np.array([b.center[0], b.center[1], b.center[2] + 0.5 * K.BRICK_HEIGHT]) - cam
+            return float(np.linalg.norm(q - (q @ ray) * ray))
+        b, where = min(self.bricks, key=lambda bw: off_ray(bw[0]))
+        dxy = math.hypot(b.center[0] - p[0], b.center[1] - p[1])
+        text = 'brick on its ray %s %s %s at (%.2f, %.2f, %.2f) (%.2f m off the ray): %.2f m horizontally, dz %+.2f m' % (
+            b.id, b.colour, where, b.center[0], b.center[1], b.center[2], off_ray(b), dxy, p[2] - b.center[2])
+        cat = where.split(' (')[0] if dxy < 1.0 else None
+        t = self.takeoff
+        dt = _rect_distance(p, t.center, t.heading, t.size[0], t.size[1])
+        text += '; take-off rectangle %s' % ('inside' if dt == 0 else '%.2f m' % dt)
+        if cat is None and dt < 0.5:
+            cat = 'take-off rectangle'
+        name, kind, c, h, size = min(self.boxes, key=lambda x: _rect_distance(p, x[2], x[3], x[4][0], x[4][1]))
+        dw = _rect_distance(p, c, h, size[0], size[1])
+        text += '; %s %.2f m' % (name, dw)
+        if cat is None and dw < 0.5:
+            cat = 'UAV wall' if kind == 'uav_wall_block' else 'UGV wall'
+        return cat or 'nothing within 1 m', text
+
+
 def parse(text):
     frames, dets, gts, places = [], {}, {}, {}
     for ln in text.splitlines():
@@ -158,6 +219,8 @@ def main():
         out_text.append(res.stdout)
     frames, dets, gts, places = parse('\n'.join(out_text))
     info = {v[0]: v for v in vs}
+    objects = ArenaObjects(arena) if args.list_fp else None
+    fp_by_object = {}
 
     # ---- latency ----
     def med(prefixes, col):
@@ -179,13 +242,13 @@ def main():
         # one and must not take its detection.  Distances in 3-D (a pillar's bricks differ in z).
         gt = sorted((g for g in gts.get(label, []) if g[1] in (1, 2, 3, 4)), key=lambda g: -g[6])
         used = set()
+        ux, uy = map(float, info[label][7].split()[3:5])
         for g in gt:
             best, bd = None, MATCH
             for i, d in enumerate(ds):
                 e = math.sqrt((d[1] - g[2]) ** 2 + (d[2] - g[3]) ** 2 + (d[3] - g[4]) ** 2)
                 if d[0] == g[1] and e < bd and i not in used:
                     best, bd = i, e
-            ux, uy = map(float, info[label][7].split()[3:5])
             if g[6] and math.hypot(g[2] - ux, g[3] - uy) <= SWATH:
                 if best is None:
                     fn += 1
@@ -201,7 +264,13 @@ def main():
                 near = any(math.sqrt((d[1] - g[2]) ** 2 + (d[2] - g[3]) ** 2 + (d[3] - g[4]) ** 2) < MATCH for g in gt)
                 fp += 0 if near else 1
                 if args.list_fp and not near:
-                    print('fp %s %d: type %d at (%.2f, %.2f) source %d weight %.2f' % (label, r, d[0], d[1], d[2], d[6], d[5]))
+                    cat, text = objects.nearest(d[1:4], (ux, uy, 4.5))
+                    fp_by_object[cat] = fp_by_object.get(cat, 0) + 1
+                    print('fp %s %d: type %d at (%.2f, %.2f, %.2f) source %d weight %.2f, %.2f m from the nadir; %s' % (
+                        label, r, d[0], d[1], d[2], d[3], d[7], d[6], math.hypot(d[1] - ux, d[2] - uy), text))
+    if args.list_fp:
+        print('false positives by nearest object: %s' % (', '.join(
+            '%s %d' % kv for kv in sorted(fp_by_object.items(), key=lambda kv: -kv[1])) or 'none'))
     recall = tp / max(1, tp + fn)
     rows.append(('scan 4.5 m: recall (plate fully in view)', '%.1f %% (%d/%d)' % (100 * recall, tp, tp + fn), '>= 90 %'))
     rows.append(('scan 4.5 m: false positives / frame', '%.1f %% (%d in %d frames)' % (100 * fp / max(1, nfr), fp, nfr), '<= 2 %'))
