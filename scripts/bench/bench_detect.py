@@ -213,6 +213,8 @@ def main():
             path = f.name
         res = subprocess.run(['taskset', '-c', '0', EXE, path], capture_output=True, text=True)
         os.unlink(path)
+        if os.environ.get('BENCH_STDERR'):   # the detectors' own diagnosis output (e.g. WB_LAYER_DEBUG)
+            sys.stderr.write(''.join('%s %s\n' % (label, ln) for ln in res.stderr.splitlines()))
         if res.returncode != 0:
             print(res.stdout[-2000:] + res.stderr, file=sys.stderr)
             return 1

@@ -67,63 +67,6 @@ void PlateDetector::colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     }
 }
 
-int PlateDetector::layerFromColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
-                                   const Plate& pl, uint8_t type, double plane_z)
-{
-  const PlateHeightParams& hp = p_.height;
-  const double H = cam.z(), ground = plane_z - p_.plate_height;
-  if (H - plane_z - BRICK_HEIGHT * (hp.max_layers - 1) < 0.3)
-    return 1;
-  // Across the brick (width 0.2 m for every type), towards the nadir: offset of the nadir from the
-  // brick's axis on the plane.
-  const Eigen::Vector2d u(std::cos(pl.heading), std::sin(pl.heading));
-  Eigen::Vector2d n(-u.y(), u.x());
-  double off = n.dot(cam.head<2>() - pl.centre);
-  if (off < 0)
-  {
-    n = -n;
-    off = -off;
-  }
-  if (off < hp.min_offset)
-    return 1;
-  // Predicted reach of the colour from the plate along n for each layer: the top (half width),
-  // then the near long side face down to the ground.  A point at height z and offset x from the
-  // nadir lands at x (H - z0) / (H - z) on the plane z0.
-  const double q = (H - plane_z) / (H - ground);
-  double reach[8] = { 0 };
-  const int layers = std::min(7, hp.max_layers);
-  for (int k = 1; k <= layers; ++k)
-  {
-    const double s = (H - plane_z) / (H - plane_z - BRICK_HEIGHT * (k - 1));
-    reach[k] = off - (off / s - 0.5 * BRICK_WIDTH) * q;
-  }
-  // Measured reach: consecutive samples of the brick's colour (or the plate's white).
-  double measured = 0;
-  int misses = 0;
-  for (double d = hp.step; d <= reach[layers] + 0.15 && d < off; d += hp.step)
-  {
-    const Eigen::Vector2d w = pl.centre + d * n;
-    double row, col;
-    if (!model_.rayToPixel(cam_T_world * Eigen::Vector3d(w.x(), w.y(), plane_z), row, col))
-      break;
-    const int ri = int(std::lround(row)), ci = int(std::lround(col));
-    if (ri < 0 || ci < 0 || ri >= bgr.rows || ci >= bgr.cols)
-      break;
-    if (classifyPixel(p_.colours, bgr.ptr<uint8_t>(ri) + 3 * ci) == type || mask_.at<uint8_t>(ri, ci))
-    {
-      measured = d + 0.5 * hp.step;  // the edge lies between this sample and the next
-      misses = 0;
-    }
-    else if (++misses > hp.max_gap)
-      break;
-  }
-  int best = 1;
-  for (int k = 2; k <= layers; ++k)
-    if (std::abs(measured - reach[k]) < std::abs(measured - reach[best]))
-      best = k;
-  return best;
-}
-
 int PlateDetector::typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,
                               int counts[5], int far[5][2])
 {
@@ -238,11 +181,32 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
       continue;
     int counts[5], far[5][2];
     int best = typeAround(bgr, cam_T_world, pl, top_z, counts, far);
-    if (best != TYPE_UNKNOWN && p_.height.enabled)
+    // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
+    const auto orient = [&](Plate& q, int type) {
+      if (q.outline == Outline::WHOLE && q.length < 1.6 * q.width && far[type][1] > far[type][0])
+        q.heading = wrapHalf(q.heading + M_PI / 2);
+    };
+    if (best != TYPE_UNKNOWN && best != TYPE_ORANGE && p_.height.enabled)
     {
-      // A plate on a taller stack (UGV pillar): its layer from how far the brick's colour reaches
-      // towards the nadir (its side face), then the plate and its colour again on that plane.
-      const int layer = layerFromColour(bgr, cam_T_world, T.translation(), pl, uint8_t(best), plane_z);
+      // A plate on a taller stack (UGV pillar): its layer from the silhouette of the stack's side
+      // faces (src/vision/plate_layer.cpp), then the plate and its colour again on that plane.
+      // ORANGE: with the brick's layout (plate_orange.cpp).  Grasping, a height not observable
+      // stays on Alg. 2's plane (the tracked brick is near the nadir).
+      Plate lo = pl;
+      orient(lo, best);
+      int layer = layerFromSilhouette(bgr, cam_T_world, T.translation(), lo, uint8_t(best), plane_z, 0.0,
+                                      0.5 * brickLength(uint8_t(best)));
+      if (layer == 0 && wanted != TYPE_UNKNOWN)
+        layer = 1;
+      if (layer == 0)
+      {
+        // Height not observable: kept as a plate of its type (the ORANGE layout must not take
+        // it for a partner), not reported.
+        lo.layer = 0;
+        lo.colour = uint8_t(best);
+        plates.push_back(lo);
+        continue;
+      }
       if (layer > 1)
       {
         const double lift = BRICK_HEIGHT * (layer - 1);
@@ -257,14 +221,12 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
     if (best == TYPE_UNKNOWN)
       continue;
     pl.colour = uint8_t(best);
-    // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
-    if (pl.outline == Outline::WHOLE && pl.length < 1.6 * pl.width && far[best][1] > far[best][0])
-      pl.heading = wrapHalf(pl.heading + M_PI / 2);
+    orient(pl, best);
     plates.push_back(pl);
   }
   for (const Plate& pl : plates)
   {
-    if (pl.colour == TYPE_ORANGE || (wanted != TYPE_UNKNOWN && pl.colour != wanted))
+    if (pl.layer == 0 || pl.colour == TYPE_ORANGE || (wanted != TYPE_UNKNOWN && pl.colour != wanted))
       continue;
     Detection d;
     d.type = pl.colour;

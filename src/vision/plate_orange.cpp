@@ -6,6 +6,7 @@
 // face of the next brick of a row hides the 0.2 m gap between the bricks.  Only when partner
 // plates are out of view and the plate is seen steeper than 45 deg (the gaps visible) does the
 // colour around the plate decide.
+#include <algorithm>
 #include <cmath>
 
 #include "wall_building/vision/plate_detector.h"
@@ -85,48 +86,91 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
   // A partner plate is white at the spacing and not a plate typed as another brick's (in the UGV
   // stack a BLUE brick's plate lies 0.8 m beyond an ORANGE end plate: the end plate looked like a
   // middle one, a second ORANGE brick 0.8 m along the first).
+  // Compared on the plane of w: a plate lies on the ray through its centre on its layer's plane.
+  const double z0 = ground_z + p_.plate_height, H = cam.z();
   const auto partner = [&](const Eigen::Vector3d& w) {
     for (const Plate& o : plates)
-      if (o.colour != TYPE_ORANGE && o.colour != TYPE_UNKNOWN && (o.centre - w.head<2>()).norm() < 0.12)
+    {
+      if (o.colour == TYPE_ORANGE || o.colour == TYPE_UNKNOWN)
+        continue;
+      const double zo = z0 + BRICK_HEIGHT * (std::max(1, o.layer) - 1);
+      const Eigen::Vector2d on_w = cam.head<2>() + (o.centre - cam.head<2>()) * ((H - w.z()) / (H - zo));
+      // Within the other plate (its minimal rectangle, 4 cm of blur around it).
+      const Eigen::Vector2d d = w.head<2>() - on_w, a(std::cos(o.heading), std::sin(o.heading));
+      const double hl = o.length > 0 ? 0.5 * o.length + 0.04 : 0.12, hw = o.width > 0 ? 0.5 * o.width + 0.04 : 0.12;
+      if (std::abs(a.dot(d)) <= hl && std::abs(a.x() * d.y() - a.y() * d.x()) <= hw)
         return 0;
+    }
     return whiteAt(cam_T_world, w);
   };
-  std::vector<Detection> found;
-  for (const Plate& pl : plates)
-  {
-    if (pl.colour != TYPE_ORANGE)
-      continue;
-    const double z = ground_z + p_.plate_height + BRICK_HEIGHT * (pl.layer - 1);
-    const Eigen::Vector3d c(pl.centre.x(), pl.centre.y(), z);
-    Detection d;
-    bool ok = false;
+  // The layout on the plane of a plate on a k-brick stack: partners at the true spacing there.
+  const auto layout = [&](const Eigen::Vector3d& c, double heading, Detection& d) {
     // Orange plates are nearly square: try both axes of the plate.
-    for (int k = 0; k < 2 && !ok; ++k)
+    for (int k = 0; k < 2; ++k)
     {
-      const double a = pl.heading + k * M_PI / 2;
+      const double a = heading + k * M_PI / 2;
       const Eigen::Vector3d u(std::cos(a), std::sin(a), 0);
-      const int plus = partner(c + s * u), minus = partner(c - s * u);
-      if (plus == 1 && minus == 1)
+      if (partner(c + s * u) == 1 && partner(c - s * u) == 1)
       {
         d.position = c;
         d.heading = wrapHalf(a);
-        ok = true;
-        continue;
+        return true;
       }
-      for (int sign = -1; sign <= 1 && !ok; sign += 2)
+      for (int sign = -1; sign <= 1; sign += 2)
       {
         const Eigen::Vector3d dir = double(sign) * u;
         if (partner(c + s * dir) == 1 && partner(c + 2 * s * dir) == 1 && partner(c - s * dir) == 0)
         {
           d.position = c + s * dir;
           d.heading = wrapHalf(a);
-          ok = true;
+          return true;
         }
       }
     }
+    return false;
+  };
+  const int layers = p_.height.enabled ? std::max(1, p_.height.max_layers) : 1;
+  std::vector<Detection> found;
+  for (const Plate& pl : plates)
+  {
+    if (pl.colour != TYPE_ORANGE || pl.layer == 0)
+      continue;
+    Detection d;
+    bool ok = false;
+    int layer = 1, consistent = 0;
+    // Each layer: the layout on its plane, confirmed by the stack's silhouette with the brick's
+    // centre and axis it gives (plate_layer.cpp; a plate alone does not tell where the 1.8 m brick
+    // lies around it).  Scanning, more than one consistent layer is no answer.
+    for (int k = 1; k <= layers && H - z0 - BRICK_HEIGHT * (k - 1) > 0.05; ++k)
+    {
+      const double z = z0 + BRICK_HEIGHT * (k - 1);
+      const Eigen::Vector2d ck = cam.head<2>() + (pl.centre - cam.head<2>()) * ((H - z) / (H - z0));
+      Detection dk;
+      if (!layout(Eigen::Vector3d(ck.x(), ck.y(), z), pl.heading, dk))
+        continue;
+      if (layers > 1)
+      {
+        Plate q = pl;
+        q.heading = dk.heading;
+        const double off = Eigen::Vector2d(std::cos(dk.heading), std::sin(dk.heading)).dot(dk.position.head<2>() - ck);
+        const int L = layerFromSilhouette(bgr, cam_T_world, cam, q, TYPE_ORANGE, z0, off, 0.5 * brickLength(TYPE_ORANGE));
+        if (L != k && !(L == 0 && grasp && k == 1))
+          continue;
+      }
+      if (++consistent == 1)
+      {
+        d = dk;
+        layer = k;
+        ok = true;
+      }
+      if (grasp)
+        break;  // the lowest
+    }
+    if (consistent > 1)
+      ok = false;
     // Grasping, partner plates out of view (or under the gripper): seen steeper than 45 deg the 0.2 m gaps
     // between bricks are visible, so the colour around the plate tells.
-    const double top = z - p_.plate_height + BRICK_HEIGHT;
+    const double top = z0 - p_.plate_height + BRICK_HEIGHT;
     if (!ok && grasp && (cam.head<2>() - pl.centre).norm() < cam.z() - top)
       ok = orangeByColour(bgr, cam_T_world, pl, top, d);
     if (!ok)
@@ -135,7 +179,7 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     d.length = brickLength(TYPE_ORANGE);
     d.source = SOURCE_COLOUR;
     d.weight = outlineWeight(pl.outline);
-    d.position.z() = ground_z + (pl.layer - 0.5) * BRICK_HEIGHT;
+    d.position.z() = ground_z + (layer - 0.5) * BRICK_HEIGHT;
     // The plates of one brick give one detection (weights add up to at most 1).
     bool merged = false;
     for (Detection& f : found)

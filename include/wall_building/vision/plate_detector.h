@@ -22,16 +22,22 @@ namespace wall_building
 {
 namespace vision
 {
-/// The layer of a plate from the colour image (plates on the UGV pillars, 0.6-0.8 m, Sec. 5.2).
+/// The layer of a plate from the colour image (plates on the UGV pillars, 0.6-0.8 m, Sec. 5.2):
+/// the silhouette of a k-brick stack's side faces towards the nadir (src/vision/plate_layer.cpp).
 struct PlateHeightParams
 {
   bool enabled = true;
-  int max_layers = 4;        ///< [bricks] highest stack considered (UGV pillars: 4 x 0.2 m)
-  double min_offset = 1.0;   ///< [m] plates nearer the nadir stay on layer 1 (parallax < 0.1 m)
-  double step = 0.03;        ///< [m] sample step towards the nadir
-  int max_gap = 1;           ///< samples of another colour tolerated inside the reach
+  int max_layers = 4;          ///< [bricks] highest stack considered (UGV pillars: 4 x 0.2 m)
+  double min_offset = 1.0;     ///< [m] plates nearer the nadir stay on layer 1: a 0.2 m side face
+                               ///< projects to < 0.05 m there, under 2 px (parallax < 0.17 m)
+  double step = 0.02;          ///< [m] sample step along the lines (at least half a pixel)
+  double edge_margin = 0.01;   ///< [m] band edges left out beyond half a pixel (blur, plate size)
+  int min_band_samples = 3;    ///< a band with fewer samples (and no ground) is too narrow to tell
+  double ground_fraction = 0.3;///< ground in this share of a band ends the stack below it
+  double side_fraction = 0.5;  ///< the brick's colour in this share of a band: its side face goes on
+  int ground_min_s = 40;       ///< ground = not a brick colour, HSV S >= this (sand S 102;
+  int ground_min_v = 40;       ///< grey structures S < 30) and V >= this (not dark)
 };
-
 struct PlateParams
 {
   ColourTable colours;
@@ -60,7 +66,8 @@ struct Plate
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< [m] world
   double heading = 0;  ///< [rad]
   double length = 0, width = 0;  ///< [m] minimal rectangle (0 for U shapes)
-  int layer = 1;       ///< bricks below the plate's top (1: a brick on the ground)
+  int layer = 1;       ///< bricks below the plate's top (1: a brick on the ground; 0: not observable,
+                       ///< not reported)
   Outline outline = Outline::WHOLE;
   uint8_t colour = TYPE_UNKNOWN;
 };
@@ -106,12 +113,20 @@ private:
   /// far[t][k]: samples of type t beyond the brick's half width along axis k (0 heading, 1 across).
   void colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector2d& c, double heading,
                     double z, int counts[5], int far[5][2]);
-  /// Layer (1 = a brick on the ground) of a plate of `type` found on the layer-1 plane z0:
-  /// the brick's colour reaches towards the nadir over its top and then its near side face, whose
-  /// projection on z0 grows with the brick's height; the layer whose predicted reach is nearest
-  /// the measured one wins.
-  int layerFromColour(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
-                      const Plate& pl, uint8_t type, double plane_z);
+  /// Layer (1 = a brick on the ground) of a plate of `type` found on the layer-1 plane z0, from
+  /// the silhouette of a stack's side faces towards the nadir (src/vision/plate_layer.cpp): the
+  /// brick's centre lies `centre_offset` [m] along pl.heading from the plate, `half_length` [m]
+  /// its half length.  0: the height is not observable (not confirmed by the ground beyond it).
+  int layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                          const Plate& pl, uint8_t type, double plane_z, double centre_offset, double half_length);
+  enum SampleClass
+  {
+    SAMPLE_OTHER = 0,   ///< another brick's colour, white, grey or dark, out of view
+    SAMPLE_GROUND = 1,  ///< saturated, not a brick colour (sand)
+    SAMPLE_OWN = 2,     ///< the colour of `type`
+  };
+  /// What the colour image shows at world point p (SampleClass).
+  int sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p, uint8_t type) const;
   /// The brick type around a plate (TYPE_UNKNOWN: too few coloured samples).
   int typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z, int counts[5],
                  int far[5][2]);

@@ -1,0 +1,198 @@
+// The layer of a plate from the colour image (plates on the UGV pillars, 0.6-0.8 m; paper Sec. 5.2
+// puts every plate on the 0.2 m plane).  Seen off the nadir, a stack of k bricks shows its top and
+// the side faces turned to the camera; on the plane z0 of a layer-1 plate they form one convex
+// silhouette that reaches from the plate towards the nadir further the taller the stack.  The
+// silhouette of each hypothesis k is predicted exactly (the rays through the plane that meet the
+// k-brick prism under the plate), and the image is sampled in the bands by which hypothesis k
+// exceeds hypothesis k - 1, on three lines from the plate towards the nadir:
+//  - ground in band k: nothing stands there, a k-stack would hide it: the layer is k - 1;
+//  - the brick's colour: a side face of at least k bricks, or another brick of that colour beside
+//    it (a neighbour in the UAV stack's rows, whose side face bridges the gap), which the colour
+//    cannot tell apart: only ground seen after the run confirms the height;
+//  - anything else (another brick's colour or plate, out of view): the side is hidden.
+// Only ground ends the test with a confirmed layer.  A plate whose height stays unconfirmed is
+// not reported while scanning (its position could be off by the parallax of the tallest stack,
+// 0.17 m per m from the nadir at 4.5 m); while grasping it stays on layer 1 (Alg. 2's plane: the
+// tracked brick is near the nadir, and the brick requested is the one the map put there).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "wall_building/vision/plate_detector.h"
+
+namespace wall_building
+{
+namespace vision
+{
+namespace
+{
+/// A brick footprint on the ground: centre, unit axis, half length and half width [m].
+struct Footprint
+{
+  Eigen::Vector2d c = Eigen::Vector2d::Zero(), u = Eigen::Vector2d::UnitX();
+  double hl = 0, hw = 0;
+};
+
+/// True when the camera ray through X (plane z0; camera above N at height H) meets the prism
+/// `f` x [ground, top]: the ray's points at the heights ground..top, seen from above, form the
+/// segment a..b, which must cross the footprint (slab test in the footprint's axes).
+bool rayHitsPrism(const Eigen::Vector2d& N, double H, double z0, const Eigen::Vector2d& X, const Footprint& f,
+                  double ground, double top)
+{
+  const Eigen::Vector2d d = X - N;
+  const Eigen::Vector2d a = N + d * ((H - ground) / (H - z0)) - f.c, b = N + d * ((H - top) / (H - z0)) - f.c;
+  const Eigen::Vector2d v(-f.u.y(), f.u.x());
+  const double la[2] = { f.u.dot(a), v.dot(a) }, lb[2] = { f.u.dot(b), v.dot(b) }, half[2] = { f.hl, f.hw };
+  double t0 = 0, t1 = 1;
+  for (int k = 0; k < 2; ++k)
+  {
+    const double dd = lb[k] - la[k];
+    if (std::abs(dd) < 1e-12)
+    {
+      if (std::abs(la[k]) > half[k])
+        return false;
+      continue;
+    }
+    double s0 = (-half[k] - la[k]) / dd, s1 = (half[k] - la[k]) / dd;
+    if (s0 > s1)
+      std::swap(s0, s1);
+    t0 = std::max(t0, s0);
+    t1 = std::min(t1, s1);
+    if (t0 > t1)
+      return false;
+  }
+  return true;
+}
+
+/// Samples of one band (what hypothesis k adds to hypothesis k - 1).
+struct Band
+{
+  int n = 0, ground = 0, own = 0;
+};
+}  // namespace
+
+int PlateDetector::sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p,
+                               uint8_t type) const
+{
+  double row, col;
+  if (!model_.rayToPixel(cam_T_world * p, row, col))
+    return SAMPLE_OTHER;
+  const int r = int(std::lround(row)), c = int(std::lround(col));
+  if (r < 0 || c < 0 || r >= bgr.rows || c >= bgr.cols || !in_lens_[size_t(r) * bgr.cols + c] || mask_.at<uint8_t>(r, c))
+    return SAMPLE_OTHER;  // out of view, or white: a plate (another brick's) or the take-off rectangle
+  const uint8_t* px = bgr.ptr<uint8_t>(r) + 3 * c;
+  const uint8_t t = classifyPixel(p_.colours, px);
+  if (t == type)
+    return SAMPLE_OWN;
+  if (t != TYPE_UNKNOWN)
+    return SAMPLE_OTHER;
+  // Ground: saturated and not a brick colour (sand).  Grey and dark (walls, UAVs, the lens rim)
+  // may stand in front of a brick and prove nothing.
+  int h, s, v;
+  bgrToHsv(px, h, s, v);
+  return s >= p_.height.ground_min_s && v >= p_.height.ground_min_v ? SAMPLE_GROUND : SAMPLE_OTHER;
+}
+
+int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& cam,
+                                       const Plate& pl, uint8_t type, double plane_z, double centre_offset,
+                                       double half_length)
+{
+  const PlateHeightParams& hp = p_.height;
+  const int K = std::max(1, std::min(6, hp.max_layers));
+  const double H = cam.z(), z0 = plane_z, ground = plane_z - p_.plate_height;
+  const double plate_above_top = p_.plate_height - BRICK_HEIGHT;
+  // The camera must be well above the band beyond the tallest stack.
+  if (K == 1 || H - ground - BRICK_HEIGHT * (K + 1) < 0.3)
+    return 1;
+  const Eigen::Vector2d N = cam.head<2>(), toN = N - pl.centre;
+  const double D = toN.norm();
+  // Near the nadir the side faces are too narrow to be seen (and the parallax small): Alg. 2's plane.
+  if (D < hp.min_offset)
+    return 1;
+  const Eigen::Vector2d r = toN / D, across(-r.y(), r.x());
+  const Eigen::Vector2d u(std::cos(pl.heading), std::sin(pl.heading)), v(-u.y(), u.x());
+  Footprint f[8];
+  const double hl = half_length;
+  for (int k = 1; k <= K + 1; ++k)
+  {
+    // The plate's ray meets the top of a k-stack at its plate height: the stack stands there.
+    const double zp = ground + BRICK_HEIGHT * k + plate_above_top;
+    f[k].c = N + (pl.centre - N) * ((H - zp) / (H - z0)) + centre_offset * u;
+    f[k].u = u;
+    f[k].hl = hl;
+    f[k].hw = 0.5 * BRICK_WIDTH;
+  }
+  const auto top = [&](int k) { return ground + BRICK_HEIGHT * k; };
+  // Ground size of one pixel along r at the plate: the band edges are blurred by half of it.
+  double r0, c0, r1, c1;
+  if (!model_.rayToPixel(cam_T_world * Eigen::Vector3d(pl.centre.x(), pl.centre.y(), z0), r0, c0) ||
+      !model_.rayToPixel(cam_T_world * Eigen::Vector3d(pl.centre.x() + 0.01 * r.x(), pl.centre.y() + 0.01 * r.y(), z0), r1, c1))
+    return 0;
+  const double px = 0.01 / std::max(1e-6, std::hypot(r1 - r0, c1 - c0));
+  const double margin = 0.5 * px + hp.edge_margin, step = std::max(hp.step, 0.5 * px);
+  // Three lines towards the nadir: through the plate and half-way to the silhouette's sides.
+  const double side = 0.5 * (hl * std::abs(u.dot(across)) + 0.5 * BRICK_WIDTH * std::abs(v.dot(across)));
+  const double offsets[3] = { 0.0, side, -side };
+  const double far = std::min(0.9 * D, 3.0);
+  double reach[3][8];
+  bool line_ok[3];
+  for (int j = 0; j < 3; ++j)
+  {
+    const Eigen::Vector2d S = pl.centre + offsets[j] * across;
+    line_ok[j] = true;
+    for (int k = 1; k <= K + 1 && line_ok[j]; ++k)
+    {
+      // The silhouette is convex and holds S: its edge along the line by bisection.
+      if (!rayHitsPrism(N, H, z0, S, f[k], ground, top(k)))
+      {
+        line_ok[j] = false;
+        break;
+      }
+      double lo = 0, hi = far;
+      if (rayHitsPrism(N, H, z0, S + hi * r, f[k], ground, top(k)))
+        lo = hi;
+      else
+        for (int it = 0; it < 14; ++it)
+        {
+          const double mid = 0.5 * (lo + hi);
+          (rayHitsPrism(N, H, z0, S + mid * r, f[k], ground, top(k)) ? lo : hi) = mid;
+        }
+      reach[j][k] = lo;
+    }
+  }
+  for (int k = 2; k <= K + 1; ++k)
+  {
+    Band b;
+    for (int j = 0; j < 3; ++j)
+    {
+      if (!line_ok[j])
+        continue;
+      const Eigen::Vector2d S = pl.centre + offsets[j] * across;
+      for (double d = reach[j][k - 1] + margin; d <= reach[j][k] - margin; d += step)
+      {
+        const Eigen::Vector2d X = S + d * r;
+        const int c = sampleClass(bgr, cam_T_world, Eigen::Vector3d(X.x(), X.y(), z0), type);
+        ++b.n;
+        b.ground += c == SAMPLE_GROUND;
+        b.own += c == SAMPLE_OWN;
+      }
+    }
+    static const bool debug = getenv("WB_LAYER_DEBUG") != nullptr;
+    if (debug)
+      fprintf(stderr, "layer type %d plate (%.2f, %.2f) D %.2f px %.3f band %d: n %d ground %d own %d\n", int(type),
+              pl.centre.x(), pl.centre.y(), D, px, k, b.n, b.ground, b.own);
+    if (b.ground >= 2 && b.ground >= hp.ground_fraction * b.n)
+      return k - 1;  // ground where a k-stack would show its side: confirmed
+    if (b.n < hp.min_band_samples)
+      break;  // too narrow to see
+    if (b.own < hp.side_fraction * b.n)
+      break;  // the side is hidden beyond k - 1 bricks
+  }
+  // The brick's colour runs beyond the tallest stack's silhouette (another brick of the colour on
+  // the ray), or the side is hidden: the height is not observable.
+  return 0;
+}
+
+}  // namespace vision
+}  // namespace wall_building
