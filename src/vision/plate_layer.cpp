@@ -131,8 +131,10 @@ int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry
     return 0;
   const double px = 0.01 / std::max(1e-6, std::hypot(r1 - r0, c1 - c0));
   const double margin = 0.5 * px + hp.edge_margin, step = std::max(hp.step, 0.5 * px);
-  // Three lines towards the nadir: through the plate and half-way to the silhouette's sides.
-  const double side = 0.5 * (hl * std::abs(u.dot(across)) + 0.5 * BRICK_WIDTH * std::abs(v.dot(across)));
+  // Three lines towards the nadir: through the plate and half-way to the sides of the brick's
+  // middle 0.2 m (a long brick's silhouette narrows to its width beyond its end: lines further
+  // out would graze its sides obliquely).
+  const double side = 0.25 * BRICK_WIDTH * (std::abs(u.dot(across)) + std::abs(v.dot(across)));
   const double offsets[3] = { 0.0, side, -side };
   const double far = std::min(0.9 * D, 3.0);
   double reach[3][8];

@@ -34,7 +34,7 @@ struct PlateHeightParams
   double edge_margin = 0.01;   ///< [m] band edges left out beyond half a pixel (blur, plate size)
   int min_band_samples = 3;    ///< a band with fewer samples (and no ground) is too narrow to tell
   double ground_fraction = 0.3;///< ground in this share of a band ends the stack below it
-  double side_fraction = 0.5;  ///< the brick's colour in this share of a band: its side face goes on
+  double side_fraction = 0.8;  ///< the brick's colour in this share of a band: its side face goes on
   int ground_min_s = 40;       ///< ground = not a brick colour, HSV S >= this (sand S 102;
   int ground_min_v = 40;       ///< grey structures S < 30) and V >= this (not dark)
 };
