@@ -73,14 +73,18 @@ struct Band
 }  // namespace
 
 int PlateDetector::sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p,
-                               uint8_t type) const
+                               uint8_t type, int* pixel) const
 {
   double row, col;
+  if (pixel)
+    *pixel = -1;
   if (!model_.rayToPixel(cam_T_world * p, row, col))
     return SAMPLE_OTHER;
   const int r = int(std::lround(row)), c = int(std::lround(col));
   if (r < 0 || c < 0 || r >= bgr.rows || c >= bgr.cols || !in_lens_[size_t(r) * bgr.cols + c] || mask_.at<uint8_t>(r, c))
     return SAMPLE_OTHER;  // out of view, or white: a plate (another brick's) or the take-off rectangle
+  if (pixel)
+    *pixel = r * bgr.cols + c;
   const uint8_t* px = bgr.ptr<uint8_t>(r) + 3 * c;
   const uint8_t t = classifyPixel(p_.colours, px);
   if (t == type)
@@ -130,61 +134,66 @@ int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry
       !model_.rayToPixel(cam_T_world * Eigen::Vector3d(pl.centre.x() + 0.01 * r.x(), pl.centre.y() + 0.01 * r.y(), z0), r1, c1))
     return 0;
   const double px = 0.01 / std::max(1e-6, std::hypot(r1 - r0, c1 - c0));
-  const double margin = 0.5 * px + hp.edge_margin, step = std::max(hp.step, 0.5 * px);
+  const double margin = 0.5 * px + hp.edge_margin, step = std::max(hp.step, px);
   // Three lines towards the nadir: through the plate and half-way to the sides of the brick's
   // middle 0.2 m (a long brick's silhouette narrows to its width beyond its end: lines further
   // out would graze its sides obliquely).
   const double side = 0.25 * BRICK_WIDTH * (std::abs(u.dot(across)) + std::abs(v.dot(across)));
   const double offsets[3] = { 0.0, side, -side };
   const double far = std::min(0.9 * D, 3.0);
+  // Edge of silhouette k along line j, computed when a band needs it (most plates end at band 2):
+  // the silhouette is convex and holds the line's start, so its edge is found by bisection from
+  // the previous silhouette's (they grow with k).  -1: the line does not start inside it.
   double reach[3][8];
-  bool line_ok[3];
   for (int j = 0; j < 3; ++j)
-  {
+    reach[j][0] = 0;
+  const auto edge = [&](int j, int k) {
     const Eigen::Vector2d S = pl.centre + offsets[j] * across;
-    line_ok[j] = true;
-    for (int k = 1; k <= K + 1 && line_ok[j]; ++k)
+    if (reach[j][k - 1] < 0 || !rayHitsPrism(N, H, z0, S, f[k], ground, top(k)))
+      return reach[j][k] = -1;
+    double lo = reach[j][k - 1], hi = far;
+    if (!rayHitsPrism(N, H, z0, S + lo * r, f[k], ground, top(k)))
+      lo = 0;
+    if (rayHitsPrism(N, H, z0, S + hi * r, f[k], ground, top(k)))
+      return reach[j][k] = hi;
+    for (int it = 0; it < 11; ++it)
     {
-      // The silhouette is convex and holds S: its edge along the line by bisection.
-      if (!rayHitsPrism(N, H, z0, S, f[k], ground, top(k)))
-      {
-        line_ok[j] = false;
-        break;
-      }
-      double lo = 0, hi = far;
-      if (rayHitsPrism(N, H, z0, S + hi * r, f[k], ground, top(k)))
-        lo = hi;
-      else
-        for (int it = 0; it < 14; ++it)
-        {
-          const double mid = 0.5 * (lo + hi);
-          (rayHitsPrism(N, H, z0, S + mid * r, f[k], ground, top(k)) ? lo : hi) = mid;
-        }
-      reach[j][k] = lo;
+      const double mid = 0.5 * (lo + hi);
+      (rayHitsPrism(N, H, z0, S + mid * r, f[k], ground, top(k)) ? lo : hi) = mid;
     }
-  }
+    return reach[j][k] = lo;
+  };
+  for (int j = 0; j < 3; ++j)
+    edge(j, 1);
   for (int k = 2; k <= K + 1; ++k)
   {
     Band b;
     for (int j = 0; j < 3; ++j)
     {
-      if (!line_ok[j])
+      if (edge(j, k) < 0)
         continue;
       const Eigen::Vector2d S = pl.centre + offsets[j] * across;
+      int last_ground = -1;
       for (double d = reach[j][k - 1] + margin; d <= reach[j][k] - margin; d += step)
       {
         const Eigen::Vector2d X = S + d * r;
-        const int c = sampleClass(bgr, cam_T_world, Eigen::Vector3d(X.x(), X.y(), z0), type);
+        int pixel;
+        const int c = sampleClass(bgr, cam_T_world, Eigen::Vector3d(X.x(), X.y(), z0), type, &pixel);
         ++b.n;
-        b.ground += c == SAMPLE_GROUND;
         b.own += c == SAMPLE_OWN;
+        // Ground pixels, each counted once (the samples are half a pixel apart).
+        if (c == SAMPLE_GROUND && pixel != last_ground)
+        {
+          ++b.ground;
+          last_ground = pixel;
+        }
       }
     }
     static const bool debug = getenv("WB_LAYER_DEBUG") != nullptr;
     if (debug)
       fprintf(stderr, "layer type %d plate (%.2f, %.2f) D %.2f px %.3f band %d: n %d ground %d own %d\n", int(type),
               pl.centre.x(), pl.centre.y(), D, px, k, b.n, b.ground, b.own);
-    if (b.ground >= 2 && b.ground >= hp.ground_fraction * b.n)
+    if (b.ground >= hp.min_ground_px)
       return k - 1;  // ground where a k-stack would show its side: confirmed
     if (b.n < hp.min_band_samples)
       break;  // too narrow to see

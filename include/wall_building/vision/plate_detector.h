@@ -33,7 +33,8 @@ struct PlateHeightParams
   double step = 0.02;          ///< [m] sample step along the lines (at least half a pixel)
   double edge_margin = 0.01;   ///< [m] band edges left out beyond half a pixel (blur, plate size)
   int min_band_samples = 3;    ///< a band with fewer samples (and no ground) is too narrow to tell
-  double ground_fraction = 0.3;///< ground in this share of a band ends the stack below it
+  int min_ground_px = 2;       ///< ground pixels in a band (beyond its blurred edges) that end the
+                               ///< stack below it: a side face there would hide the ground
   double side_fraction = 0.8;  ///< the brick's colour in this share of a band: its side face goes on
   int ground_min_s = 40;       ///< ground = not a brick colour, HSV S >= this (sand S 102;
   int ground_min_v = 40;       ///< grey structures S < 30) and V >= this (not dark)
@@ -126,7 +127,9 @@ private:
     SAMPLE_OWN = 2,     ///< the colour of `type`
   };
   /// What the colour image shows at world point p (SampleClass).
-  int sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p, uint8_t type) const;
+  /// `pixel` (optional): row * cols + col of the pixel, -1 out of view.
+  int sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p, uint8_t type,
+                  int* pixel = nullptr) const;
   /// The brick type around a plate (TYPE_UNKNOWN: too few coloured samples).
   int typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z, int counts[5],
                  int far[5][2]);
