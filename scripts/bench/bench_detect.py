@@ -12,8 +12,11 @@ wall at 4.5 m along each channel; placing above each channel's left end with a c
 empty and with bricks already in layer 1.
 Figures: detect_scan_ms, detect_brick_ms, detect_place_ms (medians over >= 200 frames) and an
 accuracy table (recall, false positives per frame, position / heading errors) next to the targets.
-Usage: bench_detect.py [--quick] [--only PREFIX] [--list-fp]
+Usage: bench_detect.py [--quick] [--only PREFIX] [--list-fp] [--arena-seed N]
   --only PREFIX  only the views whose label starts with PREFIX (diagnosis; figures not recorded)
+  --arena-seed N the same views over a generated arena (wall_building.arena.generate_arena(N))
+                 instead of config/arenas/default.yaml: a check on layouts the figures were not
+                 measured on (figures not recorded)
   --list-fp      print every scanning false positive (with the nearest arena object: UGV pillar
                  top / lower brick, UAV stack brick, wall, take-off rectangle) and missed brick,
                  and a count of the false positives by nearest object (diagnosis)
@@ -33,6 +36,8 @@ from results import record  # noqa: E402
 from bench_render import CONFIG, ROOT, body_line, load, static_lines  # noqa: E402
 
 from wall_building.arena import load_arena  # noqa: E402
+from wall_building.arena.generator import generate_arena  # noqa: E402
+from wall_building.arena.loader import parse_arena  # noqa: E402
 from wall_building.arena import constants as K  # noqa: E402
 
 EXE = os.environ.get('VISION_BENCH', os.path.join(ROOT, 'build', 'ws', 'devel', 'lib', 'wall_building', 'vision_bench'))
@@ -196,11 +201,15 @@ def main():
     ap.add_argument('--quick', action='store_true', help='fewer frames (not for the recorded figures)')
     ap.add_argument('--only', default='', help='views whose label starts with this (not recorded)')
     ap.add_argument('--list-fp', action='store_true', help='print scanning false positives and misses')
+    ap.add_argument('--arena-seed', type=int, default=None, help='a generated arena instead of the default (not recorded)')
     args = ap.parse_args()
     if not os.path.exists(EXE):
         print('vision_bench not built: run make build', file=sys.stderr)
         return 1
-    arena = load_arena(os.path.join(CONFIG, 'arenas', 'default.yaml'))
+    if args.arena_seed is None:
+        arena = load_arena(os.path.join(CONFIG, 'arenas', 'default.yaml'))
+    else:
+        arena = parse_arena(generate_arena(args.arena_seed))[0]
     static = static_lines(arena)
     vs = [v for v in views(arena, args.quick) if v[0].startswith(args.only)]
     out_text = []
@@ -353,8 +362,8 @@ def main():
     for r in rows:
         print('%-48s %-28s %s' % r)
     print()
-    if args.only:
-        print('latency (not recorded: --only): scan %.3f ms (%d), brick %.3f ms (%d), place %.3f ms (%d)' % (
+    if args.only or args.arena_seed is not None:
+        print('latency (not recorded: --only / --arena-seed): scan %.3f ms (%d), brick %.3f ms (%d), place %.3f ms (%d)' % (
             scan_ms, n_scan, brick_ms, n_brick, place_ms, n_place))
         return 0
     record('detect_scan_ms', scan_ms, 'ms/frame (depth walls + colour all bricks, median of %d)' % n_scan,
