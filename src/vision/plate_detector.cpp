@@ -67,6 +67,13 @@ void PlateDetector::colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     }
 }
 
+void PlateDetector::orientPlate(Plate& q, const int far[5][2]) const
+{
+  // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
+  if (q.outline == Outline::WHOLE && q.length < 1.6 * q.width && far[q.colour][1] > far[q.colour][0])
+    q.heading = wrapHalf(q.heading + M_PI / 2);
+}
+
 int PlateDetector::typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,
                               int counts[5], int far[5][2])
 {
@@ -171,30 +178,47 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
   plate_len_ = plateLength(wanted);
   const Eigen::Isometry3d cam_T_world = T.inverse();
   std::vector<Plate> plates;
-  for (const auto& c : contours)
+  // Pass 1: every plate on the layer-1 plane with its type (the layer test of pass 2 must know the
+  // other bricks' tops: their colour is not a side face).
+  struct Candidate
   {
-    const cv::Rect bb = cv::boundingRect(c);
+    size_t contour;
+    Plate plate;
+    int far[5][2];
+  };
+  std::vector<Candidate> cands;
+  std::vector<Plate> typed;
+  for (size_t i = 0; i < contours.size(); ++i)
+  {
+    const cv::Rect bb = cv::boundingRect(contours[i]);
     if (bb.area() < p_.min_area_px)
       continue;
-    Plate pl;
-    if (!findPlate(c, T, plane_z, low, pl))
+    Candidate cd;
+    cd.contour = i;
+    if (!findPlate(contours[i], T, plane_z, low, cd.plate))
       continue;
-    int counts[5], far[5][2];
-    int best = typeAround(bgr, cam_T_world, pl, top_z, counts, far);
-    // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
-    const auto orient = [&](Plate& q, int type) {
-      if (q.outline == Outline::WHOLE && q.length < 1.6 * q.width && far[type][1] > far[type][0])
-        q.heading = wrapHalf(q.heading + M_PI / 2);
-    };
-    if (best != TYPE_UNKNOWN && best != TYPE_ORANGE && p_.height.enabled)
+    int counts[5];
+    const int best = typeAround(bgr, cam_T_world, cd.plate, top_z, counts, cd.far);
+    if (best == TYPE_UNKNOWN)
+      continue;
+    cd.plate.colour = uint8_t(best);
+    orientPlate(cd.plate, cd.far);
+    cands.push_back(cd);
+    typed.push_back(cd.plate);
+  }
+  // Pass 2: plates on taller stacks (UGV pillars): the layer from the silhouette of the stack's
+  // side faces (src/vision/plate_layer.cpp), then the plate and its colour again on that plane.
+  // ORANGE: with the brick's layout (plate_orange.cpp).  Grasping, a height not observable stays
+  // on Alg. 2's plane (the tracked brick is near the nadir).
+  others_ = &typed;
+  for (size_t i = 0; i < cands.size(); ++i)
+  {
+    Plate pl = cands[i].plate;
+    const int best = pl.colour;
+    if (best != TYPE_ORANGE && p_.height.enabled)
     {
-      // A plate on a taller stack (UGV pillar): its layer from the silhouette of the stack's side
-      // faces (src/vision/plate_layer.cpp), then the plate and its colour again on that plane.
-      // ORANGE: with the brick's layout (plate_orange.cpp).  Grasping, a height not observable
-      // stays on Alg. 2's plane (the tracked brick is near the nadir).
-      Plate lo = pl;
-      orient(lo, best);
-      int layer = layerFromSilhouette(bgr, cam_T_world, T.translation(), lo, uint8_t(best), plane_z, 0.0,
+      self_ = pl.centre;
+      int layer = layerFromSilhouette(bgr, cam_T_world, T.translation(), pl, uint8_t(best), plane_z, 0.0,
                                       0.5 * brickLength(uint8_t(best)));
       if (layer == 0 && wanted != TYPE_UNKNOWN)
         layer = 1;
@@ -202,9 +226,8 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
       {
         // Height not observable: kept as a plate of its type (the ORANGE layout must not take
         // it for a partner), not reported.
-        lo.layer = 0;
-        lo.colour = uint8_t(best);
-        plates.push_back(lo);
+        pl.layer = 0;
+        plates.push_back(pl);
         continue;
       }
       if (layer > 1)
@@ -212,16 +235,17 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
         const double lift = BRICK_HEIGHT * (layer - 1);
         Plate hi;
         hi.layer = layer;
-        if (!findPlate(c, T, plane_z + lift, low, hi))
+        if (!findPlate(contours[cands[i].contour], T, plane_z + lift, low, hi))
           continue;
-        best = typeAround(bgr, cam_T_world, hi, top_z + lift, counts, far);
+        int counts[5], far[5][2];
+        const int t = typeAround(bgr, cam_T_world, hi, top_z + lift, counts, far);
+        if (t == TYPE_UNKNOWN)
+          continue;
+        hi.colour = uint8_t(t);
+        orientPlate(hi, far);
         pl = hi;
       }
     }
-    if (best == TYPE_UNKNOWN)
-      continue;
-    pl.colour = uint8_t(best);
-    orient(pl, best);
     plates.push_back(pl);
   }
   for (const Plate& pl : plates)
@@ -239,6 +263,7 @@ void PlateDetector::detect(const cv::Mat& bgr, const Eigen::Isometry3d& T, doubl
   }
   if (wanted == TYPE_UNKNOWN || wanted == TYPE_ORANGE)
     orangeBricks(bgr, cam_T_world, T.translation(), plates, ground_z, wanted == TYPE_ORANGE, out);
+  others_ = nullptr;
   if (plates_out)
     *plates_out = std::move(plates);
 }

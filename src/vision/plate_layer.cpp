@@ -72,6 +72,26 @@ struct Band
 };
 }  // namespace
 
+bool PlateDetector::ownColourOfAnother(const Eigen::Vector2d& x, uint8_t type) const
+{
+  if (!others_)
+    return false;
+  // On the top of another brick of the colour (its footprint around its plate on the layer-1
+  // plane, grown by the margin a taller stack's top and side would add there; ORANGE: the plate's
+  // stretch, its place in the brick unknown).
+  for (const Plate& o : *others_)
+  {
+    if (o.colour != type || (o.centre - self_).norm() < 1e-9)
+      continue;
+    const Eigen::Vector2d d = x - o.centre, a(std::cos(o.heading), std::sin(o.heading));
+    const double hl = (type == TYPE_ORANGE ? 0.5 * o.length : 0.5 * brickLength(type)) + p_.height.other_margin;
+    const double hw = 0.5 * BRICK_WIDTH + p_.height.other_margin;
+    if (std::abs(a.dot(d)) <= hl && std::abs(a.x() * d.y() - a.y() * d.x()) <= hw)
+      return true;
+  }
+  return false;
+}
+
 int PlateDetector::sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p,
                                uint8_t type, int* pixel) const
 {
@@ -88,7 +108,7 @@ int PlateDetector::sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_
   const uint8_t* px = bgr.ptr<uint8_t>(r) + 3 * c;
   const uint8_t t = classifyPixel(p_.colours, px);
   if (t == type)
-    return SAMPLE_OWN;
+    return ownColourOfAnother(p.head<2>(), type) ? SAMPLE_OTHER : SAMPLE_OWN;
   if (t != TYPE_UNKNOWN)
     return SAMPLE_OTHER;
   // Ground: saturated and not a brick colour (sand).  Grey and dark (walls, UAVs, the lens rim)

@@ -152,6 +152,7 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
       {
         Plate q = pl;
         q.heading = dk.heading;
+        self_ = pl.centre;
         const double off = Eigen::Vector2d(std::cos(dk.heading), std::sin(dk.heading)).dot(dk.position.head<2>() - ck);
         const int L = layerFromSilhouette(bgr, cam_T_world, cam, q, TYPE_ORANGE, z0, off, 0.5 * brickLength(TYPE_ORANGE));
         if (L != k && !(L == 0 && grasp && k == 1))

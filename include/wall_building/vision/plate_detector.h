@@ -38,6 +38,8 @@ struct PlateHeightParams
   double side_fraction = 0.8;  ///< the brick's colour in this share of a band: its side face goes on
   int ground_min_s = 40;       ///< ground = not a brick colour, HSV S >= this (sand S 102;
   int ground_min_v = 40;       ///< grey structures S < 30) and V >= this (not dark)
+  double other_margin = 0.05;  ///< [m] the brick's colour within this of another brick's top (from
+                               ///< its plate) is that brick's, not a side face (rows of the UAV stack)
 };
 struct PlateParams
 {
@@ -127,9 +129,13 @@ private:
     SAMPLE_OWN = 2,     ///< the colour of `type`
   };
   /// What the colour image shows at world point p (SampleClass).
+  /// True when x (plane z0) lies on the top of another plate's brick of `type` (others_).
+  bool ownColourOfAnother(const Eigen::Vector2d& x, uint8_t type) const;
   /// `pixel` (optional): row * cols + col of the pixel, -1 out of view.
   int sampleClass(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Eigen::Vector3d& p, uint8_t type,
                   int* pixel = nullptr) const;
+  /// A nearly square plate (RED) turned to the brick's long axis (`far` of colourAround).
+  void orientPlate(Plate& q, const int far[5][2]) const;
   /// The brick type around a plate (TYPE_UNKNOWN: too few coloured samples).
   int typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z, int counts[5],
                  int far[5][2]);
@@ -148,6 +154,8 @@ private:
   cv::Rect roi_;                  ///< searched part of the last image
   std::vector<uint8_t> in_lens_;  ///< 1 where a pixel is well inside the lens circle
   double plate_len_ = 0;          ///< [m] plate length of the wanted type (U shapes), 0 unknown
+  const std::vector<Plate>* others_ = nullptr;  ///< typed plates of this frame (layer test), on z0
+  Eigen::Vector2d self_ = Eigen::Vector2d::Constant(NAN);  ///< centre of the plate under the layer test
 };
 
 }  // namespace vision
