@@ -204,6 +204,12 @@ int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry
         // Ground pixels, each counted once (the samples are half a pixel apart).
         if (c == SAMPLE_GROUND && pixel != last_ground)
         {
+          static const bool dbg = getenv("WB_LAYER_DEBUG") != nullptr;
+          if (dbg)
+          {
+            const uint8_t* q = bgr.ptr<uint8_t>(pixel / bgr.cols) + 3 * (pixel % bgr.cols);
+            fprintf(stderr, "  ground px (%d, %d) bgr %d %d %d line %d d %.3f\n", pixel / bgr.cols, pixel % bgr.cols, q[0], q[1], q[2], j, d);
+          }
           ++b.ground;
           last_ground = pixel;
         }
@@ -211,8 +217,8 @@ int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry
     }
     static const bool debug = getenv("WB_LAYER_DEBUG") != nullptr;
     if (debug)
-      fprintf(stderr, "layer type %d plate (%.2f, %.2f) D %.2f px %.3f band %d: n %d ground %d own %d\n", int(type),
-              pl.centre.x(), pl.centre.y(), D, px, k, b.n, b.ground, b.own);
+      fprintf(stderr, "layer type %d plate (%.2f, %.2f) %.3f x %.3f D %.2f px %.3f band %d: n %d ground %d own %d\n", int(type),
+              pl.centre.x(), pl.centre.y(), pl.length, pl.width, D, px, k, b.n, b.ground, b.own);
     if (b.ground >= hp.min_ground_px)
       return k - 1;  // ground where a k-stack would show its side: confirmed
     if (b.n < hp.min_band_samples)

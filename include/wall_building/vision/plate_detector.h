@@ -36,8 +36,10 @@ struct PlateHeightParams
   int min_ground_px = 2;       ///< ground pixels in a band (beyond its blurred edges) that end the
                                ///< stack below it: a side face there would hide the ground
   double side_fraction = 0.8;  ///< the brick's colour in this share of a band: its side face goes on
-  int ground_min_s = 40;       ///< ground = not a brick colour, HSV S >= this (sand S 102;
-  int ground_min_v = 40;       ///< grey structures S < 30) and V >= this (not dark)
+  int ground_min_s = 40;       ///< ground = not a brick colour, HSV S >= this (sand S 102; grey
+                               ///< structures S < 30)
+  int ground_min_v = 90;       ///< and V >= this (sand V ~200 lit, the dark grey legs ~50, whose
+                               ///< sensor noise reaches S 40-60 at that V)
   double other_margin = 0.05;  ///< [m] the brick's colour within this of another brick's top (from
                                ///< its plate) is that brick's, not a side face (rows of the UAV stack)
 };
