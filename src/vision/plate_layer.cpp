@@ -5,19 +5,19 @@
 // silhouette of each hypothesis k is predicted exactly (the rays through the plane that meet the
 // k-brick prism under the plate), and the image is sampled in the bands by which hypothesis k
 // exceeds hypothesis k - 1, on three lines from the plate towards the nadir:
-//  - ground in band k: nothing stands there, a k-stack would hide it: the layer is k - 1;
-//  - the brick's colour: a side face of at least k bricks, or another brick of that colour beside
-//    it (a neighbour in the UAV stack's rows, whose side face bridges the gap), which the colour
-//    cannot tell apart: only ground seen after the run confirms the height;
-//  - anything else (another brick's colour or plate, out of view): the side is hidden.
+//  - ground (bright, saturated, not a brick colour: sand) in band k: a k-stack would hide it, so
+//    the layer is k - 1 (2 pixels: a single blended edge pixel proves nothing);
+//  - the brick's colour: a side face of at least k bricks, unless it lies on the top of another
+//    brick of that colour whose plate was found (a neighbour in the UAV stack's rows: seen
+//    obliquely its top bridges the gap and would read as a side face);
+//  - anything else (another brick's colour or plate, grey or dark structures such as the UAV's
+//    own legs, out of view): the side is hidden.
 // Only ground ends the test with a confirmed layer.  A plate whose height stays unconfirmed is
 // not reported while scanning (its position could be off by the parallax of the tallest stack,
 // 0.17 m per m from the nadir at 4.5 m); while grasping it stays on layer 1 (Alg. 2's plane: the
 // tracked brick is near the nadir, and the brick requested is the one the map put there).
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "wall_building/vision/plate_detector.h"
 
@@ -201,24 +201,14 @@ int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry
         const int c = sampleClass(bgr, cam_T_world, Eigen::Vector3d(X.x(), X.y(), z0), type, &pixel);
         ++b.n;
         b.own += c == SAMPLE_OWN;
-        // Ground pixels, each counted once (the samples are half a pixel apart).
+        // Ground pixels, each counted once (two samples may fall in one pixel).
         if (c == SAMPLE_GROUND && pixel != last_ground)
         {
-          static const bool dbg = getenv("WB_LAYER_DEBUG") != nullptr;
-          if (dbg)
-          {
-            const uint8_t* q = bgr.ptr<uint8_t>(pixel / bgr.cols) + 3 * (pixel % bgr.cols);
-            fprintf(stderr, "  ground px (%d, %d) bgr %d %d %d line %d d %.3f\n", pixel / bgr.cols, pixel % bgr.cols, q[0], q[1], q[2], j, d);
-          }
           ++b.ground;
           last_ground = pixel;
         }
       }
     }
-    static const bool debug = getenv("WB_LAYER_DEBUG") != nullptr;
-    if (debug)
-      fprintf(stderr, "layer type %d plate (%.2f, %.2f) %.3f x %.3f D %.2f px %.3f band %d: n %d ground %d own %d\n", int(type),
-              pl.centre.x(), pl.centre.y(), pl.length, pl.width, D, px, k, b.n, b.ground, b.own);
     if (b.ground >= hp.min_ground_px)
       return k - 1;  // ground where a k-stack would show its side: confirmed
     if (b.n < hp.min_band_samples)
