@@ -52,6 +52,10 @@ place:
   end_gap: 0.05              # [m] arena slot layout: gap at the channel end and between bricks
   mask_range: 0.8            # [m] Sec. 7.1 automatic mask: depth nearer than this after the grasp
   mask_frames: 5             # [-]
+  mask_tolerance: 0.1        # [m] a masked pixel is dropped only while its depth is within this beyond
+                             # the attached object's (the brick let go uncovers the placed brick: the
+                             # release check, docs/detectors.md); chosen: the carried brick's top is
+                             # ~0.25 m from the camera, the placed one >= 0.5 m at the release height
   wall_width: 0.30           # [m] wall block top width (arena constants WALL_BLOCK_WIDTH): the channel strip
   floor_width: 0.24          # [m] channel floor width (arena constants CHANNEL_FLOOR_WIDTH): its middle holds
                              #     the layer's surface heights

@@ -137,11 +137,26 @@ place:                       # S12, Fig. 19, Sec. 7.2
   release_settle_timeout: 6.0  # [s] not within release_tolerance after this: released anyway; chosen
   release_wait: 0.5          # [s] after the magnet is off; chosen (short: the check compares
                              # detections in the GPS frame, which drifts ~0.06 m/s in the sim)
-  check_timeout: 3.0         # [s] place detection after the release; chosen
+  check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 3            # [-] place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
-                             # the UAV along the channel (it begins L/2 ahead after a good placement
-                             # and L/2 behind, or out of view, after a bounce: the middle); chosen
+                             # where it was let go along the channel (L/2 ahead after a good
+                             # placement, L/2 behind after a bounce: the middle); chosen
+  # The release check's height (placing.check_height, docs/mission.md "The release check"): the
+  # depth camera at least check_camera_height above the layer surface, and high enough that its
+  # view along the channel holds half the brick plus check_view_behind / check_view_ahead beyond
+  # its ends (RED and GREEN: the release height itself, no climb)
+  check_camera_height: 0.6   # [m] the 0.30 m wall across the 58 deg view, the camera 0.23 m aside
+                             # and tilted 10 deg toward the body (uav_frames.yaml rgbd): in view
+                             # from 0.6 m; chosen (the release height puts it at ~0.7 m)
+  check_view_ahead: 0.45     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick + 0.10
+  check_view_behind: 0.10    # [m] the neighbour's end before the brick's near end: 0.05 gap + 0.05
+  check_view_tan: 0.95       # [-] tan(87 deg / 2): the D435 depth view along the image x axis
+                             # (paper Sec. 2: ~90 x 58 deg), which the mount puts along body x
+  check_camera_offset: 0.23  # [m] the depth camera forward of the body origin (uav_frames.yaml rgbd)
+  check_camera_below: 0.08   # [m] ... and below it (uav_frames.yaml rgbd)
+  spot_gap: 0.05             # [m] the place spot's gap after its left neighbour: must equal
+                             # detection.yaml place.end_gap (test_mission_placing checks)
 
 team:                        # sharing the arena (mission/coordination.py, docs/mission.md "Sharing the arena")
   lock_radius: 3.0           # [m] R: horizontal radius of a UAV's claimed column and of the area

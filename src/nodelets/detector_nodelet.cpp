@@ -220,10 +220,10 @@ class DetectorNodelet : public nodelet::Nodelet
     msg->header.frame_id = world_;
     vision::Detection d;
     d.type = core_->mode().carried;
-    d.position = p.spot && p.left_end_visible ? p.position : p.left_end;
+    d.position = p.complete ? p.position : p.left_end;
     d.heading = p.heading;
     d.length = vision::brickLength(d.type);
-    d.weight = p.spot && p.left_end_visible ? 1.0 : 0.0;
+    d.weight = p.complete ? 1.0 : 0.0;
     d.source = vision::SOURCE_DEPTH;
     msg->detections.push_back(detector_params::toMsg(d, msg->header));
     pub_place_.publish(msg);

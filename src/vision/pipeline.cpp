@@ -30,11 +30,15 @@ void Pipeline::setMode(const ModeRequest& m)
     place_ctx_.has_heading = m.has_heading && std::isfinite(m.heading);
     place_ctx_.heading = place_ctx_.has_heading ? m.heading : 0.0;
   }
+  // The carried brick's mask is made once per carry: when PLACE begins.  A later PLACE request of
+  // the same carry (another carried length, e.g. the release check) keeps it: rebuilt there, it
+  // would take the placed brick below for the carried one.
+  if (m.mode != mode_.mode)
+    mask_.reset();
   mode_ = m;
   if (changed)
   {
     tracker_.reset();
-    mask_.reset();
     last_depth_bricks_.clear();
   }
 }
@@ -45,19 +49,17 @@ DepthResult Pipeline::processDepth(const cv::Mat& depth, const Eigen::Isometry3d
   DepthResult r;
   if (mode_.mode == Mode::OFF)
     return r;
-  const cv::Mat* mask = nullptr;
   if (mode_.mode == Mode::PLACE)
   {
-    // The automatic mask: what is near the camera right after the grasp (brick, leg).
-    if (!mask_.ready(p_.place.mask_frames))
-    {
-      cv::Mat reduced;
-      reduceMinValid(depth, geo_.block(), reduced);
-      mask_.update(reduced, p_.place.mask_range, p_.place.mask_frames);
-    }
-    mask = &mask_.mask();
+    // The automatic mask: what is near the camera right after the grasp (brick, leg); a pixel is
+    // dropped only while it still sees it.
+    reduceMinValid(depth, geo_.block(), frame_.reduced);
+    mask_.update(frame_.reduced, p_.place.mask_range, p_.place.mask_frames);
+    mask_.apply(frame_.reduced, p_.place.mask_tolerance);
+    r.ground = prepareReduced(geo_, p_.ground, T, altimeter, frame_);
   }
-  r.ground = prepareDepth(geo_, p_.ground, depth, T, altimeter, mask, frame_);
+  else
+    r.ground = prepareDepth(geo_, p_.ground, depth, T, altimeter, nullptr, frame_);
   r.ground_estimate = frame_.ground;
   if (!r.ground)
     return r;

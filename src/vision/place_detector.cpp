@@ -11,14 +11,37 @@ namespace vision
 {
 void PlaceMask::update(const cv::Mat& reduced, double range, int frames)
 {
-  if (frames_ >= frames)
+  if (frames_ >= frames || reduced.empty())
     return;
-  if (mask_.size() != reduced.size())
-    mask_ = cv::Mat(reduced.size(), CV_8UC1, cv::Scalar(255));
-  cv::Mat near = (reduced > 0) & (reduced < range);
-  cv::dilate(near, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  mask_.setTo(0, near);
+  if (near_.size() != reduced.size())
+    near_ = cv::Mat(reduced.size(), CV_32FC1, cv::Scalar(0));
+  constexpr float kFar = 1e9f;
+  cv::Mat d(reduced.size(), CV_32FC1, cv::Scalar(kFar));
+  reduced.copyTo(d, (reduced > 0) & (reduced < range));
+  cv::erode(d, d, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));  // 3 x 3 minimum
+  for (int y = 0; y < d.rows; ++y)
+  {
+    const float* a = d.ptr<float>(y);
+    float* n = near_.ptr<float>(y);
+    for (int x = 0; x < d.cols; ++x)
+      if (a[x] < kFar)
+        n[x] = n[x] > 0 ? std::min(n[x], a[x]) : a[x];
+  }
   ++frames_;
+}
+
+void PlaceMask::apply(cv::Mat& reduced, double tolerance) const
+{
+  if (near_.empty() || near_.size() != reduced.size() || reduced.type() != CV_32FC1)
+    return;
+  for (int y = 0; y < reduced.rows; ++y)
+  {
+    const float* n = near_.ptr<float>(y);
+    float* r = reduced.ptr<float>(y);
+    for (int x = 0; x < reduced.cols; ++x)
+      if (n[x] > 0 && !(r[x] > n[x] + float(tolerance)))  // invalid (0, NaN) or still the object
+        r[x] = 0.0f;
+  }
 }
 
 namespace
@@ -89,7 +112,12 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   // Unseen: invalid or masked depth, grown by what the erosion removed next to it (+1 px).
   cv::Mat unseen = f.z != f.z;
   cv::dilate(unseen, unseen, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px + 2, p.erode_px + 2)));
-  const auto invalid = [&](int x, int y) { return x < 0 || y < 0 || x >= W || y >= H || unseen.at<uint8_t>(y, x); };
+  // The image border counts as unseen as deep as the morphology reaches (the erosion removes the
+  // wall's outermost pixels there: a wall cut by the border must still touch "unseen").
+  const int m = p.erode_px / 2 + 1;
+  const auto invalid = [&](int x, int y) {
+    return x < m || y < m || x >= W - m || y >= H - m || unseen.at<uint8_t>(y, x);
+  };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
     {
@@ -303,6 +331,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   // unless an earlier frame saw the bricks end there.
   double start = s0;
   bool pending = false;  // a brick was seen and its end is not confirmed yet
+  bool anchored = res.left_end_visible;  // the free stretch's left border is seen in this frame
   Occ prev = Occ::FREE;
   // Each bin of the run: free (median level = the layer's base), occupied (on the layer or above)
   // or unknown (too few pixels seen).  Shorter runs of occupied bins than min_brick_bins are noise
@@ -336,6 +365,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     {
       start = std::max(start, std::min(b_hi, bn.high_s));
       pending = true;
+      anchored = false;
     }
     else if (o == Occ::FREE && pending)
     {
@@ -350,6 +380,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       {
         res.row_end_seen = true;
         res.row_end = lateral + start * u;
+        anchored = true;
       }
       pending = false;
     }
@@ -365,6 +396,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   }
   if (!res.spot)
     return res;
+  res.complete = anchored;
   res.position.head<2>() = lateral + (start + p.end_gap + 0.5 * length) * u;
   res.position.z() = base_z;
   return res;

@@ -15,6 +15,12 @@ bool prepareDepth(const ReducedGeometry& geo, const GroundParams& gp, const cv::
   reduceMinValid(depth, geo.block(), f.reduced);
   if (mask && mask->size() == f.reduced.size() && mask->type() == CV_8UC1)
     f.reduced.setTo(0.0f, *mask == 0);
+  return prepareReduced(geo, gp, T, altimeter, f);
+}
+
+bool prepareReduced(const ReducedGeometry& geo, const GroundParams& gp, const Eigen::Isometry3d& T, double altimeter,
+                    DepthFrame& f)
+{
   f.world_T_cam = T;
   geo.altitudes(f.reduced, T.linear().row(2).transpose(), T.translation().z(), f.z);
   f.ground = estimateGround(f.z, T.translation().z(), gp, altimeter);

@@ -220,3 +220,76 @@ TEST(PlacePipeline, BrickRowEndRememberedWhenHidden)
     EXPECT_NEAR(res[i].position.x(), 1.05 + 0.05 + 0.15, 0.05) << "frame " << i;
   }
 }
+
+// The release check (docs/detectors.md "Place detection", "The automatic mask"): a RED brick is
+// carried under the body (the depth camera 0.23 m forward and 0.23 m right of it, uav_frames.yaml)
+// at the release height (brick bottom 0.25 m above the slot after two placed bricks), then let go
+// onto that slot; the UAV climbs 0.3 m and looks again, the channel's start out of view.  While
+// carried the brick is masked (any spot is the slot under it); once placed, its pixels see it far
+// below and are uncovered: the spot moves to the next slot, complete because the end of the brick
+// row before it is seen.  The old mask hid the placed brick for the rest of the request (the
+// mission took every placed brick for bounced), and a spot needed the channel's start in view.
+TEST(PlacePipeline, PlacedBrickSeenAfterTheRelease)
+{
+  const double h = 0.0, z_release = 1.7 + 0.25 + 0.526;
+  const Eigen::Vector2d start(0.0, 0.0), body_xy(0.9, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55) };
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  rd::DepthCameraSim sim(d435(), np, 0.0, 1);
+  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+  pipe.setMode(placeRequest(true, h));
+  cv::Mat mm(480, 848, CV_16UC1);
+  int checked = 0;
+  for (int i = 0; i < 10; ++i)
+  {
+    const bool carried = i < 6;
+    const double z_body = carried ? z_release : z_release + 0.3;
+    std::vector<rd::Body> bodies = wall;
+    bodies.push_back(brick(rd::BodyType::BRICK_RED, { body_xy.x(), body_xy.y(), carried ? z_body - 0.426 : 1.8 }, h));
+    if (i == 6)  // the check asks for the shortest brick's spot (the request keeps the mask)
+    {
+      vn::ModeRequest m = placeRequest(true, h);
+      m.carried = vn::TYPE_GREEN;
+      pipe.setMode(m);
+      m.carried = vn::TYPE_RED;
+      pipe.setMode(m);
+    }
+    const Eigen::Isometry3d T = downCamera(Eigen::Vector3d(body_xy.x() + cam.x(), body_xy.y() + cam.y(), z_body - 0.08), h);
+    sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+    const vn::DepthResult dr = pipe.processDepth(mm, T, 0.1 * i);
+    const vn::PlaceResult& p = dr.place;
+    if (carried)
+    {
+      if (p.spot)
+      {
+        EXPECT_NEAR(p.position.x(), 0.9, 0.05) << "frame " << i;
+      }
+      continue;
+    }
+    ++checked;
+    ASSERT_TRUE(p.wall) << "frame " << i;
+    EXPECT_FALSE(p.left_end_visible) << "frame " << i;
+    ASSERT_TRUE(p.spot) << "frame " << i;
+    EXPECT_TRUE(p.complete) << "frame " << i;
+    EXPECT_NEAR(p.position.x(), 1.25, 0.05) << "frame " << i;
+    EXPECT_NEAR(p.position.y(), 0.0, 0.05) << "frame " << i;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+// The view begins on the free floor (neither the channel's start nor a brick row end in view):
+// the spot is reported but not complete (the UAV must move left to find its neighbour).
+TEST(PlacePipeline, SpotWithoutAVisibleNeighbourIsIncomplete)
+{
+  const double h = 0.0;
+  const Eigen::Vector2d start(0.0, 0.0);
+  const rd::Scene s = rd::buildScene({ block("this", start, h), placed(start, h, 0.2) }, "", rd::SceneConfig());
+  const PlaceRun r = place(s, Eigen::Vector2d(3.0, 0.0), std::vector<double>(2, h), true, h);
+  for (const vn::PlaceResult& p : r.results)
+  {
+    ASSERT_TRUE(p.wall);
+    EXPECT_FALSE(p.left_end_visible) << p.left_end.transpose() << " spot " << p.spot << " " << p.position.transpose();
+    EXPECT_FALSE(p.complete);
+  }
+}

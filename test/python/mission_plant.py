@@ -25,7 +25,8 @@ detector's left/right ambiguity when the channel lies across the camera's x axis
 pi/2, on either side at random per frame, and eq. 6 keeps no axis: the real detector's plate
 heading at close range, ROS trial seed 31), ``right_is_front`` (as the real detector was seen to do with this D435 mount: its image right is
 the UAV's front, so the free wall is measured from the channel's end while the UAV faces the
-channel's start).
+channel's start), ``right_is_back`` (the opposite mount: measured from the end while the UAV faces
+it).
 """
 import math
 
@@ -73,6 +74,7 @@ class SimPort(MissionPort):
         self.flip_left = 0.0
         self.spot_lateral_bias = 0.0
         self.right_is_front = False
+        self.right_is_back = False
         self.close_heading_flip = 0.0
         self.published = []
         self.commands = []
@@ -267,7 +269,8 @@ class SimPort(MissionPort):
         heading = ch.heading
         R = tr.rotation
         uav_heading = math.atan2(R[1, 0], R[0, 0])
-        backwards = self.right_is_front and math.cos(uav_heading - ch.heading) < 0.0
+        facing_end = math.cos(uav_heading - ch.heading) > 0.0
+        backwards = (self.right_is_front and not facing_end) or (self.right_is_back and facing_end)
         if backwards or (self.flip_left and self.rng.random() < self.flip_left):
             # the detector's left/right ambiguity: the free wall measured from the channel's end
             a, heading = ch.length - a, wrap(ch.heading + math.pi)

@@ -67,8 +67,10 @@ def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
 
 
 def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):
+    # the UAV faces the channel's end (AboveChannel); a detector that then measures the free wall
+    # from that end (its left/right the other way round) makes it turn to face the start
     port = SimPort(arena, 'uav1', seed=15, time_limit=250.0)
-    port.right_is_front = True
+    port.right_is_back = True
     ctx = with_plan(make_context(port))
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
@@ -76,10 +78,22 @@ def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):
     placing_machine(ctx).execute()
     assert any('turning to heading' in t for _, _, t in port.log)
     assert not any('the mapped place is used' in t for _, _, t in port.log)
-    assert math.cos(ctx.place['heading'] - ctx.item.place_heading) > 0.9    # facing the end
+    assert math.cos(ctx.place['heading'] - ctx.item.place_heading) < -0.9    # facing the start
     b = port.env.brick(bid)
     assert (b.state, b.channel) == ('ON_WALL', ctx.item.channel)
     assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
+
+
+def test_the_uav_faces_the_channels_end_so_the_camera_sees_the_free_wall(arena):
+    # the same mount as the ROS detector (image right = the UAV's front): no turn is needed
+    port = SimPort(arena, 'uav1', seed=15, time_limit=250.0)
+    port.right_is_front = True
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    assert placing_machine(ctx).execute() == 'placed'
+    assert not any('turning to heading' in t for _, _, t in port.log)
+    assert math.cos(ctx.place['heading'] - ctx.item.place_heading) > 0.99
 
 
 def test_a_brick_that_bounces_off_is_detected_and_planned_again(arena):
@@ -175,3 +189,34 @@ def test_slot_0_of_channel_1_at_the_w_joint_is_placed_not_bounced(arena):
     b = port.env.brick(bid)
     assert (b.state, b.channel, b.layer) == ('ON_WALL', 1, 1)
     assert not [e for e in port.world.events if e.kind == 'BRICK_BOUNCED']
+
+
+def test_the_release_check_climbs_only_when_the_view_cannot_hold_the_brick():
+    from wall_building.arena import constants as K
+    from wall_building.mission.params import load_mission_params
+    from wall_building.mission.placing import check_height
+    pp = load_mission_params().place
+    surface = 1.7
+    release = surface + pp.release_gap + pp.carried_drop
+    L = {c: K.BRICK_TYPES[c].length for c in ('RED', 'GREEN', 'BLUE', 'ORANGE')}
+    # facing the channel's end (AboveChannel): RED and GREEN are checked from the release height
+    for c in ('RED', 'GREEN'):
+        assert check_height(surface, L[c], 0.3, 0.3, pp) <= release + 1e-9, c
+    # the long ones need the camera higher: its view along the channel is 0.95 x its height
+    for c in ('BLUE', 'ORANGE'):
+        z = check_height(surface, L[c], 0.3, 0.3, pp)
+        cam = z - pp.check_camera_below - surface
+        assert z > release + 0.1, c
+        assert pp.check_view_tan * cam - pp.check_camera_offset >= 0.5 * L[c] + pp.check_view_behind - 1e-9
+    # facing the start, the camera is behind the body: a RED check needs a climb
+    assert check_height(surface, L['RED'], 0.3 + math.pi, 0.3, pp) > release + 0.1
+
+
+def test_the_spot_gap_of_the_check_is_the_detectors():
+    import yaml
+    from wall_building.mission.params import load_mission_params
+    root = os.path.join(os.path.dirname(__file__), '..', '..', 'config')
+    with open(os.path.join(root, 'detection.yaml')) as f:
+        det = yaml.safe_load(f)
+    place = det['place']
+    assert load_mission_params().place.spot_gap == place['end_gap']

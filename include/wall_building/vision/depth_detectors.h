@@ -31,6 +31,10 @@ struct DepthFrame
 bool prepareDepth(const ReducedGeometry& geo, const GroundParams& gp, const cv::Mat& depth,
                   const Eigen::Isometry3d& world_T_cam, double altimeter, const cv::Mat* mask_reduced, DepthFrame& f);
 
+/// Eq. (5) + ground on `f.reduced` already filled (and masked) by the caller.
+bool prepareReduced(const ReducedGeometry& geo, const GroundParams& gp, const Eigen::Isometry3d& world_T_cam,
+                    double altimeter, DepthFrame& f);
+
 /// A connected region of pixels above a height threshold.
 struct Region
 {

@@ -48,6 +48,8 @@ struct PlaceParams
   int min_brick_bins = 3;     ///< occupied bins in a row that make a brick (shorter runs: noise)
   double mask_range = 0.8;    ///< [m] automatic mask: depth nearer than this right after a grasp
   int mask_frames = 5;        ///< frames accumulated into the mask
+  double mask_tolerance = 0.1;  ///< [m] a masked pixel is dropped while its depth is within this beyond
+                                ///< the attached object's (it still sees the brick or leg)
 };
 
 struct PlaceResult
@@ -55,6 +57,10 @@ struct PlaceResult
   bool wall = false;              ///< a wall region was found
   bool left_end_visible = false;  ///< false: move left to see the channel's end
   bool spot = false;              ///< a free spot was found
+  /// The spot's left neighbour is in view: the channel's start end or, beyond the paper, the end of
+  /// the brick row before the spot seen in this frame (the place "next to the rightmost brick",
+  /// Sec. 8.3), so a far slot is confirmed without the channel's start in view.
+  bool complete = false;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] world: centre of the brick's bottom at the spot
   Eigen::Vector3d left_end = Eigen::Vector3d::Zero();  ///< [m] leftmost wall point
   double heading = 0;             ///< [rad] channel axis pointing away from its start end (see above)
@@ -73,20 +79,28 @@ struct PlaceContext
   Eigen::Vector2d row_end = Eigen::Vector2d::Zero();  ///< [m] world: there (hidden later, e.g. by the carried brick)
 };
 
-/// The automatic mask of the carried brick and legs (reduced resolution, 0 = removed).
+/// The automatic mask of the carried brick and legs (Sec. 7.1), at reduced resolution.  It keeps,
+/// per pixel, the depth of what was nearer than the mask range in the first frames of the carry
+/// (over the pixel and its 8 neighbours: the edge may sway by a pixel); a pixel is dropped only
+/// while it still sees that object (its depth invalid or within the tolerance beyond it).  So the
+/// brick let go uncovers its pixels at once: the placed brick below is seen (the release check),
+/// the rigid legs stay masked.
 class PlaceMask
 {
 public:
   void reset()
   {
     frames_ = 0;
-    mask_.release();
+    near_.release();
   }
   /// Adds the near pixels of `reduced` [m] while fewer than `frames` frames were seen.
   void update(const cv::Mat& reduced, double range, int frames);
-  const cv::Mat& mask() const
+  /// Drops (sets 0) the pixels of `reduced` that still see the attached object.
+  void apply(cv::Mat& reduced, double tolerance) const;
+  /// CV_32FC1 [m]: depth of the attached object per pixel, 0 = none.
+  const cv::Mat& nearDepth() const
   {
-    return mask_;
+    return near_;
   }
   bool ready(int frames) const
   {
@@ -94,7 +108,7 @@ public:
   }
 
 private:
-  cv::Mat mask_;
+  cv::Mat near_;
   int frames_ = 0;
 };
 

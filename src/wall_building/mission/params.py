@@ -45,7 +45,10 @@ SCHEMA = {
               'carried_drop': POS, 'release_tolerance': POS,
               'release_lateral_tolerance': POS,
               'release_settle_timeout': POS, 'release_wait': NONNEG, 'check_timeout': POS,
-              'check_frames': COUNT, 'stay_margin': NONNEG},
+              'check_frames': COUNT, 'stay_margin': NONNEG, 'check_camera_height': NONNEG,
+              'check_view_ahead': NONNEG, 'check_view_behind': NONNEG, 'check_view_tan': POS,
+              'check_camera_offset': NONNEG, 'check_camera_below': NONNEG,
+              'spot_gap': NONNEG},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
              'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS},
 }

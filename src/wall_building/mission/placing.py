@@ -24,9 +24,10 @@ let go at the wait position beside the wall and the UAV goes for a fresh one ('f
 import functools
 import math
 
-from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2
+from .base import HARD, PREEMPTED, MissionState, add_state, dist2, wrap
 from .coordination import clear_point
 from .common_states import AreaLock
+from ..arena import constants as K
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
 from .smach_compat import smach
@@ -136,8 +137,9 @@ class AboveChannel(_PlaceState):
         port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer,
                           carried=BRICK_TYPE[it.colour], heading=it.place_heading)
         port.set_constraints(ctx.p.grasp.grasp_constraints)
-        od = port.odometry()
-        h = closest_axis_heading(it.place_heading, od.heading)
+        # facing away from the channel's start end: the depth camera (forward of the body) looks
+        # at the free wall after the spot, so the release check sees it without a climb
+        h = wrap(it.place_heading)
         ctx.place['heading'] = h
         # level on the layer to above the place, then vertically to the place height (rule 2)
         r = self.fly((it.place[0], it.place[1], ctx.transit_altitude()), h)
@@ -263,17 +265,38 @@ class Release(_PlaceState):
         port.set_magnet(False)
         t0 = port.now()
         ctx.place['release_t'] = t0
+        od = port.odometry()
+        ctx.place['release_xy'] = (od.position[0], od.position[1])
         r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
         return r or 'released'
 
 
+def check_height(surface, length, heading, channel_heading, pp):
+    """Body z [m] (GPS frame) of the release check, the UAV above the centre of the brick just let
+    go and facing ``heading``: the depth camera high enough above the layer surface that its view
+    along the channel holds the free wall where a brick's spot would begin behind it (it bounced:
+    ``check_view_behind`` beyond the brick's near end) and a RED spot after it (it stayed:
+    ``check_view_ahead`` beyond its far end); the camera sits ``check_camera_offset`` forward of
+    the body (docs/mission.md "The release check")."""
+    c = pp.check_camera_offset * math.cos(heading - channel_heading)   # camera along the channel
+    half = 0.5 * length
+    cam = max(pp.check_camera_height, (half + pp.check_view_behind + c) / pp.check_view_tan,
+              (half + pp.check_view_ahead - c) / pp.check_view_tan)
+    return surface + pp.check_camera_below + cam
+
+
 class CheckPlace(_PlaceState):
-    """Did the brick stay?  Hovering at the release height, ``check_frames`` place detections
-    vote: the free wall of the layer must begin ahead of the UAV along the channel (after the
-    brick just placed), not under or behind it (the brick bounced off) and not beyond the view's
-    left edge (an incomplete spot: free wall under the UAV).  Spot and UAV position are taken at
-    the same instant, so the GPS frame's drift cancels.  No detection at all (the view is covered
-    by bricks, e.g. a long brick) counts as stayed.  Then up to ``place_height``."""
+    """Did the brick stay?  The detector's automatic mask uncovers the pixels of the brick let go
+    (docs/detectors.md "The automatic mask"), so it sees the placed brick.  The detector is asked
+    for the shortest (RED) brick's spot on the same layer (the same request otherwise: the mask is
+    kept); when the view from the release height cannot hold the free wall on both sides of the
+    brick (a long brick), the UAV first climbs vertically to ``check_height``.  ``check_frames``
+    complete spots vote: the free wall must begin ahead of where the brick was let go (stayed: L/2
+    ahead; bounced: L/2 behind, where the brick should lie; ``stay_margin`` is the middle).  The
+    spot and the release position are both in the GPS frame, which moves ~0.1 m/s in the sim
+    (control.yaml gps): the check is done at once (< 1 s after the release for RED and GREEN).
+    No complete spot (the layer full in view) counts as stayed, logged as unconfirmed.  Then up to
+    ``place_height``."""
 
     OUTCOMES = ['placed', 'bad_place']
 
@@ -281,17 +304,29 @@ class CheckPlace(_PlaceState):
         ctx = self.ctx
         port, pp, it = ctx.port, ctx.p.place, ctx.item
         h = it.place_heading
-        t_rel = ctx.place['release_t'] + pp.release_wait
-        votes, t_last = [], t_rel
+        rel = ctx.place['release_xy']
+        port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer, carried=BRICK_TYPE['RED'],
+                          heading=h)
+        check_len = K.BRICK_TYPES['RED'].length
+        od = port.odometry()
+        z = check_height(it.place[2] - 0.1, it.length, ctx.place['heading'], h, pp)
+        t_last = ctx.place['release_t'] + pp.release_wait
+        if z > od.position[2] + 0.05:              # climb (vertically) until the view holds it all
+            goal = (od.position[0], od.position[1], z)
+            ctx.goto(goal, ctx.place['heading'])
+            r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+            if r:
+                return r
+            t_last = port.now()
+        votes = []
 
         def enough():
             nonlocal t_last
             s = self.spot()
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
-                od = port.odometry()
-                ahead = along(h, s.position, od.position) - 0.5 * it.length
-                votes.append(ahead if s.complete else -math.inf)
+                if s.complete:
+                    votes.append(along(h, s.position, rel) - pp.spot_gap - 0.5 * check_len)
             return len(votes) >= pp.check_frames
         r = self.wait(enough, pp.check_timeout, 'timeout')
         if r in (PREEMPTED, HARD):
@@ -299,26 +334,26 @@ class CheckPlace(_PlaceState):
         stayed = bool(not votes or sorted(votes)[len(votes) // 2] > pp.stay_margin)
         ctx.place['check'] = votes
         od = port.odometry()
-        goal = (od.position[0], od.position[1], ctx.p.altitudes.place_height)
+        goal = (od.position[0], od.position[1], max(ctx.p.altitudes.place_height, od.position[2]))
         ctx.goto(goal, ctx.place['heading'])
         r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
         if r:
             return r
         port.set_detector(DET_OFF)
         ctx.target = None
+        free = ', '.join('%.2f' % v for v in votes)
         if not stayed:
             ctx.status.count('bounced')
-            ctx.warn('S12: %s did not stay on the wall (free wall under the UAV: %s)'
-                     % (it.id, ', '.join('%.2f' % v for v in votes)))
+            ctx.warn('S12: %s did not stay on the wall (free wall begins %s m from where it was '
+                     'let go)' % (it.id, free))
             ctx.plan_state.report_place(it.id, False)
             return 'bad_place'
         if not votes:
-            ctx.warn('S12: no usable place detection after the release (%s): %s taken as placed, '
+            ctx.warn('S12: no complete place detection after the release (%s): %s taken as placed, '
                      'unconfirmed' % (self.rejections(), it.id))
         ctx.status.count('placed')
         ctx.plan_state.report_place(it.id, True)
-        ctx.info('S12: placed %s (free wall begins %s m ahead)'
-                 % (it.id, ', '.join('%.2f' % v for v in votes)))
+        ctx.info('S12: placed %s (free wall begins %s m after where it was let go)' % (it.id, free))
         return 'placed'
 
 
