@@ -122,21 +122,39 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # released over the channel without a confirmed spot (docs/mission.md
                              # "No blind release"); chosen
   align_timeout: 30.0        # [s] chosen
-  release_gap: 0.25          # [m] brick bottom above the layer surface at release: 0.05 m above the
-                             # tops of the neighbouring bricks (0.20 m) and the 0.10 m wings, so the
-                             # carried brick never touches the wall before it is let go (paper
-                             # Sec. 8.3: "dropping the brick from a higher height without any
-                             # physical interaction with the wall"; a 0.05 m gap hit the brick
-                             # placed before it in simulation)
+  release_gap: 0.72          # [m] brick bottom above the layer surface at release: the body 1.246 m
+                             # above it, just above spot_min_height (1.2 m + 0.046 for the ~0.02 m
+                             # height noise), so the UAV follows the place spot down to the release:
+                             # below that height the carried brick hides the wall from the depth
+                             # camera and the ~0.06 m/s GPS-frame drift of the last 0.4 m (~1.5 s)
+                             # moved the release 0.08 m across (mission plant, 20 seeds: 6/20 stayed
+                             # with a 0.25 m gap, 14/20 with 0.674 m; paper Sec. 8.3: "dropping the
+                             # brick from a higher height without any physical interaction with the
+                             # wall").  The price is the impact speed (3.8 m/s), which the sim's
+                             # bounce model charges (config/environment.yaml bricks)
   carried_drop: 0.526        # [m] body origin above the carried brick's bottom: 0.32 (gripper face)
                              # + 0.006 (plate) + 0.20 (brick height)
   release_tolerance: 0.04    # [m] along-channel error to the spot at the release height; chosen
-  release_lateral_tolerance: 0.02  # [m] across the channel: the 0.20 m brick on the 0.24 m channel
-                             # floor has 0.02 m each side before a corner overhangs (arena constants;
-                             # the sim's bounce model); chosen
-  release_settle_timeout: 6.0  # [s] not within release_tolerance after this: released anyway; chosen
+  release_lateral_tolerance: 0.04  # [m] across the channel, in the GPS frame: the 0.20 m brick on
+                             # the 0.24 m channel floor has 0.02 m each side before a corner overhangs
+                             # (arena constants; the sim's bounce model), but the goal is the last spot
+                             # seen above spot_min_height and the GPS frame moves ~0.06 m/s: a tighter
+                             # GPS-frame tolerance only makes the UAV wait while it drifts; chosen
+  release_settle_timeout: 0.5  # [s] not within release_tolerance after this: released anyway; chosen
+                             # short: the goal is the last spot seen above spot_min_height, and the
+                             # GPS frame moves ~0.06 m/s (docs/mission.md "The release check"), so
+                             # waiting longer for a GPS-frame precision only adds drift
   release_wait: 0.5          # [s] after the magnet is off; chosen (short: the check compares
                              # detections in the GPS frame, which drifts ~0.06 m/s in the sim)
+  align_above_layer: 1.5     # [m] body above the layer surface while aligning with the spot (at most
+                             # altitudes.place_height): the place detector's spots have a median error
+                             # <= 0.05 m there, 0.10 m at 1.8 m (stereo noise; gtest PlacePipeline.
+                             # SpotsDuringTheDescentDownToTheMinimumHeight); the channel's start need
+                             # not be in view (a spot is complete next to the brick row's end)
+  spot_min_height: 1.2       # [m] body above the layer surface below which place detections are not
+                             # used (DESCEND holds its goal, CHECK climbs to it): the carried brick
+                             # hides the wall's cross-section from the camera lower down (same gtest:
+                             # spots 0.2-0.6 m off at 0.9 m)
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 3            # [-] place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of

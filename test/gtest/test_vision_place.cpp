@@ -293,3 +293,49 @@ TEST(PlacePipeline, SpotWithoutAVisibleNeighbourIsIncomplete)
     EXPECT_FALSE(p.complete);
   }
 }
+
+// The descent over the spot (the carried RED brick under the body, the camera 0.23 m forward and
+// right of it, tilted 10 deg toward the body, stereo noise): from the alignment height (body 1.5 m
+// above the layer surface, mission.yaml place.align_above_layer) down to 1.2 m the complete spots
+// of the slot after two placed bricks have a median error <= 0.05 m along and across.  Lower, the
+// carried brick hides the wall's cross-section from the camera and the spots go wrong (measured:
+// body at 1.1 m, incomplete spots on the first brick; at 0.9 m, "complete" spots 0.2-0.6 m off):
+// the mission uses spots only above place.spot_min_height (1.2 m).  Higher, the stereo noise
+// grows: at 1.8 m (the old 3.5 m place height) the median was 0.10 m along, one frame 0.6 m.
+TEST(PlacePipeline, SpotsDuringTheDescentDownToTheMinimumHeight)
+{
+  const double h = 0.0, surface = 1.7;
+  const Eigen::Vector2d start(0.0, 0.0), body_xy(0.9, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55) };
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  for (double above : { 1.5, 1.35, 1.2 })
+  {
+    const double zb = surface + above;
+    rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    pipe.setMode(placeRequest(true, h));
+    cv::Mat mm(480, 848, CV_16UC1);
+    std::vector<double> along, across;
+    for (int i = 0; i < 12; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { body_xy.x(), body_xy.y(), zb - 0.426 }, h));
+      Eigen::Isometry3d T = downCamera(Eigen::Vector3d(body_xy.x() + cam.x(), body_xy.y() + cam.y(), zb - 0.08), h);
+      T.linear() = T.linear() * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5 || !p.complete)
+        continue;
+      along.push_back(std::abs(p.position.x() - 0.9));
+      across.push_back(std::abs(p.position.y()));
+      EXPECT_LT(along.back(), 0.12) << "body " << above << " m above the layer, frame " << i;
+      EXPECT_LT(across.back(), 0.08) << "body " << above << " m above the layer, frame " << i;
+    }
+    ASSERT_GE(along.size(), 4u) << "body " << above << " m above the layer";
+    std::sort(along.begin(), along.end());
+    std::sort(across.begin(), across.end());
+    EXPECT_LT(along[along.size() / 2], 0.05) << "body " << above << " m above the layer";
+    EXPECT_LT(across[across.size() / 2], 0.05) << "body " << above << " m above the layer";
+  }
+}

@@ -42,6 +42,8 @@ COLOURS = {1: 'RED', 2: 'GREEN', 3: 'BLUE', 4: 'ORANGE'}
 SIGMA_POS = 0.025       # [m] per axis (see the module docstring)
 SIGMA_HEADING = 0.04    # [rad]
 DETECT_PERIOD = 0.05    # [s] 20 Hz (the fish-eye rate, config/cameras.yaml)
+HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
+                        # wall from the depth camera (gtest: wrong spots from 1.1 m down)
 
 
 def wrap(a):
@@ -258,6 +260,12 @@ class SimPort(MissionPort):
             return
         off, _ = self._gps_offset()
         z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
+        if self.env.gripper_state(self.name).brick_id and up[2] - z < HIDDEN_BELOW:
+            # the carried brick hides the wall's cross-section from the camera (gtest PlacePipeline.
+            # SpotsDuringTheDescentDownToTheMinimumHeight): no complete spot this low
+            self._spot = PlaceSpot((up[0] + off[0], up[1] + off[1], z), ch.heading, False,
+                                   self.world.t)
+            return
         if free >= a_uav - half_view:         # the free wall's left border is in view
             a = free + 0.5 * length + 0.01 + self.rng.normal(0.0, SIGMA_POS)
             lat = self.rng.normal(0.0, 0.5 * SIGMA_POS)

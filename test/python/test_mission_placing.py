@@ -79,9 +79,14 @@ def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):
     assert any('turning to heading' in t for _, _, t in port.log)
     assert not any('the mapped place is used' in t for _, _, t in port.log)
     assert math.cos(ctx.place['heading'] - ctx.item.place_heading) < -0.9    # facing the start
-    b = port.env.brick(bid)
-    assert (b.state, b.channel) == ('ON_WALL', ctx.item.channel)
-    assert b.along == pytest.approx(0.5 * ctx.item.length, abs=0.08)
+    # let go over the slot at the channel's start end (whether it then stays is the sim's dice)
+    rel = [e for e in port.world.events if e.kind == 'BRICK_RELEASED' and e.other == bid]
+    assert len(rel) == 1
+    x, y = (float(v) for v in rel[0].text.split('(')[1].split(',')[:2])
+    along, lat = port.env.channels[ctx.item.channel].local(x, y)
+    assert along + port.env.channels[ctx.item.channel].half == pytest.approx(
+        0.5 * ctx.item.length + 0.05, abs=0.12)
+    assert abs(lat) < 0.1
 
 
 def test_the_uav_faces_the_channels_end_so_the_camera_sees_the_free_wall(arena):
@@ -191,7 +196,7 @@ def test_slot_0_of_channel_1_at_the_w_joint_is_placed_not_bounced(arena):
     assert not [e for e in port.world.events if e.kind == 'BRICK_BOUNCED']
 
 
-def test_the_release_check_climbs_only_when_the_view_cannot_hold_the_brick():
+def test_the_release_check_height_holds_the_brick_and_its_neighbours_in_view():
     from wall_building.arena import constants as K
     from wall_building.mission.params import load_mission_params
     from wall_building.mission.placing import check_height
@@ -199,17 +204,21 @@ def test_the_release_check_climbs_only_when_the_view_cannot_hold_the_brick():
     surface = 1.7
     release = surface + pp.release_gap + pp.carried_drop
     L = {c: K.BRICK_TYPES[c].length for c in ('RED', 'GREEN', 'BLUE', 'ORANGE')}
-    # facing the channel's end (AboveChannel): RED and GREEN are checked from the release height
+    # facing the channel's end (AboveChannel): RED and GREEN are checked as soon as the place
+    # detector is reliable again (spot_min_height), the climb is short
     for c in ('RED', 'GREEN'):
-        assert check_height(surface, L[c], 0.3, 0.3, pp) <= release + 1e-9, c
+        assert check_height(surface, L[c], 0.3, 0.3, pp) == pytest.approx(surface + pp.spot_min_height), c
+        assert surface + pp.spot_min_height - release < 0.5
     # the long ones need the camera higher: its view along the channel is 0.95 x its height
     for c in ('BLUE', 'ORANGE'):
         z = check_height(surface, L[c], 0.3, 0.3, pp)
         cam = z - pp.check_camera_below - surface
-        assert z > release + 0.1, c
+        assert z >= surface + pp.spot_min_height, c
         assert pp.check_view_tan * cam - pp.check_camera_offset >= 0.5 * L[c] + pp.check_view_behind - 1e-9
-    # facing the start, the camera is behind the body: a RED check needs a climb
-    assert check_height(surface, L['RED'], 0.3 + math.pi, 0.3, pp) > release + 0.1
+    assert check_height(surface, L['ORANGE'], 0.3, 0.3, pp) > surface + pp.spot_min_height + 0.1
+    # facing the start, the camera is behind the body: the view ahead needs more height
+    assert check_height(surface, L['ORANGE'], 0.3 + math.pi, 0.3, pp) > \
+        check_height(surface, L['ORANGE'], 0.3, 0.3, pp) + 0.1
 
 
 def test_the_spot_gap_of_the_check_is_the_detectors():

@@ -48,7 +48,7 @@ SCHEMA = {
               'check_frames': COUNT, 'stay_margin': NONNEG, 'check_camera_height': NONNEG,
               'check_view_ahead': NONNEG, 'check_view_behind': NONNEG, 'check_view_tan': POS,
               'check_camera_offset': NONNEG, 'check_camera_below': NONNEG,
-              'spot_gap': NONNEG},
+              'spot_gap': NONNEG, 'align_above_layer': POS, 'spot_min_height': POS},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
              'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS},
 }

@@ -145,7 +145,8 @@ class AboveChannel(_PlaceState):
         r = self.fly((it.place[0], it.place[1], ctx.transit_altitude()), h)
         if r:
             return r
-        return self.fly((it.place[0], it.place[1], ctx.p.altitudes.place_height), h) or 'above'
+        z = ctx.place['align_z'] = align_height(it, ctx.p)
+        return self.fly((it.place[0], it.place[1], z), h) or 'above'
 
 
 class AlignPlace(_PlaceState):
@@ -154,7 +155,7 @@ class AlignPlace(_PlaceState):
     def run(self):
         ctx = self.ctx
         port, pp, it = ctx.port, ctx.p.place, ctx.item
-        z, h = ctx.p.altitudes.place_height, ctx.place['heading']
+        z, h = ctx.place['align_z'], ctx.place['heading']
         t0 = t_complete = port.now()
         last, turns, wrong0, retries = None, 0, 0, 0
         while True:
@@ -227,12 +228,20 @@ class DescendPlace(_PlaceState):
         goal = (spot[0], spot[1], z)
         ctx.goto(goal, h)
         t0 = port.now()
-        mean, t_last, t_low = list(spot), port.now(), None
+        mean, t_last, t_low, blind = list(spot), port.now(), None, False
         while True:
             r = self.stopped()
             if r:
                 return r
             s, od, now = self.spot(), port.odometry(), port.now()
+            if od.position[2] < surface + pp.spot_min_height:
+                s = None      # the carried brick hides the wall from the camera: spots go wrong
+                if not blind:
+                    # the rest is flown on the last spot: quickly, the GPS frame moves ~0.06 m/s
+                    blind = True
+                    ctx.place['blind_t'] = now
+                    port.set_constraints(ctx.p.grasp.transfer_constraints)
+                    ctx.goto(goal, h)
             if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
                 t_last = s.stamp
                 for i in (0, 1):                      # low-pass: the spot is noisy frame to frame
@@ -271,6 +280,12 @@ class Release(_PlaceState):
         return r or 'released'
 
 
+def align_height(item, p):
+    """Body z [m] (GPS frame) of the alignment over the channel: ``place.align_above_layer`` above
+    the layer surface (place z is the brick centre), never above ``altitudes.place_height``."""
+    return min(p.altitudes.place_height, item.place[2] - 0.1 + p.place.align_above_layer)
+
+
 def check_height(surface, length, heading, channel_heading, pp):
     """Body z [m] (GPS frame) of the release check, the UAV above the centre of the brick just let
     go and facing ``heading``: the depth camera high enough above the layer surface that its view
@@ -282,7 +297,7 @@ def check_height(surface, length, heading, channel_heading, pp):
     half = 0.5 * length
     cam = max(pp.check_camera_height, (half + pp.check_view_behind + c) / pp.check_view_tan,
               (half + pp.check_view_ahead - c) / pp.check_view_tan)
-    return surface + pp.check_camera_below + cam
+    return max(surface + pp.check_camera_below + cam, surface + pp.spot_min_height)
 
 
 class CheckPlace(_PlaceState):
@@ -311,10 +326,12 @@ class CheckPlace(_PlaceState):
         od = port.odometry()
         z = check_height(it.place[2] - 0.1, it.length, ctx.place['heading'], h, pp)
         t_last = ctx.place['release_t'] + pp.release_wait
-        if z > od.position[2] + 0.05:              # climb (vertically) until the view holds it all
+        if z > od.position[2] + 0.02:              # climb (vertically) until the view holds it all
+            port.set_constraints(ctx.p.grasp.transfer_constraints)    # quick: the GPS frame moves
             goal = (od.position[0], od.position[1], z)
             ctx.goto(goal, ctx.place['heading'])
-            r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
+            r = self.wait(lambda: port.odometry().position[2] >= z - 0.03, ctx.flight_timeout(goal),
+                          None)
             if r:
                 return r
             t_last = port.now()
