@@ -122,26 +122,59 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # released over the channel without a confirmed spot (docs/mission.md
                              # "No blind release"); chosen
   align_timeout: 30.0        # [s] chosen
-  release_gap: 0.25          # [m] brick bottom above the layer surface at release: 0.05 m above the
-                             # tops of the neighbouring bricks (0.20 m) and the 0.10 m wings, so the
-                             # carried brick never touches the wall before it is let go (paper
-                             # Sec. 8.3: "dropping the brick from a higher height without any
-                             # physical interaction with the wall"; a 0.05 m gap hit the brick
-                             # placed before it in simulation)
+  release_gap: 0.72          # [m] brick bottom above the layer surface at release: the body 1.246 m
+                             # above it, just above spot_min_height (1.2 m + 0.046 for the ~0.02 m
+                             # height noise), so the UAV follows the place spot down to the release:
+                             # below that height the carried brick hides the wall from the depth
+                             # camera and the ~0.06 m/s GPS-frame drift of the last 0.4 m (~1.5 s)
+                             # moved the release 0.08 m across (mission plant, 20 seeds: 6/20 stayed
+                             # with a 0.25 m gap, 14/20 with 0.674 m; paper Sec. 8.3: "dropping the
+                             # brick from a higher height without any physical interaction with the
+                             # wall").  The price is the impact speed (3.8 m/s), which the sim's
+                             # bounce model charges (config/environment.yaml bricks)
   carried_drop: 0.526        # [m] body origin above the carried brick's bottom: 0.32 (gripper face)
                              # + 0.006 (plate) + 0.20 (brick height)
   release_tolerance: 0.04    # [m] along-channel error to the spot at the release height; chosen
-  release_lateral_tolerance: 0.02  # [m] across the channel: the 0.20 m brick on the 0.24 m channel
-                             # floor has 0.02 m each side before a corner overhangs (arena constants;
-                             # the sim's bounce model); chosen
-  release_settle_timeout: 6.0  # [s] not within release_tolerance after this: released anyway; chosen
+  release_lateral_tolerance: 0.04  # [m] across the channel, in the GPS frame: the 0.20 m brick on
+                             # the 0.24 m channel floor has 0.02 m each side before a corner overhangs
+                             # (arena constants; the sim's bounce model), but the goal is the last spot
+                             # seen above spot_min_height and the GPS frame moves ~0.06 m/s: a tighter
+                             # GPS-frame tolerance only makes the UAV wait while it drifts; chosen
+  release_settle_timeout: 0.5  # [s] not within release_tolerance after this: released anyway; chosen
+                             # short: the goal is the last spot seen above spot_min_height, and the
+                             # GPS frame moves ~0.06 m/s (docs/mission.md "The release check"), so
+                             # waiting longer for a GPS-frame precision only adds drift
   release_wait: 0.5          # [s] after the magnet is off; chosen (short: the check compares
                              # detections in the GPS frame, which drifts ~0.06 m/s in the sim)
-  check_timeout: 3.0         # [s] place detection after the release; chosen
+  align_above_layer: 1.5     # [m] body above the layer surface while aligning with the spot (at most
+                             # altitudes.place_height): the place detector's spots have a median error
+                             # <= 0.05 m there, 0.10 m at 1.8 m (stereo noise; gtest PlacePipeline.
+                             # SpotsDuringTheDescentDownToTheMinimumHeight); the channel's start need
+                             # not be in view (a spot is complete next to the brick row's end)
+  spot_min_height: 1.2       # [m] body above the layer surface below which place detections are not
+                             # used (DESCEND holds its goal, CHECK climbs to it): the carried brick
+                             # hides the wall's cross-section from the camera lower down (same gtest:
+                             # spots 0.2-0.6 m off at 0.9 m)
+  check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 3            # [-] place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
-                             # the UAV along the channel (it begins L/2 ahead after a good placement
-                             # and L/2 behind, or out of view, after a bounce: the middle); chosen
+                             # where it was let go along the channel (L/2 ahead after a good
+                             # placement, L/2 behind after a bounce: the middle); chosen
+  # The release check's height (placing.check_height, docs/mission.md "The release check"): the
+  # depth camera at least check_camera_height above the layer surface, and high enough that its
+  # view along the channel holds half the brick plus check_view_behind / check_view_ahead beyond
+  # its ends (RED and GREEN: the release height itself, no climb)
+  check_camera_height: 0.6   # [m] the 0.30 m wall across the 58 deg view, the camera 0.23 m aside
+                             # and tilted 10 deg toward the body (uav_frames.yaml rgbd): in view
+                             # from 0.6 m; chosen (the release height puts it at ~0.7 m)
+  check_view_ahead: 0.45     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick + 0.10
+  check_view_behind: 0.10    # [m] the neighbour's end before the brick's near end: 0.05 gap + 0.05
+  check_view_tan: 0.95       # [-] tan(87 deg / 2): the D435 depth view along the image x axis
+                             # (paper Sec. 2: ~90 x 58 deg), which the mount puts along body x
+  check_camera_offset: 0.23  # [m] the depth camera forward of the body origin (uav_frames.yaml rgbd)
+  check_camera_below: 0.08   # [m] ... and below it (uav_frames.yaml rgbd)
+  spot_gap: 0.05             # [m] the place spot's gap after its left neighbour: must equal
+                             # detection.yaml place.end_gap (test_mission_placing checks)
 
 team:                        # sharing the arena (mission/coordination.py, docs/mission.md "Sharing the arena")
   lock_radius: 3.0           # [m] R: horizontal radius of a UAV's claimed column and of the area

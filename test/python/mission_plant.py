@@ -25,7 +25,8 @@ detector's left/right ambiguity when the channel lies across the camera's x axis
 pi/2, on either side at random per frame, and eq. 6 keeps no axis: the real detector's plate
 heading at close range, ROS trial seed 31), ``right_is_front`` (as the real detector was seen to do with this D435 mount: its image right is
 the UAV's front, so the free wall is measured from the channel's end while the UAV faces the
-channel's start).
+channel's start), ``right_is_back`` (the opposite mount: measured from the end while the UAV faces
+it).
 """
 import math
 
@@ -41,6 +42,8 @@ COLOURS = {1: 'RED', 2: 'GREEN', 3: 'BLUE', 4: 'ORANGE'}
 SIGMA_POS = 0.025       # [m] per axis (see the module docstring)
 SIGMA_HEADING = 0.04    # [rad]
 DETECT_PERIOD = 0.05    # [s] 20 Hz (the fish-eye rate, config/cameras.yaml)
+HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
+                        # wall from the depth camera (gtest: wrong spots from 1.1 m down)
 
 
 def wrap(a):
@@ -73,6 +76,7 @@ class SimPort(MissionPort):
         self.flip_left = 0.0
         self.spot_lateral_bias = 0.0
         self.right_is_front = False
+        self.right_is_back = False
         self.close_heading_flip = 0.0
         self.published = []
         self.commands = []
@@ -256,6 +260,12 @@ class SimPort(MissionPort):
             return
         off, _ = self._gps_offset()
         z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
+        if self.env.gripper_state(self.name).brick_id and up[2] - z < HIDDEN_BELOW:
+            # the carried brick hides the wall's cross-section from the camera (gtest PlacePipeline.
+            # SpotsDuringTheDescentDownToTheMinimumHeight): no complete spot this low
+            self._spot = PlaceSpot((up[0] + off[0], up[1] + off[1], z), ch.heading, False,
+                                   self.world.t)
+            return
         if free >= a_uav - half_view:         # the free wall's left border is in view
             a = free + 0.5 * length + 0.01 + self.rng.normal(0.0, SIGMA_POS)
             lat = self.rng.normal(0.0, 0.5 * SIGMA_POS)
@@ -267,7 +277,8 @@ class SimPort(MissionPort):
         heading = ch.heading
         R = tr.rotation
         uav_heading = math.atan2(R[1, 0], R[0, 0])
-        backwards = self.right_is_front and math.cos(uav_heading - ch.heading) < 0.0
+        facing_end = math.cos(uav_heading - ch.heading) > 0.0
+        backwards = (self.right_is_front and not facing_end) or (self.right_is_back and facing_end)
         if backwards or (self.flip_left and self.rng.random() < self.flip_left):
             # the detector's left/right ambiguity: the free wall measured from the channel's end
             a, heading = ch.length - a, wrap(ch.heading + math.pi)
