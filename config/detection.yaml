@@ -38,8 +38,18 @@ plate:
   max_width: 0.21            # [m]
   u_max_height: 1.5          # [m] Alg. 2: U shapes "only for detection from distance less than 1.5 m"
   layer_check: true          # plates on taller stacks (UGV pillars 0.6-0.8 m, Sec. 5.2) at their layer,
-                             # from the reach of the brick's colour over its side face
+                             # from the silhouette of the stack's side faces (src/vision/plate_layer.cpp)
   max_layers: 4              # [bricks] highest stack considered (0.8 m pillars)
+  # The layer test (docs/detectors.md "Scan false positives"): the silhouette of a k-stack's side
+  # faces towards the nadir, confirmed only by ground seen where a (k+1)-stack would hide it.
+  layer_min_offset: 1.0      # [m] nearer the nadir a 0.2 m side face projects to < 0.05 m (< 2 px at
+                             #     4.5 m): Alg. 2's plane (parallax < 0.17 m)
+  layer_min_ground_px: 2     # [px] ground pixels in a band that end the stack (1: a blended edge pixel)
+  layer_side_fraction: 0.8   # [-] the brick's colour in this share of a band: its side face (measured:
+                             #     0.6-0.9 give the same bench figures; a neighbour's corner covers less)
+  ground_min_s: 40           # [HSV S] ground is saturated: sand S 102 (cameras.yaml), grey structures < 30
+  ground_min_v: 90           # [HSV V] and bright: sand ~200, the UAV's dark grey legs ~50 (their noise
+                             #     reaches S 40-60 at that V)
 fusion:
   match_distance: 0.25       # [m] project choice
 track_gate: 0.5              # [m] the tracked brick may move this much between frames

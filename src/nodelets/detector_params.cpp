@@ -57,6 +57,11 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.plate.u_max_height = params::range(pl, "u_max_height", 0, 20);
   p.plate.height.enabled = params::get<bool>(pl, "layer_check", true);
   p.plate.height.max_layers = int(params::range(pl, "max_layers", 1, 7));
+  p.plate.height.min_offset = params::range(pl, "layer_min_offset", 0, 20);
+  p.plate.height.min_ground_px = int(params::range(pl, "layer_min_ground_px", 1, 50));
+  p.plate.height.side_fraction = params::range(pl, "layer_side_fraction", 0, 1);
+  p.plate.height.ground_min_s = int(params::range(pl, "ground_min_s", 0, 255));
+  p.plate.height.ground_min_v = int(params::range(pl, "ground_min_v", 0, 255));
   p.fusion.match_distance = params::range(f, "match_distance", 0, 5);
   p.track_gate = params::range(pnh, "track_gate", 0.01, 10);
   p.roi_margin = params::range(pnh, "roi_margin", 0.05, 10);
