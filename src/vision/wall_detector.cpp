@@ -200,9 +200,11 @@ void detectWalls(const ReducedGeometry& geo, const DepthFrame& f, const WallPara
     segs.clear();
     for (const auto& run : runs)
       polySegments(run, closed, p.poly_eps, p.min_line, segs);
-    // The 8 x 8 minimum widens what stands out by up to one reduced pixel's footprint.
+    // The 8 x 8 minimum widens what stands out by up to one reduced pixel's footprint on each of
+    // its two edges (a block partly over the wall takes the wall's depth; bench wall1_2 frame 0:
+    // a 0.30 m wall's edge pair 0.31-0.48 m apart, with one footprint allowed it was missed).
     PairParams pair = p.pair;
-    pair.max_width += std::max(0.0, f.world_T_cam.translation().z() - r.top_z) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
+    pair.max_width += 2.0 * std::max(0.0, f.world_T_cam.translation().z() - r.top_z) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
     for (size_t i = 0; i < segs.size(); ++i)
       for (size_t j = i + 1; j < segs.size(); ++j)
       {
