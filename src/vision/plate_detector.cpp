@@ -70,8 +70,11 @@ void PlateDetector::colourAround(const cv::Mat& bgr, const Eigen::Isometry3d& ca
 void PlateDetector::orientPlate(Plate& q, const int far[5][2]) const
 {
   // Nearly square plates (RED 0.20 x 0.15): the brick's colour decides which axis is its length.
-  if (q.outline == Outline::WHOLE && q.length < 1.6 * q.width && far[q.colour][1] > far[q.colour][0])
+  if (q.outline != Outline::WHOLE || q.length >= 1.6 * q.width)
+    return;
+  if (far[q.colour][1] > far[q.colour][0])
     q.heading = wrapHalf(q.heading + M_PI / 2);
+  q.axis_known = far[q.colour][1] != far[q.colour][0];
 }
 
 int PlateDetector::typeAround(const cv::Mat& bgr, const Eigen::Isometry3d& cam_T_world, const Plate& pl, double top_z,

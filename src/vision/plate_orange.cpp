@@ -104,9 +104,11 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     return whiteAt(cam_T_world, w);
   };
   // The layout on the plane of a plate on a k-brick stack: partners at the true spacing there.
-  const auto layout = [&](const Eigen::Vector3d& c, double heading, Detection& d) {
-    // Orange plates are nearly square: try both axes of the plate.
-    for (int k = 0; k < 2; ++k)
+  const auto layout = [&](const Eigen::Vector3d& c, double heading, bool axis_known, Detection& d) {
+    // Orange plates are nearly square: the brick's axis from its colour (1.8 x 0.2 m), both axes
+    // only when that did not tell (the UGV stack's two ORANGE pillars stand 0.75 m apart across,
+    // seen obliquely their plates were taken for partners across the brick).
+    for (int k = 0; k < (axis_known ? 1 : 2); ++k)
     {
       const double a = heading + k * M_PI / 2;
       const Eigen::Vector3d u(std::cos(a), std::sin(a), 0);
@@ -146,7 +148,7 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
       const double z = z0 + BRICK_HEIGHT * (k - 1);
       const Eigen::Vector2d ck = cam.head<2>() + (pl.centre - cam.head<2>()) * ((H - z) / (H - z0));
       Detection dk;
-      if (!layout(Eigen::Vector3d(ck.x(), ck.y(), z), pl.heading, dk))
+      if (!layout(Eigen::Vector3d(ck.x(), ck.y(), z), pl.heading, pl.axis_known, dk))
         continue;
       if (layers > 1)
       {

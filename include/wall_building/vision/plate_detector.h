@@ -75,6 +75,8 @@ struct Plate
                        ///< not reported)
   Outline outline = Outline::WHOLE;
   uint8_t colour = TYPE_UNKNOWN;
+  bool axis_known = true;  ///< heading is the brick's axis (false: a nearly square plate whose
+                           ///< brick colour did not tell which axis is the long one)
 };
 
 class PlateDetector
