@@ -76,17 +76,23 @@ bool PlateDetector::ownColourOfAnother(const Eigen::Vector2d& x, uint8_t type) c
 {
   if (!others_)
     return false;
-  // On the top of another brick of the colour (its footprint around its plate on the layer-1
-  // plane, grown by the margin a taller stack's top and side would add there; ORANGE: the plate's
-  // stretch, its place in the brick unknown).
+  // Seen from the camera, another brick of the colour under its plate, on any stack up to the
+  // tallest: the rays that meet that prism show it (its top or its side faces), not a side face
+  // of the plate under test (the UGV stack's two pillars of one colour stand 0.75 m apart across;
+  // seen over one, the other's side read as the first one's).  ORANGE: the plate's stretch, its
+  // place in the brick unknown.
+  const int K = std::max(1, std::min(6, p_.height.max_layers));
+  const double zp = view_.ground + BRICK_HEIGHT * K + (p_.plate_height - BRICK_HEIGHT);
   for (const Plate& o : *others_)
   {
     if (o.colour != type || (o.centre - self_).norm() < 1e-9)
       continue;
-    const Eigen::Vector2d d = x - o.centre, a(std::cos(o.heading), std::sin(o.heading));
-    const double hl = (type == TYPE_ORANGE ? 0.5 * o.length : 0.5 * brickLength(type)) + p_.height.other_margin;
-    const double hw = 0.5 * BRICK_WIDTH + p_.height.other_margin;
-    if (std::abs(a.dot(d)) <= hl && std::abs(a.x() * d.y() - a.y() * d.x()) <= hw)
+    Footprint f;
+    f.c = view_.N + (o.centre - view_.N) * ((view_.H - zp) / (view_.H - view_.z0));
+    f.u = Eigen::Vector2d(std::cos(o.heading), std::sin(o.heading));
+    f.hl = (type == TYPE_ORANGE ? 0.5 * o.length : 0.5 * brickLength(type)) + p_.height.other_margin;
+    f.hw = 0.5 * BRICK_WIDTH + p_.height.other_margin;
+    if (rayHitsPrism(view_.N, view_.H, view_.z0, x, f, view_.ground, view_.ground + BRICK_HEIGHT * K))
       return true;
   }
   return false;
@@ -131,6 +137,10 @@ int PlateDetector::layerFromSilhouette(const cv::Mat& bgr, const Eigen::Isometry
     return 1;
   const Eigen::Vector2d N = cam.head<2>(), toN = N - pl.centre;
   const double D = toN.norm();
+  view_.N = N;
+  view_.H = H;
+  view_.z0 = z0;
+  view_.ground = ground;
   // Near the nadir the side faces are too narrow to be seen (and the parallax small): Alg. 2's plane.
   if (D < hp.min_offset)
     return 1;

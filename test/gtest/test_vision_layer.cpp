@@ -119,7 +119,10 @@ TEST(PlateLayer, GroundBricksInARowStayOnTheGround)
 // 3 bricks, 0.22 m gaps) from eight scanning positions at 4.5 m around it: no detection off a
 // brick (the old detector reported pillar tops on the 0.2 m plane, 0.3-0.8 m beside their pillars,
 // and ORANGE bricks one plate spacing off); tops seen with the ground beyond their side are found.
-TEST(PlateLayer, UgvStackWithoutFalsePositives)
+namespace
+{
+/// The UGV stack at the origin, heading along y.
+std::vector<rd::Body> ugvStack()
 {
   std::vector<rd::Body> bodies;
   const rd::BodyType order[4] = { rd::BodyType::BRICK_ORANGE, rd::BodyType::BRICK_BLUE, rd::BodyType::BRICK_GREEN,
@@ -136,6 +139,13 @@ TEST(PlateLayer, UgvStackWithoutFalsePositives)
       y += 0.5 * len[i];
     }
   }
+  return bodies;
+}
+}  // namespace
+
+TEST(PlateLayer, UgvStackWithoutFalsePositives)
+{
+  const std::vector<rd::Body> bodies = ugvStack();
   int tops = 0;
   for (int v = 0; v < 8; ++v)
   {
@@ -148,4 +158,27 @@ TEST(PlateLayer, UgvStackWithoutFalsePositives)
     }
   }
   EXPECT_GE(tops, 8);  // pillar tops at their layer
+}
+
+// The UGV stack seen from 5.5-7 m away (outside the 4.5 m swath, still in the fish-eye): the two
+// ORANGE pillars stand 0.75 m apart across, about the 0.805 m plate spacing, and seen obliquely
+// their plates looked like partner plates across the brick (an ORANGE brick reported 1.1 m off,
+// generated arena 2).  No detection off a brick.
+TEST(PlateLayer, UgvStackFromAfarWithoutFalsePositives)
+{
+  const std::vector<rd::Body> bodies = ugvStack();
+  // Eight directions, and the view of generated arena 2's scan23 in the stack's frame.
+  std::vector<Eigen::Vector3d> views;
+  for (int v = 0; v < 8; ++v)
+  {
+    const double a = 0.25 + v * M_PI / 4, r = 5.5 + 0.2 * v;
+    views.emplace_back(r * std::cos(a), r * std::sin(a), 4.4);
+  }
+  views.emplace_back(6.02, 2.73, 4.4);
+  for (size_t v = 0; v < views.size(); ++v)
+  {
+    const std::vector<vn::Detection> ds = scan(bodies, views[v], 0.3 * v, 20 + int(v));
+    for (const vn::Detection& d : ds)
+      EXPECT_LT(nearestOfType(d, bodies), 0.3) << "view " << v << " type " << int(d.type) << " at " << d.position.transpose();
+  }
 }

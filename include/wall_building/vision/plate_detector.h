@@ -40,8 +40,8 @@ struct PlateHeightParams
                                ///< structures S < 30)
   int ground_min_v = 90;       ///< and V >= this (sand V ~200 lit, the dark grey legs ~50, whose
                                ///< sensor noise reaches S 40-60 at that V)
-  double other_margin = 0.05;  ///< [m] the brick's colour within this of another brick's top (from
-                               ///< its plate) is that brick's, not a side face (rows of the UAV stack)
+  double other_margin = 0.05;  ///< [m] the brick's colour within this of another brick's silhouette
+                               ///< (from its plate, any stack height) is that brick's, not a side face
 };
 struct PlateParams
 {
@@ -160,6 +160,11 @@ private:
   double plate_len_ = 0;          ///< [m] plate length of the wanted type (U shapes), 0 unknown
   const std::vector<Plate>* others_ = nullptr;  ///< typed plates of this frame (layer test), on z0
   Eigen::Vector2d self_ = Eigen::Vector2d::Constant(NAN);  ///< centre of the plate under the layer test
+  struct LayerView
+  {
+    Eigen::Vector2d N = Eigen::Vector2d::Zero();  ///< camera x, y [m]
+    double H = 0, z0 = 0, ground = 0;            ///< camera z, layer-1 plate plane, ground [m]
+  } view_;                                       ///< of the layer test under way
 };
 
 }  // namespace vision
