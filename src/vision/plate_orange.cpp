@@ -142,8 +142,17 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
     int layer = 1, consistent = 0;
     // Each layer: the layout on its plane, confirmed by the stack's silhouette with the brick's
     // centre and axis it gives (plate_layer.cpp; a plate alone does not tell where the 1.8 m brick
-    // lies around it).  Scanning, more than one consistent layer is no answer.
-    for (int k = 1; k <= layers && H - z0 - BRICK_HEIGHT * (k - 1) > 0.05; ++k)
+    // lies around it).  Scanning, more than one consistent layer is no answer.  Near the nadir the
+    // silhouette cannot tell (layer 1).  The silhouette depends only on where the layout puts the
+    // brick around the plate, so each placement is tested once.
+    const int top_layer = (cam.head<2>() - pl.centre).norm() < p_.height.min_offset ? 1 : layers;
+    struct Tried
+    {
+      double off, heading;
+      int L;
+    };
+    std::vector<Tried> tried;
+    for (int k = 1; k <= top_layer && H - z0 - BRICK_HEIGHT * (k - 1) > 0.05; ++k)
     {
       const double z = z0 + BRICK_HEIGHT * (k - 1);
       const Eigen::Vector2d ck = cam.head<2>() + (pl.centre - cam.head<2>()) * ((H - z) / (H - z0));
@@ -156,7 +165,15 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
         q.heading = dk.heading;
         self_ = pl.centre;
         const double off = Eigen::Vector2d(std::cos(dk.heading), std::sin(dk.heading)).dot(dk.position.head<2>() - ck);
-        const int L = layerFromSilhouette(bgr, cam_T_world, cam, q, TYPE_ORANGE, z0, off, 0.5 * brickLength(TYPE_ORANGE));
+        int L = -1;
+        for (const Tried& t : tried)
+          if (std::abs(t.off - off) < 0.05 && halfAngleDiff(t.heading, dk.heading) < 1e-6)
+            L = t.L;
+        if (L < 0)
+        {
+          L = layerFromSilhouette(bgr, cam_T_world, cam, q, TYPE_ORANGE, z0, off, 0.5 * brickLength(TYPE_ORANGE));
+          tried.push_back({ off, dk.heading, L });
+        }
         if (L != k && !(L == 0 && grasp && k == 1))
           continue;
       }
@@ -166,8 +183,10 @@ void PlateDetector::orangeBricks(const cv::Mat& bgr, const Eigen::Isometry3d& ca
         layer = k;
         ok = true;
       }
-      if (grasp)
-        break;  // the lowest
+      // The lowest (grasping), or ground seen beside a brick on the ground: a taller stack under
+      // this plate would hide it whatever the layout on its plane.
+      if (grasp || k == 1)
+        break;
     }
     if (consistent > 1)
       ok = false;
