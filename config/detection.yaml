@@ -59,8 +59,12 @@ place:
   wall_width: 0.30           # [m] wall block top width (arena constants WALL_BLOCK_WIDTH): the channel strip
   floor_width: 0.24          # [m] channel floor width (arena constants CHANNEL_FLOOR_WIDTH): its middle holds
                              #     the layer's surface heights
-  search_angle: 0.35         # [rad] strip axis searched this far around the mapped (or previous frame's)
-                             #     direction; the W's neighbours meet at 90 +- 15 deg (arena constants W_ANGLE_TOL)
+  search_angle: 0.35         # [rad] strip axis searched this far around the previous frame's direction (no
+                             #     mapped heading); the W's neighbours meet at 90 +- 15 deg (arena constants W_ANGLE_TOL)
+  mapped_search_angle: 0.1   # [rad] ... around the mapped channel direction of the request (the refined axis
+                             #     stays within it too): mapped heading error <= 0.03 rad (issue 5 target,
+                             #     measured 0.012) + GPS heading drift 0.01 (control.yaml), x 2.5; the ROS
+                             #     trial's place detections 1.2-1.5 m above the wall jittered +-0.2 rad with 0.35
   min_bin_px: 2              # [px] central pixels a 0.05 m bin needs to be seen free/occupied (measured: 4-12
                              #     px per bin at 1.6 m, docs/detectors.md)
   min_brick_bins: 3          # [bins] occupied 0.05 m bins in a row that make a brick: half the shortest (0.3 m)

@@ -156,17 +156,14 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # hides the wall's cross-section from the camera lower down (same gtest:
                              # spots 0.2-0.6 m off at 0.9 m)
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
-  check_frames: 3            # [-] place detections voting on "the brick stayed"; chosen
+  check_frames: 5            # [-] complete place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
                              # where it was let go along the channel (L/2 ahead after a good
                              # placement, L/2 behind after a bounce: the middle); chosen
   # The release check's height (placing.check_height, docs/mission.md "The release check"): the
-  # depth camera at least check_camera_height above the layer surface, and high enough that its
+  # alignment height (align_above_layer) or, for a long brick, high enough that the depth camera's
   # view along the channel holds half the brick plus check_view_behind / check_view_ahead beyond
-  # its ends (RED and GREEN: the release height itself, no climb)
-  check_camera_height: 0.6   # [m] the 0.30 m wall across the 58 deg view, the camera 0.23 m aside
-                             # and tilted 10 deg toward the body (uav_frames.yaml rgbd): in view
-                             # from 0.6 m; chosen (the release height puts it at ~0.7 m)
+  # its ends
   check_view_ahead: 0.45     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick + 0.10
   check_view_behind: 0.10    # [m] the neighbour's end before the brick's near end: 0.05 gap + 0.05
   check_view_tan: 0.95       # [-] tan(87 deg / 2): the D435 depth view along the image x axis

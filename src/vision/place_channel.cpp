@@ -151,7 +151,9 @@ bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double cent
       break;
     const double slope = (sw * ssm - ss * sm) / det, icept = (sm - slope * ss) / sw;
     // The mid-line l = icept + slope * s in the old frame: rotate by atan(slope).
-    const double da = std::atan(slope);
+    // The axis stays within the searched range (a short strip's fitted slope is noisy).
+    const double da = std::clamp(std::remainder(axis + std::atan(slope) - centre, 2 * M_PI), -half_range, half_range) -
+                      std::remainder(axis - centre, 2 * M_PI);
     const Eigen::Vector2d p0 = (ss / sw) * u + (offset + icept + slope * ss / sw) * n;  // a point on it
     axis += da;
     offset = Eigen::Vector2d(-std::sin(axis), std::cos(axis)).dot(p0);

@@ -149,7 +149,8 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   const bool narrow = ctx && (ctx->has_heading || ctx->has_previous);
   const double centre = !ctx ? 0.5 * M_PI : ctx->has_heading ? ctx->heading : ctx->has_previous ? ctx->previous : 0.5 * M_PI;
   double axis = 0, offset = 0;
-  if (!findStrip(wall_xy, p.wall_width, centre, narrow ? p.search_angle : 0.5 * M_PI, narrow ? 0.01 : 0.02, axis,
+  const double range = !narrow ? 0.5 * M_PI : ctx->has_heading ? p.mapped_search_angle : p.search_angle;
+  if (!findStrip(wall_xy, p.wall_width, centre, range, narrow ? std::min(0.01, range / 5) : 0.02, axis,
                  offset, &wall_edge))
     return res;
   Eigen::Vector2d u(std::cos(axis), std::sin(axis)), n(-u.y(), u.x());

@@ -339,3 +339,21 @@ TEST(PlacePipeline, SpotsDuringTheDescentDownToTheMinimumHeight)
     EXPECT_LT(across[across.size() / 2], 0.05) << "body " << above << " m above the layer";
   }
 }
+
+// A short strip (4 bins of 0.05 m seen) whose cross-sections step sideways by 0.03 m per bin, as
+// the stereo noise does on a wall seen 1.2 m below: the fitted mid-line slopes by ~0.5 rad.  The
+// refined axis must stay within the searched range around the mapped direction (the old
+// refinement rotated freely: the ROS trial's detections jittered by +-0.2 rad).
+TEST(PlaceChannel, RefinedAxisStaysWithinTheSearchedRange)
+{
+  std::vector<Eigen::Vector2d> xy;
+  const double shift[4] = { -0.045, -0.015, 0.015, 0.045 };
+  for (int b = 0; b < 4; ++b)
+    for (double s = 0.005; s < 0.05; s += 0.01)
+      for (double l = -0.15; l <= 0.15 + 1e-9; l += 0.01)
+        xy.emplace_back(0.05 * b + s, l + shift[b]);
+  double axis = 0, offset = 0;
+  ASSERT_TRUE(vn::findStrip(xy, 0.30, 0.0, 0.1, 0.01, axis, offset, nullptr));
+  EXPECT_LE(std::abs(axis), 0.1 + 1e-9);
+  EXPECT_LT(std::abs(offset), 0.05);
+}

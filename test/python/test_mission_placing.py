@@ -204,18 +204,17 @@ def test_the_release_check_height_holds_the_brick_and_its_neighbours_in_view():
     surface = 1.7
     release = surface + pp.release_gap + pp.carried_drop
     L = {c: K.BRICK_TYPES[c].length for c in ('RED', 'GREEN', 'BLUE', 'ORANGE')}
-    # facing the channel's end (AboveChannel): RED and GREEN are checked as soon as the place
-    # detector is reliable again (spot_min_height), the climb is short
-    for c in ('RED', 'GREEN'):
-        assert check_height(surface, L[c], 0.3, 0.3, pp) == pytest.approx(surface + pp.spot_min_height), c
-        assert surface + pp.spot_min_height - release < 0.5
-    # the long ones need the camera higher: its view along the channel is 0.95 x its height
+    # facing the channel's end (AboveChannel): every brick is checked from the alignment height (a
+    # short climb: the detector is reliable there)
+    for c in ('RED', 'GREEN', 'BLUE', 'ORANGE'):
+        assert check_height(surface, L[c], 0.3, 0.3, pp) == pytest.approx(surface + pp.align_above_layer), c
+        assert surface + pp.align_above_layer - release < 0.5
+    # and the view holds the neighbour's end: the view along the channel is 0.95 x the height
     for c in ('BLUE', 'ORANGE'):
         z = check_height(surface, L[c], 0.3, 0.3, pp)
         cam = z - pp.check_camera_below - surface
-        assert z >= surface + pp.spot_min_height, c
+        assert z >= surface + pp.align_above_layer, c
         assert pp.check_view_tan * cam - pp.check_camera_offset >= 0.5 * L[c] + pp.check_view_behind - 1e-9
-    assert check_height(surface, L['ORANGE'], 0.3, 0.3, pp) > surface + pp.spot_min_height + 0.1
     # facing the start, the camera is behind the body: the view ahead needs more height
     assert check_height(surface, L['ORANGE'], 0.3 + math.pi, 0.3, pp) > \
         check_height(surface, L['ORANGE'], 0.3, 0.3, pp) + 0.1

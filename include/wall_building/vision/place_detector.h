@@ -43,7 +43,8 @@ struct PlaceParams
   double bin = 0.05;          ///< [m] along-channel bins
   double wall_width = 0.30;   ///< [m] width of the wall block top (arena constants)
   double floor_width = 0.24;  ///< [m] width of the channel floor (arena constants)
-  double search_angle = 0.35; ///< [rad] axis search around the mapped/previous direction
+  double search_angle = 0.35; ///< [rad] axis search around the previous frame's direction
+  double mapped_search_angle = 0.1;  ///< [rad] ... around the mapped direction given by the request
   int min_bin_px = 2;         ///< [px] central pixels a bin needs to be observed (free or occupied)
   int min_brick_bins = 3;     ///< occupied bins in a row that make a brick (shorter runs: noise)
   double mask_range = 0.8;    ///< [m] automatic mask: depth nearer than this right after a grasp

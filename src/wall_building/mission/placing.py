@@ -295,21 +295,23 @@ def check_height(surface, length, heading, channel_heading, pp):
     the body (docs/mission.md "The release check")."""
     c = pp.check_camera_offset * math.cos(heading - channel_heading)   # camera along the channel
     half = 0.5 * length
-    cam = max(pp.check_camera_height, (half + pp.check_view_behind + c) / pp.check_view_tan,
+    cam = max((half + pp.check_view_behind + c) / pp.check_view_tan,
               (half + pp.check_view_ahead - c) / pp.check_view_tan)
-    return max(surface + pp.check_camera_below + cam, surface + pp.spot_min_height)
+    # never below the alignment height: lower, the ROS place detections were mostly incomplete and
+    # jittered by +-0.1 m along (trial seed 31, 1.25 m above the layer)
+    return max(surface + pp.check_camera_below + cam, surface + pp.align_above_layer)
 
 
 class CheckPlace(_PlaceState):
     """Did the brick stay?  The detector's automatic mask uncovers the pixels of the brick let go
     (docs/detectors.md "The automatic mask"), so it sees the placed brick.  The detector is asked
     for the shortest (RED) brick's spot on the same layer (the same request otherwise: the mask is
-    kept); when the view from the release height cannot hold the free wall on both sides of the
-    brick (a long brick), the UAV first climbs vertically to ``check_height``.  ``check_frames``
+    kept) and the UAV climbs vertically and quickly to ``check_height`` (the alignment height, or
+    higher for a long brick, so the view holds the free wall on both sides of it).  ``check_frames``
     complete spots vote: the free wall must begin ahead of where the brick was let go (stayed: L/2
     ahead; bounced: L/2 behind, where the brick should lie; ``stay_margin`` is the middle).  The
     spot and the release position are both in the GPS frame, which moves ~0.1 m/s in the sim
-    (control.yaml gps): the check is done at once (< 1 s after the release for RED and GREEN).
+    (control.yaml gps): the check is done at once (~1 s after the release for RED and GREEN).
     No complete spot (the layer full in view) counts as stayed, logged as unconfirmed.  Then up to
     ``place_height``."""
 
