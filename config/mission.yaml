@@ -160,14 +160,21 @@ place:                       # S12, Fig. 19, Sec. 7.2
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
                              # where it was let go along the channel (L/2 ahead after a good
                              # placement, L/2 behind after a bounce: the middle); chosen
-  # The release check's height (placing.check_height, docs/mission.md "The release check"): the
-  # alignment height (align_above_layer) or, for a long brick, high enough that the depth camera's
-  # view along the channel holds half the brick plus check_view_behind / check_view_ahead beyond
-  # its ends
-  check_view_ahead: 0.45     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick + 0.10
-  check_view_behind: 0.10    # [m] the neighbour's end before the brick's near end: 0.05 gap + 0.05
-  check_view_tan: 0.95       # [-] tan(87 deg / 2): the D435 depth view along the image x axis
-                             # (paper Sec. 2: ~90 x 58 deg), which the mount puts along body x
+  # The release check's viewpoint and height (placing.check_viewpoint / check_height,
+  # docs/mission.md "The release check"): check_back behind the brick's near end along the
+  # channel, at the alignment height or, for a longer brick, high enough that the depth camera's
+  # view along the channel holds the neighbour's end (check_view_behind before the slot) and a RED
+  # spot after the brick (check_view_ahead), at most altitudes.place_height
+  check_back: 0.25           # [m] the front leg's shadow (from beside the camera toward the body's
+                             # centre, uav_frames.yaml landing_gear, cameras.yaml uav_model) crosses
+                             # the wall ~+-0.07 m around the body: 0.25 puts it before the neighbour's
+                             # end / the channel's start with a 0.1 m clearance; chosen
+  check_view_ahead: 0.35     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick
+  check_view_behind: 0.10    # [m] the neighbour's end before the slot: 0.05 gap + 0.05
+  check_view_tan_forward: 0.406   # [-] the D435 depth view along its image y axis (58 deg, paper Sec. 2),
+                             # which the mount (uav_frames.yaml rgbd) puts along body x, tilted 7.1 deg
+                             # back toward the body: tan(29 - 7.1 deg) forward of the camera ...
+  check_view_tan_backward: 0.734  # [-] ... and tan(29 + 7.1 deg) backward (computed from the mount's rpy)
   check_camera_offset: 0.23  # [m] the depth camera forward of the body origin (uav_frames.yaml rgbd)
   check_camera_below: 0.08   # [m] ... and below it (uav_frames.yaml rgbd)
   spot_gap: 0.05             # [m] the place spot's gap after its left neighbour: must equal

@@ -12,9 +12,10 @@ paper's measured spread (Sec. 8.2: 0.029 / 0.077 m, 0.077 rad) is of the same or
   frame (truth + the GPS error of the UAV: the detector places it with the GPS pose) and the UAV
   pose in its frame (eq. 6-7, z above the brick centre) fed to the BRICK estimator at 20 Hz.
 * PLACE mode: the free wall of the channel layer begins after its ON_WALL bricks (or at the
-  channel's start end).  When that border is in the depth camera's view along the channel
-  (0.95 x height above the wall top: tan(87 deg / 2)) the spot is the carried brick's centre next
-  to it; when the free wall extends beyond the view's left edge, the leftmost visible point
+  channel's start end).  When that border and the spot are in the depth camera's view along the
+  channel (from 0.23 m forward of the body, 0.406 x its height above the wall forward and 0.734 x
+  backward: the 58 deg axis tilted 7.1 deg toward the body, uav_frames.yaml) the spot is the
+  carried brick's centre next to it; when the free wall extends beyond the view's left edge, the leftmost visible point
   (incomplete: move left); nothing when no free wall is in view.
 Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing), ``blind(port)``
 (no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``,
@@ -42,6 +43,7 @@ COLOURS = {1: 'RED', 2: 'GREEN', 3: 'BLUE', 4: 'ORANGE'}
 SIGMA_POS = 0.025       # [m] per axis (see the module docstring)
 SIGMA_HEADING = 0.04    # [rad]
 DETECT_PERIOD = 0.05    # [s] 20 Hz (the fish-eye rate, config/cameras.yaml)
+SPOT_GAP = 0.05         # [m] the spot after its left neighbour (detection.yaml place.end_gap)
 HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
                         # wall from the depth camera (gtest: wrong spots from 1.1 m down)
 
@@ -252,10 +254,17 @@ class SimPort(MissionPort):
         tr = self.uav.truth
         up = tr.position
         a_uav = ch.local(up[0], up[1])[0] + ch.half          # [m] from the channel's start end
-        half_view = 0.95 * max(0.0, up[2] - ch.floor_z)
+        # the depth camera's view along the channel (uav_frames.yaml rgbd): 0.23 m forward of the
+        # body, 0.08 m below it, its 58 deg axis along body x tilted 7.1 deg back toward the body
+        R = tr.rotation
+        fwd = math.cos(math.atan2(R[1, 0], R[0, 0]) - ch.heading) >= 0.0
+        hc = max(0.0, up[2] - 0.08 - ch.floor_z)
+        cam = a_uav + (0.23 if fwd else -0.23)
+        view_lo, view_hi = (cam - 0.734 * hc, cam + 0.406 * hc) if fwd else \
+            (cam - 0.406 * hc, cam + 0.734 * hc)
         free = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
         length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
-        if free + length > ch.length + 0.02 or free > a_uav + half_view:
+        if free + length > ch.length + 0.02 or free + length > view_hi:
             self._spot = None                 # no free wall of the layer in view
             return
         off, _ = self._gps_offset()
@@ -266,12 +275,12 @@ class SimPort(MissionPort):
             self._spot = PlaceSpot((up[0] + off[0], up[1] + off[1], z), ch.heading, False,
                                    self.world.t)
             return
-        if free >= a_uav - half_view:         # the free wall's left border is in view
-            a = free + 0.5 * length + 0.01 + self.rng.normal(0.0, SIGMA_POS)
+        if free >= view_lo:                    # the free wall's left border is in view
+            a = free + 0.5 * length + SPOT_GAP + self.rng.normal(0.0, SIGMA_POS)
             lat = self.rng.normal(0.0, 0.5 * SIGMA_POS)
             complete = True
         else:                                 # free wall beyond the view's left edge: move left
-            a = a_uav - half_view + 0.05
+            a = view_lo + 0.05
             lat, complete = 0.0, False
         lat += self.spot_lateral_bias
         heading = ch.heading

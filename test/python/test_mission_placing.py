@@ -196,28 +196,32 @@ def test_slot_0_of_channel_1_at_the_w_joint_is_placed_not_bounced(arena):
     assert not [e for e in port.world.events if e.kind == 'BRICK_BOUNCED']
 
 
-def test_the_release_check_height_holds_the_brick_and_its_neighbours_in_view():
+def test_the_release_check_looks_from_behind_high_enough_to_see_both_ends():
     from wall_building.arena import constants as K
     from wall_building.mission.params import load_mission_params
-    from wall_building.mission.placing import check_height
+    from wall_building.mission.placing import check_height, check_viewpoint
     pp = load_mission_params().place
-    surface = 1.7
-    release = surface + pp.release_gap + pp.carried_drop
-    L = {c: K.BRICK_TYPES[c].length for c in ('RED', 'GREEN', 'BLUE', 'ORANGE')}
-    # facing the channel's end (AboveChannel): every brick is checked from the alignment height (a
-    # short climb: the detector is reliable there)
+    surface, h = 1.7, 0.3
+    u = (math.cos(h), math.sin(h))
     for c in ('RED', 'GREEN', 'BLUE', 'ORANGE'):
-        assert check_height(surface, L[c], 0.3, 0.3, pp) == pytest.approx(surface + pp.align_above_layer), c
-        assert surface + pp.align_above_layer - release < 0.5
-    # and the view holds the neighbour's end: the view along the channel is 0.95 x the height
-    for c in ('BLUE', 'ORANGE'):
-        z = check_height(surface, L[c], 0.3, 0.3, pp)
-        cam = z - pp.check_camera_below - surface
-        assert z >= surface + pp.align_above_layer, c
-        assert pp.check_view_tan * cam - pp.check_camera_offset >= 0.5 * L[c] + pp.check_view_behind - 1e-9
-    # facing the start, the camera is behind the body: the view ahead needs more height
-    assert check_height(surface, L['ORANGE'], 0.3 + math.pi, 0.3, pp) > \
-        check_height(surface, L['ORANGE'], 0.3, 0.3, pp) + 0.1
+        L = K.BRICK_TYPES[c].length
+        v = check_viewpoint((10.0, 20.0), L, h, pp)
+        back = (10.0 - v[0]) * u[0] + (20.0 - v[1]) * u[1]
+        assert back == pytest.approx(0.5 * L + pp.check_back), c   # behind the brick's near end
+        for facing in (h, h + math.pi):
+            z = check_height(surface, L, facing, h, pp)
+            assert z >= surface + pp.align_above_layer - 1e-9, c
+            cam = z - pp.check_camera_below - surface
+            fwd = math.cos(facing - h) > 0
+            ca = pp.check_camera_offset * (1 if fwd else -1)
+            t_ahead = pp.check_view_tan_forward if fwd else pp.check_view_tan_backward
+            t_behind = pp.check_view_tan_backward if fwd else pp.check_view_tan_forward
+            # from the viewpoint the camera sees a RED spot after the brick ...
+            assert t_ahead * cam + ca >= back + 0.5 * L + pp.check_view_ahead - 1e-9, (c, facing)
+            # ... and the neighbour's end before the slot
+            assert -t_behind * cam + ca <= back - 0.5 * L - pp.check_view_behind + 1e-9, (c, facing)
+    # a RED brick facing the channel's end fits below the place height (3.5 m) on layer 1
+    assert check_height(surface, K.BRICK_TYPES['RED'].length, h, h, pp) <= 3.5
 
 
 def test_the_spot_gap_of_the_check_is_the_detectors():

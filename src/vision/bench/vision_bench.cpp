@@ -10,7 +10,7 @@
  * Output, one record per line:
  *   frame label rep depth_ms colour_ms            CPU time of this thread per detector call
  *   det label rep type x y z heading length weight source
- *   place label rep wall spot left_visible x y z left_x left_y heading
+ *   place label rep wall spot left_visible x y z left_x left_y heading complete
  *   gt label name type x y z heading visible      bricks (visible: every plate fully in the
  *                                                 colour image and unoccluded) and wall blocks
  *                                                 (visible: the top fully in the depth image)
@@ -300,7 +300,7 @@ int main(int argc, char** argv)
         std::cout << "place " << v.label << " " << rep << " " << dr.place.wall << " " << dr.place.spot << " "
                   << dr.place.left_end_visible << " " << dr.place.position.x() << " " << dr.place.position.y() << " "
                   << dr.place.position.z() << " " << dr.place.left_end.x() << " " << dr.place.left_end.y() << " "
-                  << dr.place.heading << "\n";
+                  << dr.place.heading << " " << dr.place.complete << "\n";
     }
   }
   return 0;

@@ -286,34 +286,50 @@ def align_height(item, p):
     return min(p.altitudes.place_height, item.place[2] - 0.1 + p.place.align_above_layer)
 
 
+def check_viewpoint(rel_xy, length, channel_heading, pp):
+    """(x, y) [m] of the release check: ``0.5 * length + check_back`` before where the brick was let
+    go, along the channel.  Straight above it the shadow of the front leg next to the depth camera
+    crosses the wall right under the body (the leg runs from beside the camera toward the body's
+    centre): the placed brick was unseen and its slot read as free (vision_bench view with the
+    UAV model: 4 of 6 frames).  From behind, the shadow falls on the neighbour (or before the
+    channel's start) and the slot is in view."""
+    d = 0.5 * length + pp.check_back
+    return (rel_xy[0] - d * math.cos(channel_heading), rel_xy[1] - d * math.sin(channel_heading))
+
+
 def check_height(surface, length, heading, channel_heading, pp):
-    """Body z [m] (GPS frame) of the release check, the UAV above the centre of the brick just let
-    go and facing ``heading``: the depth camera high enough above the layer surface that its view
-    along the channel holds the free wall where a brick's spot would begin behind it (it bounced:
-    ``check_view_behind`` beyond the brick's near end) and a RED spot after it (it stayed:
-    ``check_view_ahead`` beyond its far end); the camera sits ``check_camera_offset`` forward of
-    the body (docs/mission.md "The release check")."""
-    c = pp.check_camera_offset * math.cos(heading - channel_heading)   # camera along the channel
-    half = 0.5 * length
-    cam = max((half + pp.check_view_behind + c) / pp.check_view_tan,
-              (half + pp.check_view_ahead - c) / pp.check_view_tan)
-    # never below the alignment height: lower, the ROS place detections were mostly incomplete and
-    # jittered by +-0.1 m along (trial seed 31, 1.25 m above the layer)
-    return max(surface + pp.check_camera_below + cam, surface + pp.align_above_layer)
+    """Body z [m] (GPS frame) of the release check from ``check_viewpoint``, facing ``heading``:
+    the depth camera (``check_camera_offset`` forward of the body) high enough above the layer
+    surface that its view along the channel (``check_view_tan_*`` x its height) holds the neighbour's
+    end before the slot (``check_view_behind``) and a RED spot after the brick
+    (``check_view_ahead``); at least the alignment height (lower, the ROS place detections were
+    mostly incomplete and jittered by +-0.1 m: trial seed 31, 1.25 m above the layer), at most
+    ``altitudes.place_height`` (docs/mission.md "The release check")."""
+    fwd = math.cos(heading - channel_heading) >= 0.0       # facing along the channel
+    c = pp.check_camera_offset * (1.0 if fwd else -1.0)     # camera along the channel
+    # the camera is tilted toward the body: its view reaches less far forward than backward
+    t_ahead, t_behind = (pp.check_view_tan_forward, pp.check_view_tan_backward) if fwd else \
+        (pp.check_view_tan_backward, pp.check_view_tan_forward)
+    b = 0.5 * length + pp.check_back                        # body behind the brick's centre
+    ahead = b + 0.5 * length + pp.check_view_ahead - c
+    behind = 0.5 * length + pp.check_view_behind - b + c
+    cam = max(ahead / t_ahead, behind / t_behind)
+    z = max(surface + pp.check_camera_below + cam, surface + pp.align_above_layer)
+    return z
 
 
 class CheckPlace(_PlaceState):
     """Did the brick stay?  The detector's automatic mask uncovers the pixels of the brick let go
     (docs/detectors.md "The automatic mask"), so it sees the placed brick.  The detector is asked
     for the shortest (RED) brick's spot on the same layer (the same request otherwise: the mask is
-    kept) and the UAV climbs vertically and quickly to ``check_height`` (the alignment height, or
-    higher for a long brick, so the view holds the free wall on both sides of it).  ``check_frames``
+    kept); the UAV climbs quickly to ``check_height`` and moves back along the channel to
+    ``check_viewpoint`` (the front leg's shadow hides the wall under the body).  ``check_frames``
     complete spots vote: the free wall must begin ahead of where the brick was let go (stayed: L/2
     ahead; bounced: L/2 behind, where the brick should lie; ``stay_margin`` is the middle).  The
-    spot and the release position are both in the GPS frame, which moves ~0.1 m/s in the sim
-    (control.yaml gps): the check is done at once (~1 s after the release for RED and GREEN).
-    No complete spot (the layer full in view) counts as stayed, logged as unconfirmed.  Then up to
-    ``place_height``."""
+    spot and the release position are both in the GPS frame, which moves ~0.06 m/s in the sim
+    (control.yaml gps), so the check is done at once (~2 s).  No complete spot (a long brick
+    beyond the view at the place height, the layer full in view) counts as stayed, logged as
+    unconfirmed.  Then up to ``place_height``."""
 
     OUTCOMES = ['placed', 'bad_place']
 
@@ -325,18 +341,27 @@ class CheckPlace(_PlaceState):
         port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer, carried=BRICK_TYPE['RED'],
                           heading=h)
         check_len = K.BRICK_TYPES['RED'].length
+        surface = it.place[2] - 0.1
+        z = min(check_height(surface, it.length, ctx.place['heading'], h, pp),
+                ctx.p.altitudes.place_height)
+        # up first (vertically), then back along the channel to the viewpoint; quickly: the GPS
+        # frame moves
+        port.set_constraints(ctx.p.grasp.transfer_constraints)
         od = port.odometry()
-        z = check_height(it.place[2] - 0.1, it.length, ctx.place['heading'], h, pp)
-        t_last = ctx.place['release_t'] + pp.release_wait
-        if z > od.position[2] + 0.02:              # climb (vertically) until the view holds it all
-            port.set_constraints(ctx.p.grasp.transfer_constraints)    # quick: the GPS frame moves
-            goal = (od.position[0], od.position[1], z)
-            ctx.goto(goal, ctx.place['heading'])
-            r = self.wait(lambda: port.odometry().position[2] >= z - 0.03, ctx.flight_timeout(goal),
-                          None)
-            if r:
-                return r
-            t_last = port.now()
+        up = (od.position[0], od.position[1], max(z, od.position[2]))
+        ctx.goto(up, ctx.place['heading'])
+        r = self.wait(lambda: port.odometry().position[2] >= up[2] - 0.03, ctx.flight_timeout(up),
+                      None)
+        if r:
+            return r
+        v = check_viewpoint(rel, it.length, h, pp)
+        goal = (v[0], v[1], up[2])
+        ctx.goto(goal, ctx.place['heading'])
+        r = self.wait(lambda: dist2(port.odometry().position, goal) < 0.05, ctx.flight_timeout(goal),
+                      None)
+        if r:
+            return r
+        t_last = port.now()
         votes = []
 
         def enough():
