@@ -241,3 +241,33 @@ def test_the_climb_out_waits_while_a_peer_hovers_above(arena):
     assert seen['max_z'] < 2.5                   # held below the peer (3.5 m less the clearance)
     assert any('holding the climb' in t and 'uav2' in t for _, _, t in port.log)
     assert port.odometry().position[2] == pytest.approx(ctx.plan.altitude, abs=0.3)
+
+
+def test_no_grasp_next_to_a_uav_that_came_down_at_the_stack(arena):
+    # team rule 8: uav2 elanded 1.5 m before the first candidate of the colour: uav1 grasps a
+    # brick at least lock_radius away from it; landed on the stack part itself: no grasp there at
+    # all, the grasp fails softly without a descent (ROS trial seed 31: uav2 crashed into the
+    # landed uav1)
+    from wall_building.mission.port import Peer
+    port = SimPort(arena, 'uav1', seed=3, time_limit=200.0)
+    ctx = with_plan(make_context(port))
+    cands = ctx.plan.candidates[ctx.item.colour]
+    dx, dy = cands[-1][0] - cands[0][0], cands[-1][1] - cands[0][1]
+    n = np.hypot(dx, dy)
+    down = (cands[0][0] - 1.5 * dx / n, cands[0][1] - 1.5 * dy / n, 0.1)
+    port.team = lambda: {'uav2': Peer('uav2', True, position=down, landed=True)}
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    t = ctx.grasp_target
+    assert np.hypot(t.x - down[0], t.y - down[1]) >= ctx.p.team.lock_radius
+    tr = port.uav.truth.position
+    assert np.hypot(tr[0] - down[0], tr[1] - down[1]) >= ctx.p.team.lock_radius - 0.5
+
+    port2 = SimPort(arena, 'uav1', seed=3, time_limit=200.0)
+    ctx2 = with_plan(make_context(port2))
+    on = (cands[3][0], cands[3][1], 0.1)
+    port2.team = lambda: {'uav2': Peer('uav2', True, position=on, landed=True)}
+    airborne(port2)
+    assert grasping_machine(ctx2).execute() == 'failed'
+    assert any('clear of the UAV(s) landed' in t for _, _, t in port2.log)
+    assert port2.uav.truth.position[2] > 1.5              # it never went down

@@ -193,3 +193,13 @@ def test_the_climb_out_of_a_grasp_waits_for_a_peer_above_only():
     assert above_blockers(q, 1.0, 5.0, {'uav2': Peer('uav2', False, (20.0, 14.0, 4.0))}, TEAM) == []
     assert above_blockers(q, 1.0, 5.0, {'uav2': Peer('uav2', True, (20.0, 14.0, 4.0),
                                                      landed=True)}, TEAM) == []
+
+
+def test_landed_peers_mark_where_they_came_down():
+    from wall_building.mission.coordination import landed_points
+    peers = {'uav1': Peer('uav1', True, position=(3.0, 4.0, 0.1), landed=True),
+             'uav2': Peer('uav2', True, position=(8.0, 9.0, 3.0)),                   # flying
+             'uav3': Peer('uav3', False, position=(5.0, 6.0, 0.2))}                 # silent, low
+    assert landed_points(peers) == [(3.0, 4.0), (5.0, 6.0)]
+    assert landed_points({'uav3': Peer('uav3', False, position=(5.0, 6.0, 4.0))}) == []
+    assert landed_points({'uav1': Peer('uav1', True, landed=True)}) == []           # no position

@@ -230,3 +230,17 @@ def test_map_validation(arena):
         SplitParams(altitudes=(3.0, 3.0, 5.0))
     with pytest.raises(ValueError, match='unknown split'):
         SplitParams.from_dict({'altitude': [3, 4, 5]})
+
+
+def test_no_grasp_target_next_to_where_a_uav_came_down(team):
+    # team rule 8 (mission/coordination.py): candidates within the radius of a landed UAV are
+    # never offered; none left -> None (the grasp fails softly instead of descending next to it)
+    u1 = team.uavs['uav1']
+    st = PlanState(u1)
+    first = st.next_item(0.0)
+    cands = u1.candidates[first.colour]
+    down = [cands[0]]
+    g = st.grasp_target(first, 0.0, down, 1.0)
+    assert g is not None and math.hypot(g.x - down[0][0], g.y - down[0][1]) >= 1.0
+    assert st.grasp_target(first, 0.0, down, 1e3) is None
+    assert (st.grasp_target(first, 0.0).x, st.grasp_target(first, 0.0).y) == cands[0]

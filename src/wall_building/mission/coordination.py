@@ -42,6 +42,11 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    lock is refused, a UAV that stands within R + H of a blocker's position or target in a layer
    within c of the blocker's working band (rule 3) moves (a level leg, rule 5) to a point R + H
    clear of them, so it never stands in the column the lock holder will sweep.
+8. **Where a UAV came down** (:func:`landed_points`).  A landed peer (an emergency landing, a
+   crash) stays where it is, on the ground: no UAV grasps a brick within R of it.  Rules 3-6
+   ignore landed peers (they fly no more), so without this a UAV descended to grasp next to a
+   peer that had elanded at the stack and hit it (ROS trial seed 31: uav1 elanded at t = 46 s,
+   uav2 crashed into it at t = 311 s).
 
 No deadlock (waits end anyway after ``lock_timeout`` / ``hold_timeout`` with a soft failure,
 but they do not form cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
@@ -52,7 +57,7 @@ holder; it finishes and climbs back.  Rule 6 (b) orders the remaining ties by in
 A level leg waits only for working or off-layer peers, which never wait for a UAV outside their
 column.  Two UAVs that start in the same relay period stop each other where they are (both hover:
 safe) and the one in a level leg can always back away (rule 5 lets a leg lead away).  Dead peers
-(no heartbeat) and landed peers are ignored.
+(no heartbeat) and landed peers are ignored by rules 3-7.
 """
 import math
 
@@ -253,4 +258,17 @@ def finished_channels(peers, team_plan=None):
         out.update(peer.finished_channels)
         if (not peer.alive or peer.landed) and team_plan is not None and name in team_plan.uavs:
             out.add(team_plan.uavs[name].channel)
+    return out
+
+
+def landed_points(peers):
+    """[(x, y)] [m] of the peers that landed away from home (rule 8): alive and landed (the relay
+    still carries their heartbeat), or silent with a last known position below 1 m."""
+    out = []
+    for name in sorted(peers):
+        peer = peers[name]
+        if peer.position is None:
+            continue
+        if (peer.alive and peer.landed) or (not peer.alive and peer.position[2] < 1.0):
+            out.append((peer.position[0], peer.position[1]))
     return out

@@ -30,6 +30,7 @@ import math
 
 from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2, wrap
 from .common_states import AreaLock
+from .coordination import landed_points
 from .port import BRICK, DET_GRASP, DET_OFF, GPS
 from .smach_compat import smach
 
@@ -122,9 +123,12 @@ class FlyToGrasp(_GraspState):
         ctx.grasp = {'alignment_failures': 0, 'attempts': 0,
                      'gps_servo': not p.grasp.brick_estimator}
         ctx.status.count('grasps_tried')
-        t = ctx.grasp_target = ctx.plan_state.grasp_target(ctx.item, port.now())
+        down = landed_points(port.team())              # team rule 8: not next to a landed UAV
+        t = ctx.grasp_target = ctx.plan_state.grasp_target(ctx.item, port.now(), down,
+                                                           p.team.lock_radius)
         if t is None:
-            ctx.warn('no grasp position for %s' % ctx.item.colour)
+            ctx.warn('no grasp position for %s%s' % (ctx.item.colour, ' clear of the UAV(s) landed '
+                     'at %s' % ', '.join('(%.1f, %.1f)' % d for d in down) if down else ''))
             return 'failed'
         ctx.target = (t.x, t.y, 0.0)
         port.set_constraints(p.grasp.transfer_constraints)

@@ -16,6 +16,7 @@ Rules:
 Times ``now`` [s] are in the caller's clock (the mission's ROS time); bans are stored as
 absolute times of that clock.
 """
+import math
 import os
 import tempfile
 
@@ -105,8 +106,10 @@ class PlanState:
         """Pending bricks that are not eligible yet."""
         return [it for it in self.pending() if not self.eligible(it, finished_channels)]
 
-    def grasp_target(self, item, now):
-        """GraspTarget for item's colour at time now [s] (see the module docstring)."""
+    def grasp_target(self, item, now, avoid=(), radius=0.0):
+        """GraspTarget for item's colour at time now [s] (see the module docstring), never within
+        ``radius`` [m] of a point of ``avoid`` [(x, y)] (e.g. where a UAV came down); None when no
+        candidate is left."""
         colour = item.colour
         cands = self.plan.candidates.get(colour, [])
         if not cands:
@@ -115,7 +118,10 @@ class PlanState:
         if len(used) >= len(cands):
             used.clear()
             self._log('stack part of %s exhausted: searching it again' % colour)
-        free = [j for j in range(len(cands)) if j not in used]
+        free = [j for j in range(len(cands)) if j not in used and
+                all(math.hypot(cands[j][0] - a[0], cands[j][1] - a[1]) >= radius for a in avoid)]
+        if not free:
+            return None
         open_ = [j for j in free if self.bans.get((colour, j), -1e300) <= now]
         banned = not open_
         j = open_[0] if open_ else min(free, key=lambda k: (self.bans[(colour, k)], k))
