@@ -60,6 +60,9 @@ limits:
   max_bandwidth: 0.0           # [bytes/s] UDP send cap, 0 = none
   hello_period: 1.0            # [s] presence / TCP keep-alive packets
   idle_timeout: 10.0           # [s] an incoming TCP link without authentic packets is closed
+  latched_retry: 3.0           # [s] a latched message a peer's hellos do not acknowledge is re-sent this
+                               # often: 3 hello periods, one for the acknowledgement plus the link delay
+                               # (0.2 s in the integration test); >= hello_period
 
 fault:                         # fault injector for tests (like tc netem): keep 0 in the field
   loss: 0.0                    # [0..1) probability that a UDP datagram is dropped

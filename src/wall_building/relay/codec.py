@@ -20,6 +20,10 @@ IPsec): replays, duplicates and packets older than the window are rejected.  Dec
 bounded by ``max_message`` (no zip bombs).
 
 Errors raise DecodeError with a short ``reason`` used as the drop counter name.
+
+A HELLO packet's payload is empty or a table acknowledging the latched messages of the receiving
+peer (``latched_table``): ``latched/1`` then one ``topic digest`` line per latched topic, the
+digest (``latched_digest``) of the last message delivered from that peer or ``-``.
 """
 import hashlib
 import hmac
@@ -42,6 +46,42 @@ MIN_KEY_BYTES = 16
 _FIXED = struct.Struct('!4sBBBBQQd')
 MIN_PACKET = _FIXED.size + 1 + 2 + 1 + 16 + 4 + MAC_SIZE
 _NAME_RE = re.compile(r'^[A-Za-z0-9_/~.\-]*$')
+
+_TABLE_MAGIC = b'latched/1'
+_DIGEST_RE = re.compile(r'^[0-9a-f]{32}$')
+
+
+def latched_digest(payload):
+    """Short digest (32 hex characters of SHA-256) naming one latched message in the hellos."""
+    return hashlib.sha256(payload).hexdigest()[:32]
+
+
+def latched_table(entries):
+    """Hello payload acknowledging latched messages: {topic: digest or None} -> bytes."""
+    lines = [_TABLE_MAGIC] + [('%s %s' % (t, d or '-')).encode('ascii') for t, d in sorted(entries.items())]
+    return b'\n'.join(lines)
+
+
+def parse_latched_table(payload):
+    """{topic: digest or None} of a hello payload; None when it carries no table (an empty hello)
+    or a malformed one (an authenticated peer of another version: ignored, never an error)."""
+    lines = bytes(payload).split(b'\n')
+    if lines[0] != _TABLE_MAGIC:
+        return None
+    out = {}
+    for line in lines[1:]:
+        parts = line.split(b' ')
+        if len(parts) != 2:
+            return None
+        try:
+            topic, digest = parts[0].decode('ascii'), parts[1].decode('ascii')
+        except UnicodeDecodeError:
+            return None
+        if not topic or not _NAME_RE.match(topic) or not (digest == '-' or _DIGEST_RE.match(digest)):
+            return None
+        out[topic] = None if digest == '-' else digest
+    return out
+
 
 REASONS = ('short', 'oversize', 'magic', 'version', 'mac', 'malformed', 'stale', 'replay',
            'decompress')

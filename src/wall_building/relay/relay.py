@@ -12,157 +12,30 @@ latched re-send: the last message of a latched topic is sent again on every (re)
 peer's TCP link, i.e. to late joiners; the receiver drops a latched message equal to the last it
 delivered for that (sender, topic), so a reconnection does not republish it.
 
+Latched messages are acknowledged: every hello a relay sends to a peer lists, per latched topic,
+the digest of the last message it has from that peer ('-' when none).  A sender whose current
+latched message is not acknowledged re-sends it to that peer every ``latched_retry`` [s] (while
+its link is connected; after ``LATCHED_RECONNECT`` unanswered re-sends it restarts the link).  So
+the only copy of a latched message may be lost on the way (dropped as stale because the receiver
+was stalled longer than ``max_age``, rejected by a full replay window, written into a dead or
+self-connected TCP connection, not delivered because the consumer raised) and still arrives.
+
 Receiver checks, each with a drop counter: the codec's (size, HMAC, freshness, replay), then
 sender is a configured peer and not this relay ('echo': no loops on bidirectional links), topic
 configured, type equals the configured type, md5 equals the local definition's (``md5_of``).
 The node also drops local messages published by itself (callerid), so nothing it delivered is
 ever sent back.
 """
-from dataclasses import dataclass, fields
-import hashlib
 import math
 import threading
 import time
-from typing import Optional, Tuple
 
 from .codec import (Codec, DecodeError, FLAG_COMPRESSED, FLAG_LATCHED, KIND_DATA, KIND_HELLO,
-                    _NAME_RE)
+                    latched_digest, latched_table, parse_latched_table)
 from .transport import FaultInjector, PriorityQueue, TcpLink, TcpServer, UdpEndpoint
 
 TICK = 0.01     # [s] period of the rate-limit / hello thread
-
-
-@dataclass(frozen=True)
-class TopicConfig:
-    """name: topic relative to the UAV namespace ('mission/heartbeat'); type 'pkg/Msg'; transport
-    'udp' | 'tcp'; latched; rate [Hz] (0 = unlimited); compress; priority (higher first)."""
-    name: str
-    type: str
-    transport: str = 'udp'
-    latched: bool = False
-    rate: float = 0.0
-    compress: bool = False
-    priority: int = 0
-
-    @property
-    def reliable(self):
-        return self.transport == 'tcp' or self.latched
-
-
-@dataclass(frozen=True)
-class Peer:
-    name: str
-    host: str
-    port: int
-
-    @property
-    def addr(self):
-        return (self.host, self.port)
-
-
-@dataclass(frozen=True)
-class RelayConfig:
-    """Everything but the key.  Sizes [bytes], times [s], bandwidth [bytes/s] (0 = unlimited)."""
-    uav_name: str
-    host: str
-    port: int
-    peers: Tuple[Peer, ...]
-    topics: Tuple[TopicConfig, ...]
-    max_datagram: int = 65000
-    max_udp_payload: int = 1400
-    max_message: int = 4 * 1024 * 1024
-    max_age: float = 10.0
-    replay_window: int = 1024
-    queue_size: int = 256
-    compress_level: int = 6
-    max_bandwidth: float = 0.0
-    hello_period: float = 1.0
-    idle_timeout: float = 10.0
-    fault_loss: float = 0.0
-    fault_delay: float = 0.0
-    fault_jitter: float = 0.0
-    fault_seed: Optional[int] = None
-
-
-def _topic(d, i):
-    where = 'topics[%d]' % i
-    if not isinstance(d, dict):
-        raise ValueError('%s: expected a mapping, got %r' % (where, d))
-    known = {f.name for f in fields(TopicConfig)}
-    bad = set(d) - known
-    if bad:
-        raise ValueError('%s: unknown key(s) %s (known: %s)' % (where, sorted(bad), sorted(known)))
-    try:
-        t = TopicConfig(str(d['name']).strip('/'), str(d['type']), str(d.get('transport', 'udp')),
-                        bool(d.get('latched', False)), float(d.get('rate', 0.0)),
-                        bool(d.get('compress', False)), int(d.get('priority', 0)))
-    except KeyError as e:
-        raise ValueError('%s: missing key %s' % (where, e))
-    if not t.name or not _NAME_RE.match(t.name) or t.name.startswith('~'):
-        raise ValueError('%s.name %r: a relative ROS name is required' % (where, t.name))
-    if t.type.count('/') != 1 or not _NAME_RE.match(t.type):
-        raise ValueError('%s.type %r: expected pkg/Msg' % (where, t.type))
-    if t.transport not in ('udp', 'tcp'):
-        raise ValueError('%s.transport %r: udp or tcp' % (where, t.transport))
-    if not (0.0 <= t.rate < 1000.0):
-        raise ValueError('%s.rate %r Hz: must be in [0, 1000)' % (where, t.rate))
-    if not -100 <= t.priority <= 100:
-        raise ValueError('%s.priority %r: must be in [-100, 100]' % (where, t.priority))
-    return t
-
-
-def config_from_params(uav_name, team, topics, **limits):
-    """RelayConfig from parameter values: team = [{name, host, port}] (this UAV's entry gives the
-    bind address, the others are the peers), topics = [{name, type, ...}], limits = the other
-    RelayConfig fields.  Raises ValueError naming the bad parameter."""
-    if not uav_name or not _NAME_RE.match(uav_name):
-        raise ValueError('uav_name %r: a plain name is required' % uav_name)
-    members = []
-    for i, m in enumerate(team or []):
-        try:
-            p = Peer(str(m['name']), str(m['host']), int(m['port']))
-        except (KeyError, TypeError, ValueError) as e:
-            raise ValueError('team[%d]: expected {name, host, port}: %s' % (i, e))
-        if not 0 < p.port < 65536:
-            raise ValueError('team[%d].port %r out of range' % (i, p.port))
-        members.append(p)
-    names = [m.name for m in members]
-    if len(set(names)) != len(names):
-        raise ValueError('team: duplicate names %r' % names)
-    if uav_name not in names:
-        raise ValueError('team: no entry for this UAV %r (team: %r)' % (uav_name, names))
-    me = members[names.index(uav_name)]
-    tl = tuple(_topic(d, i) for i, d in enumerate(topics or []))
-    if len({t.name for t in tl}) != len(tl):
-        raise ValueError('topics: duplicate names')
-    known = {f.name for f in fields(RelayConfig)} - {'uav_name', 'host', 'port', 'peers', 'topics'}
-    bad = set(limits) - known
-    if bad:
-        raise ValueError('unknown relay parameter(s) %s (known: %s)' % (sorted(bad), sorted(known)))
-    types = {f.name: f.type for f in fields(RelayConfig)}
-    for k, v in list(limits.items()):
-        cast = int if types[k] in (int, Optional[int]) else float
-        if v is None and types[k] is Optional[int]:
-            continue
-        try:
-            limits[k] = cast(v)
-        except (TypeError, ValueError):
-            raise ValueError('relay parameter %s = %r: expected a number' % (k, v))
-    cfg = RelayConfig(uav_name, me.host, me.port,
-                      tuple(m for m in members if m.name != uav_name), tl, **limits)
-    checks = [('max_datagram', 256 <= cfg.max_datagram <= 65507),
-              ('max_udp_payload', 256 <= cfg.max_udp_payload <= cfg.max_datagram),
-              ('max_message', 1024 <= cfg.max_message <= 64 * 1024 * 1024),
-              ('max_age', 0.0 < cfg.max_age <= 3600.0), ('replay_window', 16 <= cfg.replay_window <= 65536),
-              ('queue_size', 1 <= cfg.queue_size <= 100000), ('compress_level', -1 <= cfg.compress_level <= 9),
-              ('max_bandwidth', cfg.max_bandwidth >= 0.0), ('hello_period', 0.05 <= cfg.hello_period <= 60.0),
-              ('idle_timeout', cfg.idle_timeout > 2.0 * cfg.hello_period),
-              ('fault_loss', 0.0 <= cfg.fault_loss < 1.0), ('fault_delay', 0.0 <= cfg.fault_delay <= 10.0),
-              ('fault_jitter', 0.0 <= cfg.fault_jitter <= 10.0)]
-    for name, ok in checks:
-        if not ok:
-            raise ValueError('relay parameter %s = %r out of range' % (name, getattr(cfg, name)))
-    return cfg
+LATCHED_RECONNECT = 2   # unanswered latched re-sends to a peer before its TCP link is restarted
 
 
 class RateLimiter:
@@ -222,8 +95,12 @@ class RelayCore:
         self.drops = {}
         self.peer_seen = {}            # name -> monotonic time of the last valid packet
         self.limiters = {t.name: RateLimiter(t.rate) for t in cfg.topics}
-        self.latched = {}              # topic -> (type, md5, payload) sent last
-        self._delivered_latched = {}   # (sender, topic) -> sha256 of the last latched payload
+        self.latched = {}              # topic -> (payload, type, md5, digest) sent last
+        self._delivered_latched = {}   # (sender, topic) -> digest of the last latched payload
+        self._latched_sent = {}        # (peer, topic) -> monotonic time it was last queued for peer
+        self._latched_retries = {}     # (peer, topic) -> re-sends since the peer last acknowledged
+        self.latched_resends = 0       # re-sends because a peer's hello did not acknowledge
+        self.link_restarts = 0         # links restarted because re-sends stayed unacknowledged
         self._lock = threading.Lock()
         self.fault = FaultInjector(cfg.fault_loss, cfg.fault_delay, cfg.fault_jitter, cfg.fault_seed)
         self.udp_queue = PriorityQueue(cfg.queue_size)
@@ -289,7 +166,7 @@ class RelayCore:
             return self.drop('type_mismatch', topic)
         item = (bytes(payload), type_, md5)
         if t.latched:
-            self.latched[topic] = item
+            self.latched[topic] = item + (latched_digest(item[0]),)
         with self._lock:
             go = self.limiters[topic].offer(item, time.monotonic())
         if go is not None:
@@ -308,9 +185,13 @@ class RelayCore:
             st.sent += 1
             st.sent_bytes += len(pkt)
         if t.reliable or len(pkt) > self.cfg.max_udp_payload:
+            now = time.monotonic()
             for name, link in self.links.items():
                 # a latched message for a peer not connected yet goes with the re-send on connect
                 if (only is None and not (t.latched and not link.connected)) or name == only:
+                    if t.latched:
+                        with self._lock:
+                            self._latched_sent[(name, t.name)] = now
                     self.fault.apply(self._tcp_put, link, t, pkt, lossy=False)
         else:
             if self.udp_queue.put(t.priority, (t.name, pkt)) is not None:
@@ -347,8 +228,48 @@ class RelayCore:
 
     def _resend_latched(self, peer):
         """Queue the latched messages for a peer whose link (re)connected."""
-        for topic, (payload, type_, md5) in list(self.latched.items()):
+        for topic, (payload, type_, md5, _) in list(self.latched.items()):
             self._send(self.topics[topic], payload, type_, md5, only=peer)
+
+    def _on_hello(self, peer, payload):
+        """A peer's hello: re-send the latched messages it does not acknowledge (see the module
+        docstring), at most every latched_retry [s] per topic."""
+        table = parse_latched_table(payload)
+        if not table:
+            return
+        link = self.links.get(peer)
+        now = time.monotonic()
+        resend, restart = [], False
+        with self._lock:
+            for topic, have in table.items():
+                cur = self.latched.get(topic)
+                key = (peer, topic)
+                if cur is None:
+                    continue
+                if have == cur[3]:
+                    self._latched_retries.pop(key, None)
+                    continue
+                if link is None or not link.connected or \
+                        now - self._latched_sent.get(key, -math.inf) < self.cfg.latched_retry:
+                    continue          # in flight, or the re-send on (re)connection will carry it
+                n = self._latched_retries.get(key, 0)
+                if n >= LATCHED_RECONNECT:
+                    restart = True
+                    self._latched_retries[key] = 0
+                    self._latched_sent[key] = now
+                else:
+                    self._latched_retries[key] = n + 1
+                    self._latched_sent[key] = now      # (another hello thread must not repeat it)
+                    resend.append((topic, cur))
+        if restart:
+            self.link_restarts += 1
+            self.warn('%s does not acknowledge latched messages after %d re-sends: restarting the '
+                      'TCP link' % (peer, LATCHED_RECONNECT))
+            link.restart()
+            return
+        for topic, (payload_, type_, md5, _) in resend:
+            self.latched_resends += 1
+            self._send(self.topics[topic], payload_, type_, md5, only=peer)
 
     def _ticker(self):
         next_hello = 0.0
@@ -365,15 +286,20 @@ class RelayCore:
 
     def _hello(self):
         """Presence packets: one datagram to every peer, one keep-alive frame per TCP link (each
-        packet with its own sequence number)."""
-        def hello():
-            return self.codec.encode('', 'relay/Hello', '', b'', self.wall(), kind=KIND_HELLO)
-        pkt = hello()
+        packet with its own sequence number), each acknowledging the peer's latched messages."""
+        latched = [t.name for t in self.cfg.topics if t.latched]
         for p in self.peers.values():
-            self.fault.apply(self.udp.send, pkt, p.addr)
+            with self._lock:
+                body = latched_table({n: self._delivered_latched.get((p.name, n)) for n in latched}) \
+                    if latched else b''
+
+            self.fault.apply(self.udp.send, self._hello_packet(body), p.addr)
             link = self.links.get(p.name)
             if link is not None and link.connected:
-                self.fault.apply(link.send, hello(), 100, lossy=False)
+                self.fault.apply(link.send, self._hello_packet(body), 100, lossy=False)
+
+    def _hello_packet(self, body):
+        return self.codec.encode('', 'relay/Hello', '', body, self.wall(), kind=KIND_HELLO)
 
     # --- receiving ----------------------------------------------------------------------------
     def _on_datagram(self, data, addr):
@@ -398,12 +324,26 @@ class RelayCore:
             self.drop('unknown_sender')
             return True
         self.peer_seen[pkt.sender] = time.monotonic()
+        if pkt.kind == KIND_HELLO:
+            self._on_hello(pkt.sender, pkt.payload)
+            return True
         if pkt.kind != KIND_DATA:
             return True
         t = self.topics.get(pkt.topic)
         if t is None:
             self.drop('unknown_topic')
             return True
+        key = (pkt.sender, t.name)
+        if pkt.latched:
+            # recorded first (acknowledged in the hellos, so a repeat is not published twice); a
+            # message rejected below (type, md5) stays acknowledged: re-sending it cannot help
+            h = latched_digest(pkt.payload)
+            with self._lock:
+                prev = self._delivered_latched.get(key)
+                if prev == h:
+                    self.drops['latched_repeat'] = self.drops.get('latched_repeat', 0) + 1
+                    return True
+                self._delivered_latched[key] = h
         if pkt.type != t.type:
             self.warn('%s/%s arrives as %s, configured %s: dropped' % (pkt.sender, t.name, pkt.type, t.type))
             self.drop('type_mismatch', t.name)
@@ -419,13 +359,6 @@ class RelayCore:
                           % (pkt.sender, t.name, pkt.type, pkt.md5, local))
                 self.drop('md5_mismatch', t.name)
                 return True
-        if pkt.latched:
-            h = hashlib.sha256(pkt.payload).digest()
-            with self._lock:
-                if self._delivered_latched.get((pkt.sender, t.name)) == h:
-                    self.drops['latched_repeat'] = self.drops.get('latched_repeat', 0) + 1
-                    return True
-                self._delivered_latched[(pkt.sender, t.name)] = h
         with self._lock:
             st = self.tstats[t.name]
             st.received += 1
@@ -435,6 +368,10 @@ class RelayCore:
         except Exception as e:     # noqa: BLE001 - a failing consumer must not stop the receiver
             self.warn('delivery of %s/%s failed: %s' % (pkt.sender, t.name, e))
             self.drop('deliver_error', t.name)
+            if pkt.latched:        # not acknowledged: the sender re-sends it
+                with self._lock:
+                    if self._delivered_latched.get(key) == h:
+                        self._delivered_latched.pop(key)
         return True
 
     # --- statistics ---------------------------------------------------------------------------
@@ -471,5 +408,6 @@ class RelayCore:
         return {'node': self.cfg.uav_name, 'period': dt, 'topics': out, 'drops': drops,
                 'bandwidth_out': rate(totals[0], ot[0]), 'bandwidth_in': rate(totals[1], ot[1]),
                 'bytes_out': totals[0], 'bytes_in': totals[1], 'peers': peers,
+                'latched_resends': self.latched_resends, 'link_restarts': self.link_restarts,
                 'receive_errors': self.udp.errors + self.server.errors if self.udp else 0}
 

@@ -94,7 +94,8 @@ class UdpEndpoint(_Errors):
 class TcpServer(_Errors):
     """Accepts peers' TCP links; handler(packet_bytes, peer_addr) -> False closes the connection.
     At most max_connections at a time; a connection that sends nothing valid for idle_timeout [s]
-    is closed."""
+    is closed (judged after the data already received is handled: after a stall of this process
+    the frames waiting in the socket are read, not thrown away with the connection)."""
 
     def __init__(self, host, port, handler, max_frame, max_connections=16, idle_timeout=30.0):
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
@@ -141,11 +142,11 @@ class TcpServer(_Errors):
         last_ok = time.monotonic()
         try:
             while not self._stop.is_set():
-                if time.monotonic() - last_ok > self.idle_timeout:
-                    break
                 try:
                     data = conn.recv(65536)
                 except socket.timeout:
+                    if time.monotonic() - last_ok > self.idle_timeout:
+                        break
                     continue
                 if not data:
                     break
@@ -164,7 +165,7 @@ class TcpServer(_Errors):
                     if not ok:
                         break
                     last_ok = time.monotonic()
-                if not ok:
+                if not ok or time.monotonic() - last_ok > self.idle_timeout:
                     break
         except OSError as e:
             self._err('connection from %s' % (addr,), e)
@@ -227,10 +228,22 @@ class PriorityQueue:
             self._h.clear()
 
 
+def self_connected(sock):
+    """True for a TCP socket connected to itself: connecting to a local port nobody listens on
+    can pick that very port as the source port (TCP simultaneous open), and the link would then
+    'send' everything to itself."""
+    try:
+        return sock.getsockname() == sock.getpeername()
+    except OSError:
+        return False
+
+
 class TcpLink(_Errors):
-    """Outgoing TCP link to one peer: connects (and reconnects with a back-off up to 2 s), sends
-    queued packets as frames; on_connect() runs after every (re)connection (e.g. to queue the
-    latched messages for a late joiner)."""
+    """Outgoing TCP link to one peer: connects (and reconnects with a back-off up to 2 s; a
+    connection to itself counts as a failure), sends queued packets as frames; on_connect() runs
+    after every (re)connection (e.g. to queue the latched messages for a late joiner); restart()
+    drops the current connection and makes a new one (e.g. when the peer reports that what was
+    sent never arrived)."""
 
     def __init__(self, addr, on_connect=None, max_queue=256, connect_timeout=1.0, name='peer'):
         self.addr, self.on_connect, self.name = tuple(addr), on_connect, name
@@ -238,13 +251,20 @@ class TcpLink(_Errors):
         self.connect_timeout = float(connect_timeout)
         self.connected = False
         self.connects = 0
+        self.self_connects = 0
+        self.restarts = 0
         self.errors = 0
         self._stop = threading.Event()
+        self._restart = threading.Event()
         self._t = None
 
     def start(self):
         self._t = _thread(self._loop, 'relay-tcp-tx-%s' % self.name)
         return self
+
+    def restart(self):
+        """Close the current connection (if any) and connect again."""
+        self._restart.set()
 
     def send(self, packet, priority=0):
         """Queue a packet; returns False when it (or a lower-priority one) had to be dropped."""
@@ -256,10 +276,17 @@ class TcpLink(_Errors):
             try:
                 sock = socket.create_connection(self.addr, timeout=self.connect_timeout)
             except OSError:
+                sock = None
+            if sock is not None and self_connected(sock):
+                self.self_connects += 1
+                sock.close()
+                sock = None
+            if sock is None:
                 self._stop.wait(backoff)
                 backoff = min(2.0, backoff * 2.0)
                 continue
             backoff = 0.1
+            self._restart.clear()
             sock.settimeout(2.0)
             self.connected = True
             self.connects += 1
@@ -270,6 +297,9 @@ class TcpLink(_Errors):
                     self._err('on_connect', e)
             try:
                 while not self._stop.is_set():
+                    if self._restart.is_set():
+                        self.restarts += 1
+                        break
                     pkt = self.queue.get(POLL)
                     if pkt is not None:
                         sock.sendall(frame(pkt))
