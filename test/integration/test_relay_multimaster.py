@@ -111,6 +111,7 @@ def probe(argv):
             text = f.read()
         pub_map = rospy.Publisher(ns + '/mapping/arena_map', String, queue_size=1, latch=True)
         pub_map.publish(String(text))
+        emit(ev='map_published')
         pub_first = rospy.Publisher(ns + '/mission/first', String, queue_size=1)
         end = time.monotonic() + 30.0
         while pub_first.get_num_connections() == 0 and time.monotonic() < end:
@@ -296,6 +297,46 @@ def events(proc, ev, **match):
     return [e for e in list(proc.events) if e['ev'] == ev and all(e.get(k) == v for k, v in match.items())]
 
 
+def log_tail(team, uav, role, n=12):
+    try:
+        with open(os.path.join(team.tmp, '%s_%s.log' % (uav, role))) as f:
+            return ''.join(f.readlines()[-n:])
+    except OSError as e:
+        return '(no log: %s)' % e
+
+
+def hop_report(team, what, src, dst, topic, ev, published_ev):
+    """Why `what` did not arrive from src to dst: the hops (src's probe publishes on src's master ->
+    src's relay sends -> dst's relay receives -> dst's probe gets it), each with its evidence from
+    the probes' events and the relays' statistics, the first hop without evidence named."""
+    p_src, p_dst = team.procs[(src, 'probe')], team.procs[(dst, 'probe')]
+    s_src, s_dst = (events(p_src, 'stats') or [None])[-1], (events(p_dst, 'stats') or [None])[-1]
+    hops = [("%s's probe published it on %s's master" % (src, src), bool(events(p_src, published_ev)),
+             'probe events %s' % sorted({e['ev'] for e in p_src.events}))]
+    if s_src is None:
+        hops.append(("%s's relay sent it" % src, None,
+                     "unknown: %s's probe never got a statistics message of its relay (the probe or "
+                     "its subscription stalled)" % src))
+    else:
+        sent = s_src['topics'].get(topic, [0])[0]
+        hops.append(("%s's relay sent it" % src, sent > 0, 'sent %d, link to %s connected: %s, drops %s'
+                     % (sent, dst, s_src['peers'].get(dst), s_src['drops'])))
+    if s_dst is None:
+        hops.append(("%s's relay received it" % dst, None, "unknown: no statistics at %s's probe" % dst))
+    else:
+        got = s_dst['topics'].get(topic, [0, 0])[1]
+        hops.append(("%s's relay received it" % dst, got > 0, 'received %d (heartbeats %s), drops %s'
+                     % (got, s_dst['topics'].get('mission/heartbeat'), s_dst['drops'])))
+    hops.append(("%s's probe got it from %s's relay" % (dst, dst), bool(events(p_dst, ev, src=src)), ''))
+    first = next((name for name, ok, _ in hops if not ok), None)
+    lines = ['%s lost from %s to %s; first hop without evidence: %s' % (what, src, dst, first)]
+    lines += ['  [%s] %s%s' % ({True: 'ok', False: 'NO', None: '??'}[ok], name, ': ' + info if info else '')
+              for name, ok, info in hops]
+    for uav in (src, dst):
+        lines.append("--- %s's relay log (end) ---\n%s" % (uav, log_tail(team, uav, 'relay')))
+    return '\n'.join(lines)
+
+
 def alive_all(proc, peers):
     ts = events(proc, 'team')
     return ts and all(ts[-1]['status'].get(p) == 'alive' for p in peers)
@@ -345,25 +386,33 @@ def test_relay_between_three_masters(mode):
         with open(map_file, 'w') as f:
             yaml.safe_dump(map_from_arena(load_arena(os.path.join(ROOT, 'config', 'arenas', 'default.yaml'))).to_dict(), f)
         map_text = open(map_file).read()
-        # uav2's consumer waits (subscribed) before uav1 starts and publishes at once
+        # uav2's consumer waits (subscribed, its relay's statistics arriving) before uav1 starts
+        # and publishes at once
         p2 = team.start_uav('uav2')
-        wait_for(lambda: events(p2, 'ready'), 20, 'the probe of uav2')
+        wait_for(lambda: events(p2, 'ready') and events(p2, 'stats'), 30, 'the probe and relay of uav2')
         p1 = team.start_uav('uav1', publish=map_file)
+        # the delivery deadline runs from the publication: a probe that is slow to start (machine
+        # under load) is reported as such, not as a lost map
+        wait_for(lambda: events(p1, 'map_published'), 60, "uav1's probe to start and publish the map")
         try:
             got = wait_for(lambda: events(p2, 'map', src='uav1'), 30, 'the map at uav2')
         except AssertionError:
-            raise AssertionError('map lost; stats uav1 %s, uav2 %s' % (
-                (events(p1, 'stats') or [None])[-1], (events(p2, 'stats') or [None])[-1]))
+            raise AssertionError(hop_report(team, 'map', 'uav1', 'uav2', 'mapping/arena_map', 'map',
+                                            'map_published'))
         assert got[0]['size'] == len(map_text) and got[0]['data'] == map_text[:40]
         try:
             wait_for(lambda: events(p2, 'first', src='uav1', data='FIRST'), 15, 'the first message at uav2')
         except AssertionError:
-            raise AssertionError('first message lost; stats uav1 %s, uav2 %s, uav1 published %s' % (
-                (events(p1, 'stats') or [None])[-1], (events(p2, 'stats') or [None])[-1], events(p1, 'published')))
+            raise AssertionError(hop_report(team, 'first message', 'uav1', 'uav2', 'mission/first',
+                                            'first', 'published'))
         assert events(p1, 'published')
         # uav3 joins late: the latched map is re-sent to it
         p3 = team.start_uav('uav3')
-        got3 = wait_for(lambda: events(p3, 'map', src='uav1'), 30, 'the map at the late joiner uav3')
+        try:
+            got3 = wait_for(lambda: events(p3, 'map', src='uav1'), 30, 'the map at the late joiner uav3')
+        except AssertionError:
+            raise AssertionError(hop_report(team, 'map (late joiner)', 'uav1', 'uav3', 'mapping/arena_map',
+                                            'map', 'map_published'))
         assert got3[0]['size'] == len(map_text)
         for p, me in ((p1, 'uav1'), (p2, 'uav2'), (p3, 'uav3')):
             wait_for(lambda p=p, me=me: alive_all(p, [u for u in UAVS if u != me]), 20, '%s sees the team' % me)
