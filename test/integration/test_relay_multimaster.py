@@ -298,6 +298,9 @@ def events(proc, ev, **match):
 
 
 def log_tail(team, uav, role, n=12):
+    proc = team.procs.get((uav, role))
+    if proc is not None and not proc.log.closed:
+        proc.log.flush()              # (the reader thread writes the node's stdout lines into it)
     try:
         with open(os.path.join(team.tmp, '%s_%s.log' % (uav, role))) as f:
             return ''.join(f.readlines()[-n:])

@@ -316,6 +316,9 @@ class RelayCore:
             pkt = self.codec.decode(data, self.wall(), stream)
         except DecodeError as e:
             self.drop(e.reason)
+            if e.reason == 'stale':       # authentic but too old (unsynchronised clocks or a stall)
+                self.warn('%s packet older than max_age %.1f s dropped: clocks not synchronised or a '
+                          'relay stalled (%s)' % ('TCP' if stream else 'UDP', self.cfg.max_age, e))
             return e.reason not in ('mac', 'magic', 'version', 'short', 'oversize')
         if pkt.sender == self.cfg.uav_name:
             self.drop('echo')
