@@ -34,31 +34,14 @@ import xmlrpc.client
 import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
+sys.path.insert(0, os.path.join(ROOT, 'test', 'python'))        # also when run as the probe helper
+from test_relay_core import free_ports  # noqa: E402  (ports below the ephemeral range)
 UAVS = ('uav1', 'uav2', 'uav3')
 LOSS, DELAY, KILL_LIMIT = 0.3, 0.2, 3.0
 TOPICS = [{'name': 'mission/heartbeat', 'type': 'wall_building/Heartbeat', 'priority': 10},
           {'name': 'mapping/arena_map', 'type': 'std_msgs/String', 'latched': True,
            'compress': True, 'priority': 8},
           {'name': 'mission/first', 'type': 'std_msgs/String', 'transport': 'tcp'}]
-
-
-def free_ports(n):
-    """n ports free for UDP and TCP on 127.0.0.1."""
-    out, socks = [], []
-    while len(out) < n:
-        t = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-        t.bind(('127.0.0.1', 0))
-        u = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        try:
-            u.bind(('127.0.0.1', t.getsockname()[1]))
-        except OSError:
-            t.close()
-            continue
-        socks += [t, u]
-        out.append(t.getsockname()[1])
-    for s in socks:
-        s.close()
-    return out
 
 
 # --- helper process on one master -----------------------------------------------------------

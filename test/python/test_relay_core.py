@@ -1,5 +1,6 @@
 """Relay core over loopback without ROS: delivery, latched re-send to late joiners, no echo, type and
 md5 checks, rate limit, UDP -> TCP for large packets, fault injector, priorities."""
+import random
 import socket
 import threading
 import time
@@ -17,23 +18,46 @@ TOPICS = [{'name': 'hb', 'type': 'std_msgs/String', 'priority': 5},
           {'name': 'beat', 'type': 'wall_building/Heartbeat'}]
 
 
+def _port_range():
+    """[lo, hi) of the ports tests give to relays: below the kernel's ephemeral range, so that no
+    process of a test (a ROS node's servers bind port 0) can be handed one before the relay binds
+    it, and above the block simulation.launch draws from (20000-28700)."""
+    try:
+        with open('/proc/sys/net/ipv4/ip_local_port_range') as f:
+            ephemeral = int(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        ephemeral = 32768
+    return 28700, min(ephemeral, 32768)
+
+
 def free_ports(n):
-    """n ports free for both UDP and TCP on 127.0.0.1."""
+    """n ports free for both UDP and TCP on 127.0.0.1 (random in _port_range)."""
+    lo, hi = _port_range()
+    rng = random.Random()          # OS-seeded: concurrent test runs pick different ports
     out, socks = [], []
-    while len(out) < n:
+    for _ in range(2000):
+        if len(out) == n:
+            break
+        port = rng.randrange(lo, hi) if hi - lo > 100 else 0
         t = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-        t.bind(('127.0.0.1', 0))
-        port = t.getsockname()[1]
         u = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
-            u.bind(('127.0.0.1', port))
+            t.bind(('127.0.0.1', port))
+            u.bind(('127.0.0.1', t.getsockname()[1]))
         except OSError:
             t.close()
+            u.close()
+            continue
+        if t.getsockname()[1] in out:
+            t.close()
+            u.close()
             continue
         socks += [t, u]
-        out.append(port)
+        out.append(t.getsockname()[1])
     for s in socks:
         s.close()
+    if len(out) < n:
+        raise RuntimeError('no %d free ports in [%d, %d)' % (n, lo, hi))
     return out
 
 
