@@ -14,6 +14,10 @@ Checked:
 * forged (wrong key), tampered (flipped bit) and replayed datagrams sent to uav2's relay are
   dropped and counted on its statistics topic; nothing of them is published;
 * single master: no node of one UAV subscribes to a topic of another UAV's namespace.
+A message that does not arrive is reported hop by hop (``hop_report``: uav1's probe published it,
+uav1's relay sent it, the receiving relay received it, its probe got it), with both relays'
+statistics and the end of their logs.  Relay and master ports are drawn below the kernel's
+ephemeral port range (``free_ports``), where no ROS node of the test can be handed one.
 
 Run: ``scripts/ros_env.sh python3 -m pytest test/integration -q`` (about 30 s).  The file is
 also its own helper: ``... test_relay_multimaster.py probe --uav uav2 --peers uav1,uav3``.
