@@ -292,7 +292,6 @@ class RelayCore:
             with self._lock:
                 body = latched_table({n: self._delivered_latched.get((p.name, n)) for n in latched}) \
                     if latched else b''
-
             self.fault.apply(self.udp.send, self._hello_packet(body), p.addr)
             link = self.links.get(p.name)
             if link is not None and link.connected:
