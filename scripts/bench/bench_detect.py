@@ -17,9 +17,10 @@ Usage: bench_detect.py [--quick] [--only PREFIX] [--list-fp] [--arena-seed N]
   --arena-seed N the same views over a generated arena (wall_building.arena.generate_arena(N))
                  instead of config/arenas/default.yaml: a check on layouts the figures were not
                  measured on (figures not recorded)
-  --list-fp      print every scanning false positive (with the nearest arena object: UGV pillar
-                 top / lower brick, UAV stack brick, wall, take-off rectangle) and missed brick,
+  --list-fp      print every scanning false positive (with the brick on its camera ray: UGV pillar
+                 top / lower brick, UAV stack brick; the nearest wall and take-off rectangle) and missed brick,
                  and a count of the false positives by nearest object (diagnosis)
+  BENCH_STDERR=1 (environment): print vision_bench's standard error per view (diagnosis)
 """
 import argparse
 import math
