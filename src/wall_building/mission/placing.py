@@ -239,7 +239,6 @@ class DescendPlace(_PlaceState):
                 if not blind:
                     # the rest is flown on the last spot: quickly, the GPS frame moves ~0.06 m/s
                     blind = True
-                    ctx.place['blind_t'] = now
                     port.set_constraints(ctx.p.grasp.transfer_constraints)
                     ctx.goto(goal, h)
             if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
