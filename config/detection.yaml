@@ -77,5 +77,11 @@ place:
                              #     trial's place detections 1.2-1.5 m above the wall jittered +-0.2 rad with 0.35
   min_bin_px: 2              # [px] central pixels a 0.05 m bin needs to be seen free/occupied (measured: 4-12
                              #     px per bin at 1.6 m, docs/detectors.md)
+  memory: 4.0                # [s] a stretch of the channel unseen now (the leg's and the carried brick's
+                             #     shadow lie right under the UAV, over the spot) takes the state an earlier
+                             #     frame of the request saw there, at most this old; an unseen stretch never
+                             #     counts as free otherwise (ROS trial seed 31: a leg hid a placed brick and the
+                             #     spot went onto it).  Chosen: the ~2 s descent from the alignment height
+                             #     with margin; the GPS frame moves ~0.1 m in 4 s (control.yaml drift)
   min_brick_bins: 3          # [bins] occupied 0.05 m bins in a row that make a brick: half the shortest (0.3 m)
                              #     brick; shorter runs are the 8 x 8 minimum of the stereo noise (measured)

@@ -140,7 +140,13 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # (arena constants; the sim's bounce model), but the goal is the last spot
                              # seen above spot_min_height and the GPS frame moves ~0.06 m/s: a tighter
                              # GPS-frame tolerance only makes the UAV wait while it drifts; chosen
-  release_settle_timeout: 0.5  # [s] not within release_tolerance after this: released anyway; chosen
+  release_settle_timeout: 0.5  # [s] not within release_tolerance after this: released anyway (or aligned
+                             # again, max_realigns); chosen: waiting longer does not help, the spot is
+                             # flown blind and the GPS frame moves on (plant seed 13: 1.5 s -> 0.076 m
+                             # across, bounced; 0.5 s -> 0.039 m, stayed)
+  max_realigns: 1            # [-] more than 2 x release_lateral_tolerance across the channel at the
+                             # settle timeout (the brick would bounce off): climb back and align again
+                             # this many times per placing, then release anyway; chosen
                              # short: the goal is the last spot seen above spot_min_height, and the
                              # GPS frame moves ~0.06 m/s (docs/mission.md "The release check"), so
                              # waiting longer for a GPS-frame precision only adds drift
@@ -160,6 +166,11 @@ place:                       # S12, Fig. 19, Sec. 7.2
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
                              # where it was let go along the channel (L/2 ahead after a good
                              # placement, L/2 behind after a bounce: the middle); chosen
+  check_dead_zone: 0.08      # [m] a median vote within this of stay_margin is "unconfirmed" (taken as
+                             # placed): the GPS frame moves between the release and the check's frames
+                             # ~4 s later (control.yaml drift: 0.13 m std per axis in 4 s, measured with
+                             # the EstimatorBank); ROS trial seed 31 (one UAV): a brick that stayed was
+                             # judged bounced at -0.05 m, the GPS frame had moved 0.2 m
   # The release check's viewpoint and height (placing.check_viewpoint / check_height,
   # docs/mission.md "The release check"): check_back behind the brick's near end along the
   # channel, at the alignment height or, for a longer brick, high enough that the depth camera's

@@ -94,7 +94,12 @@ def views(arena, quick):
             dx, dy = (0.15 * math.cos(i), 0.15 * math.sin(i))   # not exactly centred
             out.append(('grasp%.1f_%d' % (alt, i), 'grasp', TYPE[b.colour], 1, 0, 2 * rep + 1, [],
                         uav(b.center[0] + dx, b.center[1] + dy, alt, b.heading + 0.05 * (i - 3)), None))
-    # Placing: camera ~1.3 m above the channel floor, its left end in view, a RED brick carried.
+    # Placing as the mission flies it (docs/mission.md, mission.yaml place.align_above_layer): the
+    # body 1.5 m above the layer surface, facing the channel's end (+u), over the slot it places
+    # and 0.15 / 0.3 m before it, a RED brick carried under the body (place.carried_drop: bottom
+    # 0.526 m below the body), the channel empty or with two bricks in layer 1.  Static views: the
+    # leg and the carried brick hide the channel right under the body, which the detector's memory
+    # of earlier frames (a flight) would fill; here such a spot is rightly not complete.
     for c in arena.channels[:3]:
         for filled in (0, 2):
             carried = 'RED'
@@ -107,12 +112,12 @@ def views(arena, quick):
                                        (K.BRICK_TYPES[sl.colour].length, 0.2, 0.2)))
                 s = sl.along + 0.5 * sl.length + 0.05
             gt = c.start + (s + 0.5 * L) * c.direction
-            xy = c.start + 1.0 * c.direction
-            yaw = c.heading - off
-            z = c.floor_z + 1.6
-            extra.append(body_line(carried, 'carried', (xy[0], xy[1], z - 0.32 - 0.1), yaw, (L, 0.2, 0.2)))
-            out.append(('place%d_%d' % (c.index, filled), 'place', 0, 1, TYPE[carried], 6 * rep - 2, extra,
-                        uav(xy[0], xy[1], z, yaw), (gt, c.heading)))
+            z = c.floor_z + 1.5
+            for k, d in enumerate((-0.9, -0.75, -0.6, -0.45, -0.3, -0.15, 0.0)):
+                xy = gt + d * c.direction
+                brick = body_line(carried, 'carried', (xy[0], xy[1], z - 0.526 + 0.1), c.heading, (L, 0.2, 0.2))
+                out.append(('place%d_%d_%d' % (c.index, filled, k), 'place', 0, 1, TYPE[carried], 2 * rep,
+                            extra + [brick], uav(xy[0], xy[1], z, c.heading), (gt, c.heading)))
     return out
 
 
@@ -331,31 +336,43 @@ def main():
     rows.append(('walls 4.5 m: fully visible channels found', '%d/%d' % (wfound, wtotal), 'all'))
     rows.append(('walls 4.5 m: max centre error', '%.3f m' % (max(ce) if ce else float('nan')), '<= 0.3 m'))
     rows.append(('walls 4.5 m: max heading error', '%.3f rad' % (max(hw) if hw else float('nan')), '<= 0.05 rad'))
-    # place spot along the channel
-    pe, nspot, ntot = [], 0, 0
+    # place spot along the channel: the mission uses only complete spots (their left neighbour in
+    # view); a complete spot more than half a RED brick off would put the brick on a wrong slot
+    pe, nspot, ncomp, ntot, wrong = [], 0, 0, 0, 0
+    split = {'_0_': [], '_2_': []}
     for (label, r), p in places.items():
         ntot += 1
         gt, heading = info[label][8]
         if p[1] < 0.5:
             continue
         nspot += 1
+        if p[9] < 0.5:
+            continue
+        ncomp += 1
         u = np.array([math.cos(heading), math.sin(heading)])
         pe.append(abs(float(np.dot(np.array([p[3], p[4]]) - gt, u))))
+        wrong += pe[-1] > 0.15
+        for key, e in split.items():
+            if key in label:
+                e.append(pe[-1])
         if args.list_fp and pe[-1] > 0.05:
             print('place %s %d: spot (%.2f, %.2f) heading %.2f, truth (%.2f, %.2f) %.2f: %.3f m along' % (
                 label, r, p[3], p[4], p[8], gt[0], gt[1], heading, pe[-1]))
-    rows.append(('place: spot found', '%d/%d frames' % (nspot, ntot), ''))
-    rows.append(('place: median spot error along the channel', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
-    # split: empty channel / two bricks in layer 1 (their end hidden by the carried brick in these
-    # static views: the detector then starts the spot where the free layer is seen, never on a brick)
-    for name, suffix in (('empty channel', '_0'), ('2 bricks in layer 1', '_2')):
-        e = []
-        for (label, r), p in places.items():
-            if label.endswith(suffix) and p[1] >= 0.5:
-                gt, heading = info[label][8]
-                e.append(abs(math.cos(heading) * (p[3] - gt[0]) + math.sin(heading) * (p[4] - gt[1])))
-        rows.append(('place: median spot error, %s' % name, '%.3f m (%d frames)' % (
+    if args.list_fp:     # per view: frames, spots, complete, median error of the complete ones
+        for label in sorted({lb for lb, _ in places}):
+            ps = [p for (lb, _), p in places.items() if lb == label]
+            gt, heading = info[label][8]
+            u = np.array([math.cos(heading), math.sin(heading)])
+            ce = sorted(abs(float(np.dot(np.array([p[3], p[4]]) - gt, u))) for p in ps if p[1] > 0.5 and p[9] > 0.5)
+            print('place view %-12s %2d frames, %2d spots, %2d complete, median error %s' % (
+                label, len(ps), sum(p[1] > 0.5 for p in ps), len(ce), '%.3f m' % ce[len(ce) // 2] if ce else '-'))
+    rows.append(('place: spot found / complete', '%d / %d of %d frames' % (nspot, ncomp, ntot), ''))
+    rows.append(('place: median complete spot error along', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
+    for name, key in (('empty channel', '_0_'), ('2 bricks in layer 1', '_2_')):
+        e = split[key]
+        rows.append(('place: median complete spot error, %s' % name, '%.3f m (%d frames)' % (
             statistics.median(e) if e else float('nan'), len(e)), '<= 0.05 m'))
+    rows.append(('place: complete spots > 0.15 m off (wrong slot)', '%d' % wrong, '0'))
     # heading: along the mapped channel direction (the request's), never reversed
     he = [abs(math.remainder(p[8] - info[label][8][1], 2 * math.pi)) for (label, r), p in places.items() if p[0] > 0.5]
     rows.append(('place: max heading error (from the start end)', '%.3f rad (%d frames)' % (max(he) if he else float('nan'), len(he)), 'never reversed'))

@@ -76,7 +76,9 @@ DepthResult Pipeline::processDepth(const cv::Mat& depth, const Eigen::Isometry3d
       last_depth_t_ = t;
       break;
     case Mode::PLACE:
+      place_ctx_.t = t;
       r.place = detectPlace(geo_, frame_, p_.place, mode_.layer, brickLength(mode_.carried), bin_out, &place_ctx_);
+      rememberSeen(place_ctx_.seen, r.place.observed, t, p_.place.memory, p_.place.bin);
       r.place_valid = r.place.spot;
       if (r.place.wall)
       {

@@ -44,6 +44,28 @@ void PlaceMask::apply(cv::Mat& reduced, double tolerance) const
   }
 }
 
+void rememberSeen(std::vector<SeenBin>& seen, const std::vector<SeenBin>& observed, double t, double max_age,
+                  double bin)
+{
+  std::vector<SeenBin> kept;
+  kept.reserve(seen.size() + observed.size());
+  for (const SeenBin& e : seen)
+  {
+    if (!(e.t >= t - max_age) || e.t > t)
+      continue;
+    bool replaced = false;
+    for (const SeenBin& o : observed)
+      replaced = replaced || (o.xy - e.xy).norm() < 0.5 * bin;
+    if (!replaced)
+      kept.push_back(e);
+  }
+  kept.insert(kept.end(), observed.begin(), observed.end());
+  constexpr size_t kMax = 1000;  // ~50 m of channel at 0.05 m bins: never reached in one request
+  if (kept.size() > kMax)
+    kept.erase(kept.begin(), kept.begin() + (kept.size() - kMax));
+  seen.swap(kept);
+}
+
 namespace
 {
 /// Per along-channel bin: what the strip's pixels say.
@@ -84,7 +106,17 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   cv::Mat bin = f.z > thr;  // NaN compares false
   cv::morphologyEx(bin, bin, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.close_px, p.close_px)));
   cv::erode(bin, bin, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px, p.erode_px)));
-  bin &= (f.z == f.z);  // the closing must not invent wall where the depth is invalid or masked
+  // Invalid or masked depth (NaN).  Not `f.z != f.z`: OpenCV compares a matrix with itself as
+  // all equal, NaN included (the unseen stretches were never found).
+  cv::Mat nan_mask(H, W, CV_8UC1);
+  for (int y = 0; y < H; ++y)
+  {
+    const float* z = f.z.ptr<float>(y);
+    uint8_t* m = nan_mask.ptr<uint8_t>(y);
+    for (int x = 0; x < W; ++x)
+      m[x] = std::isnan(z[x]) ? 255 : 0;
+  }
+  bin &= ~nan_mask;  // the closing must not invent wall where the depth is invalid or masked
   if (binary)
     bin.copyTo(*binary);
   // The surface levels from the wall itself: the ground estimate carries the bias of the 8 x 8
@@ -110,7 +142,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   std::vector<int> wall_level;
   std::vector<uint8_t> wall_edge;
   // Unseen: invalid or masked depth, grown by what the erosion removed next to it (+1 px).
-  cv::Mat unseen = f.z != f.z;
+  cv::Mat unseen = nan_mask.clone();
   cv::dilate(unseen, unseen, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px + 2, p.erode_px + 2)));
   // The image border counts as unseen as deep as the morphology reaches (the erosion removes the
   // wall's outermost pixels there: a wall cut by the border must still touch "unseen").
@@ -334,10 +366,12 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   bool pending = false;  // a brick was seen and its end is not confirmed yet
   bool anchored = res.left_end_visible;  // the free stretch's left border is seen in this frame
   Occ prev = Occ::FREE;
+  bool end_remembered = false;  // the last occupied bin is remembered, not seen now
+  int unseen_bins = 0;  // unknown bins in a row since the free stretch's last free bin
   // Each bin of the run: free (median level = the layer's base), occupied (on the layer or above)
   // or unknown (too few pixels seen).  Shorter runs of occupied bins than min_brick_bins are noise
   // (the 8 x 8 minimum of the stereo error lifts a few pixels): a brick is >= 0.3 m long.
-  std::vector<Occ> occ(nb, Occ::UNKNOWN);
+  std::vector<Occ> occ(nb, Occ::UNKNOWN), remembered(nb, Occ::UNKNOWN);
   for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
   {
     Bin& bn = bins[b];
@@ -357,6 +391,35 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
         occ[k] = Occ::UNKNOWN;
     b = std::max(e, b + 1);
   }
+  // What this frame saw (for the memory), then the stretches unseen now from the memory: the leg
+  // and the carried brick hide the channel right under the UAV, where an earlier frame saw it.
+  const Eigen::Vector2d lateral_axis = offset * n;
+  for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
+    if (occ[b] != Occ::UNKNOWN)
+    {
+      SeenBin e;
+      e.xy = lateral_axis + (s_lo + (b + 0.5) * p.bin) * u;
+      e.occupied = occ[b] == Occ::OCCUPIED;
+      e.t = ctx ? ctx->t : 0.0;
+      res.observed.push_back(e);
+    }
+  if (ctx)
+  {
+    std::vector<double> when(nb, -INFINITY);
+    for (const SeenBin& e : ctx->seen)
+    {
+      if (!(e.t >= ctx->t - p.memory) || std::abs(n.dot(e.xy) - offset) > 0.1)
+        continue;
+      const int b = binOf(u.dot(e.xy));
+      if (b < std::max(0, binOf(s0)) || b > best_last || occ[b] != Occ::UNKNOWN || e.t <= when[b])
+        continue;
+      when[b] = e.t;
+      remembered[b] = e.occupied ? Occ::OCCUPIED : Occ::FREE;
+    }
+    for (int b = 0; b < nb; ++b)
+      if (occ[b] == Occ::UNKNOWN)
+        occ[b] = remembered[b];
+  }
   for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
   {
     const Bin& bn = bins[b];
@@ -364,32 +427,52 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     const double b_lo = s_lo + b * p.bin, b_hi = b_lo + p.bin;
     if (o == Occ::OCCUPIED)
     {
-      start = std::max(start, std::min(b_hi, bn.high_s));
+      // (a remembered bin has no pixels now: the brick reaches its end)
+      const bool from_memory = remembered[b] == Occ::OCCUPIED;
+      start = std::max(start, from_memory ? b_hi : std::min(b_hi, bn.high_s));
       pending = true;
       anchored = false;
+      end_remembered = from_memory;
     }
     else if (o == Occ::FREE && pending)
     {
-      if (prev == Occ::UNKNOWN)
+      // The floor right behind the bricks' far end (seen from the camera) lies in their own
+      // shadow: an unseen stretch no longer than that still shows where the row ends (the top's
+      // edge); no brick can hide there (its top would be seen).
+      const double s_cam = u.dot(f.world_T_cam.translation().head<2>());
+      const double above_top = f.world_T_cam.translation().z() - (base_z + p.layer_height);
+      const double shadow = p.layer_height * std::max(0.0, start - s_cam) / std::max(0.1, above_top);
+      if (prev == Occ::UNKNOWN && b_lo - start > shadow + p.bin)
       {
         // The end of the bricks was not seen in this frame: where an earlier frame of this
         // request saw it, if that lies in the unseen stretch; else where the free layer shows.
         const double s_re = ctx && ctx->has_row_end ? u.dot(ctx->row_end) : -INFINITY;
         start = s_re >= start - p.bin && s_re <= b_lo + p.bin ? std::max(start, s_re) : std::max(start, b_lo);
       }
-      else
+      else if (!end_remembered && remembered[b] != Occ::FREE)
       {
         res.row_end_seen = true;
         res.row_end = lateral + start * u;
         anchored = true;
       }
+      // (else the row's end is where earlier frames saw it: a spot, not complete)
       pending = false;
     }
+    else if (o == Occ::UNKNOWN && !pending && ++unseen_bins >= p.min_brick_bins)
+    {
+      // A stretch not seen long enough to hide a brick (e.g. under the carried brick) is never
+      // part of the free stretch: it restarts after it, its left border unseen.  Shorter gaps
+      // (stereo holes) do not end it, but a spot never ends in the unseen.
+      start = std::max(start, b_hi);
+      anchored = false;
+    }
+    if (o != Occ::UNKNOWN)
+      unseen_bins = 0;
     if (o != Occ::UNKNOWN)
       prev = o;
     else if (pending)
       prev = Occ::UNKNOWN;
-    if (!pending && b_hi - start >= length + p.end_gap)
+    if (!pending && o == Occ::FREE && b_hi - start >= length + p.end_gap)
     {
       res.spot = true;
       break;

@@ -171,6 +171,151 @@ TEST(PlacePipeline, NoSpotInAStretchNotSeen)
   }
 }
 
+// The ROS trial (seed 31, one UAV, t = 219 s): two RED bricks lie 0.17-0.47 m and 0.52-0.82 m
+// along the channel, the UAV descends over 0.36 m carrying a RED brick (the camera 0.23 m forward
+// and right of the body, the 58 deg axis along the channel, tilted 7 deg).  A leg crossing the view
+// hid the first brick while the channel's start and the free floor before the brick were seen: the
+// old detector let the unseen bins extend that floor into a "complete" spot at 0.2 m, on the hidden
+// brick (the mission released there: it bounced).  Every complete spot must be the slot after the
+// second brick, with or without the leg.
+TEST(PlacePipeline, CompleteSpotsOnlyAfterTheBricksDuringTheDescent)
+{
+  const double h = 0.0, surface = 1.7, slot = 0.821 + 0.05 + 0.15;
+  const Eigen::Vector2d start(0.0, 0.0), body_xy(0.36, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  int complete = 0, views = 0;
+  struct Case
+  {
+    double tilt, above, leg;  // [rad], body above the layer [m], leg length along the channel [m]
+  };
+  std::vector<Case> cases;
+  for (double tilt : { -0.124, 0.124 })
+    for (double above : { 1.5, 1.35, 1.2 })
+      cases.push_back({ tilt, above, 0.0 });
+  for (double leg : { 0.06, 0.074, 0.09 })
+    cases.push_back({ 0.124, 1.5, leg });
+  for (const Case& c : cases)
+  {
+    const double zb = surface + c.above;
+    rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    pipe.setMode(placeRequest(true, h));
+    cv::Mat mm(480, 848, CV_16UC1);
+    bool any = false;
+    for (int i = 0; i < 7; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { body_xy.x(), body_xy.y(), zb - 0.426 }, h));
+      if (c.leg > 0)  // across the channel, 0.3 m below the camera: its shadow covers 0.15-0.5 m
+        bodies.push_back(body(uint8_t(rd::BodyType::UGV_WALL), "leg", { 0.534, 0.0, zb - 0.38 }, { c.leg, 0.8, 0.02 }, h));
+      Eigen::Isometry3d T = downCamera(Eigen::Vector3d(body_xy.x() + cam.x(), body_xy.y() + cam.y(), zb - 0.08), h + M_PI / 2);
+      T.linear() = T.linear() * Eigen::AngleAxisd(c.tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5 || !p.spot || !p.complete)
+        continue;
+      any = true;
+      EXPECT_NEAR(p.position.x(), slot, 0.05) << "tilt " << c.tilt << " body " << c.above << " m, leg " << c.leg;
+    }
+    if (c.leg == 0)
+    {
+      ++views;
+      complete += any;
+    }
+  }
+  EXPECT_GE(complete, views / 2);
+}
+
+// Over the slot the leg's shadow hides it (the camera 0.23 m ahead of the body, the leg 0.3 m below
+// it): from there alone the free stretch is not seen, so no complete spot.  A flight from over the
+// first brick to over the slot (one request) saw it free: the memory (place.memory) fills the hidden
+// bins and the spot there is complete.
+TEST(PlacePipeline, StretchHiddenUnderTheLegTakenFromEarlierFrames)
+{
+  const double h = 0.0, zb = 1.7 + 1.5, slot = 0.821 + 0.05 + 0.15;
+  const Eigen::Vector2d start(0.0, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  const auto flight = [&](const std::vector<double>& bodies_at) {
+    rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    pipe.setMode(placeRequest(true, h));
+    cv::Mat mm(480, 848, CV_16UC1);
+    std::vector<vn::PlaceResult> out;
+    for (size_t i = 0; i < bodies_at.size(); ++i)
+    {
+      const double x = bodies_at[i];
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { x, 0.0, zb - 0.426 }, h));
+      bodies.push_back(body(uint8_t(rd::BodyType::UGV_WALL), "leg", { x + 0.187, 0.0, zb - 0.38 }, { 0.053, 0.8, 0.02 }, h));
+      Eigen::Isometry3d T = downCamera(Eigen::Vector3d(x + cam.x(), cam.y(), zb - 0.08), h + M_PI / 2);
+      T.linear() = T.linear() * Eigen::AngleAxisd(0.124, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      out.push_back(pipe.processDepth(mm, T, 0.2 * double(i)).place);
+    }
+    return out;
+  };
+  const std::vector<vn::PlaceResult> alone = flight(std::vector<double>(7, 1.0));
+  for (size_t i = 5; i < alone.size(); ++i)
+  {
+    EXPECT_FALSE(alone[i].spot && alone[i].complete && std::abs(alone[i].position.x() - slot) > 0.05)
+        << "frame " << i << " x " << alone[i].position.x();
+  }
+  EXPECT_FALSE(alone.back().spot && alone.back().complete);
+  const std::vector<vn::PlaceResult> flown = flight({ 0.36, 0.36, 0.36, 0.36, 0.36, 0.5, 0.65, 0.8, 1.0, 1.0 });
+  for (size_t i = 8; i < flown.size(); ++i)
+  {
+    ASSERT_TRUE(flown[i].spot) << "frame " << i;
+    EXPECT_TRUE(flown[i].complete) << "frame " << i;
+    EXPECT_NEAR(flown[i].position.x(), slot, 0.05) << "frame " << i;
+  }
+}
+
+// The channel's start end hidden under the carried brick (masked: NaN depth): the wall seen begins
+// at the mask's edge, which is not the start.  The old detector compared the depth image with itself
+// to find the invalid pixels (OpenCV takes a matrix as equal to itself, NaN included): nothing was
+// ever unseen, so the mask's edge was the "visible" start (the bench's mission views: spots 0.2 m
+// late, the ROS trial's first bricks 0.12 m late).
+TEST(PlacePipeline, StartUnderTheMaskIsNotVisible)
+{
+  const double h = 0.0;
+  const Eigen::Vector2d start(0.0, 0.0);
+  std::vector<rd::Body> bodies = { block("this", start, h) };
+  // 0.4 m below the camera over the start: its shadow on the channel covers -0.4 .. +0.4 m
+  bodies.push_back(body(uint8_t(rd::BodyType::UGV_WALL), "carried", { 0.0, 0.0, 2.9 }, { 0.2, 0.8, 0.05 }, h));
+  const rd::Scene s = rd::buildScene(bodies, "", rd::SceneConfig());
+  const PlaceRun r = place(s, Eigen::Vector2d(0.0, 0.0), std::vector<double>(7, h), true, h);
+  for (size_t i = 5; i < r.results.size(); ++i)
+  {
+    const vn::PlaceResult& p = r.results[i];
+    ASSERT_TRUE(p.wall) << "frame " << i;
+    EXPECT_FALSE(p.left_end_visible) << "frame " << i << " start at " << p.left_end.x();
+    EXPECT_FALSE(p.spot && p.complete) << "frame " << i;
+  }
+}
+
+// Straight down over the first brick: the floor right behind the second brick's far end lies in its
+// shadow (0.07 m).  The old detector took that as the row's end not seen: the spot after it was
+// incomplete and 0.07 m late.  The top's edge shows where the row ends.
+TEST(PlacePipeline, RowEndSeenBesideTheBricksOwnShadow)
+{
+  const double h = 0.0;
+  const Eigen::Vector2d start(0.0, 0.0);
+  const rd::Scene s = rd::buildScene({ block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) },
+                                     "", rd::SceneConfig());
+  const PlaceRun r = place(s, Eigen::Vector2d(0.36, 0.0), std::vector<double>(2, h), true, h);
+  for (const vn::PlaceResult& p : r.results)
+  {
+    ASSERT_TRUE(p.spot);
+    EXPECT_TRUE(p.complete);
+    EXPECT_TRUE(p.row_end_seen);
+    EXPECT_NEAR(p.position.x(), 0.821 + 0.05 + 0.15, 0.03);
+  }
+}
+
 // The stereo error of the D435 (seeded): the start end of an empty channel found within 0.05 m in
 // most frames (the old detector: a ~0.1 m shift from noise bins taken as bricks).
 TEST(PlacePipeline, SpotUnderStereoNoise)

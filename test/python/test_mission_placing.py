@@ -232,3 +232,14 @@ def test_the_spot_gap_of_the_check_is_the_detectors():
         det = yaml.safe_load(f)
     place = det['place']
     assert load_mission_params().place.spot_gap == place['end_gap']
+
+
+def test_the_check_verdict_leaves_the_middle_unconfirmed():
+    # ROS trial seed 31 (one UAV): the brick stayed, but the GPS frame moved 0.2 m between the
+    # release and the check: the votes said -0.04 .. -0.08 m, the old verdict (median > 0) "bounced".
+    from wall_building.mission.placing import check_verdict
+    assert check_verdict([-0.04, -0.08, -0.05, -0.08, -0.05], 0.0, 0.08) == 'unconfirmed'
+    assert check_verdict([0.24, 0.23, 0.25, 0.25, 0.3], 0.0, 0.08) == 'placed'
+    assert check_verdict([-0.24, -0.27, -0.22, -0.27, -0.23], 0.0, 0.08) == 'bounced'
+    assert check_verdict([], 0.0, 0.08) == 'unconfirmed'
+    assert check_verdict([-0.1, 0.09, 0.2], 0.0, 0.08) == 'placed'   # the median decides

@@ -51,6 +51,16 @@ struct PlaceParams
   int mask_frames = 5;        ///< frames accumulated into the mask
   double mask_tolerance = 0.1;  ///< [m] a masked pixel is dropped while its depth is within this beyond
                                 ///< the attached object's (it still sees the brick or leg)
+  double memory = 4.0;  ///< [s] a stretch unseen now (under a leg, the carried brick) takes the state an
+                        ///< earlier frame of the request saw there, at most this old
+};
+
+/// One along-channel bin a frame saw free or occupied (the detector's memory of the request).
+struct SeenBin
+{
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();  ///< [m] world: the bin's centre on the channel axis
+  bool occupied = false;
+  double t = 0;  ///< [s] the frame's time
 };
 
 struct PlaceResult
@@ -67,6 +77,7 @@ struct PlaceResult
   double heading = 0;             ///< [rad] channel axis pointing away from its start end (see above)
   bool row_end_seen = false;      ///< the end of the bricks before the spot was seen in this frame
   Eigen::Vector2d row_end = Eigen::Vector2d::Zero();  ///< [m] world: that end (on the channel axis)
+  std::vector<SeenBin> observed;  ///< the bins this frame saw free or occupied (for the memory)
 };
 
 /// What the detector knows besides the image: the mapped channel direction, the last frame's axis.
@@ -78,7 +89,14 @@ struct PlaceContext
   double previous = 0;       ///< [rad] its heading
   bool has_row_end = false;  ///< an earlier frame saw where the layer's bricks end
   Eigen::Vector2d row_end = Eigen::Vector2d::Zero();  ///< [m] world: there (hidden later, e.g. by the carried brick)
+  double t = 0;                ///< [s] time of the frame being processed
+  std::vector<SeenBin> seen;   ///< what earlier frames of the request saw (rememberSeen)
 };
+
+/// Merges a frame's observed bins into the memory: the newest state per place (bins closer than
+/// `bin` / 2 replace each other), entries older than `max_age` [s] before `t` dropped.
+void rememberSeen(std::vector<SeenBin>& seen, const std::vector<SeenBin>& observed, double t, double max_age,
+                  double bin);
 
 /// The automatic mask of the carried brick and legs (Sec. 7.1), at reduced resolution.  It keeps,
 /// per pixel, the depth of what was nearer than the mask range in the first frames of the carry

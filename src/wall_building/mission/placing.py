@@ -215,7 +215,7 @@ def along(heading, point, origin):
 
 
 class DescendPlace(_PlaceState):
-    OUTCOMES = ['reached', 'dropped', 'failed']
+    OUTCOMES = ['reached', 'realign', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
@@ -256,7 +256,15 @@ class DescendPlace(_PlaceState):
                 if abs(e_along) < pp.release_tolerance and abs(e_lat) < pp.release_lateral_tolerance:
                     return 'reached'
                 if now - t_low > pp.release_settle_timeout:
-                    ctx.warn('S12: %.2f m off the spot after %.0f s: releasing anyway'
+                    n = ctx.place.get('realigns', 0)
+                    if abs(e_lat) > 2.0 * pp.release_lateral_tolerance and n < pp.max_realigns:
+                        # across the channel the brick would bounce off: align again from above
+                        ctx.place['realigns'] = n + 1
+                        ctx.warn('S12: %.2f m across the channel off the spot after %.1f s: '
+                                 'aligning again' % (abs(e_lat), pp.release_settle_timeout))
+                        port.set_constraints(ctx.p.grasp.grasp_constraints)
+                        return 'realign'
+                    ctx.warn('S12: %.2f m off the spot after %.1f s: releasing anyway'
                              % (dist2(od.position, goal), pp.release_settle_timeout))
                     return 'reached'
             if now - t0 > ctx.flight_timeout(goal) + 10.0:
@@ -317,6 +325,21 @@ def check_height(surface, length, heading, channel_heading, pp):
     return z
 
 
+def check_verdict(votes, margin, dead_zone):
+    """'placed', 'bounced' or 'unconfirmed' from the release check's votes [m] (where the free wall
+    begins, from where the brick was let go, along the channel): the median beyond ``margin`` +-
+    ``dead_zone``; within it (the GPS frame moved between the release and the check) or without
+    votes: 'unconfirmed' (the brick is taken as placed)."""
+    if not votes:
+        return 'unconfirmed'
+    m = sorted(votes)[len(votes) // 2]
+    if m > margin + dead_zone:
+        return 'placed'
+    if m < margin - dead_zone:
+        return 'bounced'
+    return 'unconfirmed'
+
+
 class CheckPlace(_PlaceState):
     """Did the brick stay?  The detector's automatic mask uncovers the pixels of the brick let go
     (docs/detectors.md "The automatic mask"), so it sees the placed brick.  The detector is asked
@@ -374,7 +397,8 @@ class CheckPlace(_PlaceState):
         r = self.wait(enough, pp.check_timeout, 'timeout')
         if r in (PREEMPTED, HARD):
             return r
-        stayed = bool(not votes or sorted(votes)[len(votes) // 2] > pp.stay_margin)
+        verdict = check_verdict(votes, pp.stay_margin, pp.check_dead_zone)
+        stayed = verdict != 'bounced'
         ctx.place['check'] = votes
         od = port.odometry()
         goal = (od.position[0], od.position[1], max(ctx.p.altitudes.place_height, od.position[2]))
@@ -394,6 +418,9 @@ class CheckPlace(_PlaceState):
         if not votes:
             ctx.warn('S12: no complete place detection after the release (%s): %s taken as placed, '
                      'unconfirmed' % (self.rejections(), it.id))
+        elif verdict == 'unconfirmed':
+            ctx.warn('S12: the free wall begins %s m from where %s was let go, within the GPS '
+                     'frame\'s motion of the middle: taken as placed, unconfirmed' % (free, it.id))
         ctx.status.count('placed')
         ctx.plan_state.report_place(it.id, True)
         ctx.info('S12: placed %s (free wall begins %s m after where it was let go)' % (it.id, free))
@@ -435,7 +462,7 @@ def placing_machine(ctx, prefix='S12_PLACING'):
         add('AREA_LOCK', AreaLock(ctx), {'free': 'ABOVE_CHANNEL'})
         add('ABOVE_CHANNEL', AboveChannel(ctx), {'above': 'ALIGN'})
         add('ALIGN', AlignPlace(ctx), {'aligned': 'DESCEND'})
-        add('DESCEND', DescendPlace(ctx), {'reached': 'RELEASE'})
+        add('DESCEND', DescendPlace(ctx), {'reached': 'RELEASE', 'realign': 'ALIGN'})
         add('RELEASE', Release(ctx), {'released': 'CHECK'})
         add('CHECK', CheckPlace(ctx), {'placed': 'placed', 'bad_place': 'bad_place'})
         add('DISCARD', Discard(ctx), {'failed': 'failed'})
