@@ -77,6 +77,12 @@ place:
                              #     trial's place detections 1.2-1.5 m above the wall jittered +-0.2 rad with 0.35
   min_bin_px: 2              # [px] central pixels a 0.05 m bin needs to be seen free/occupied (measured: 4-12
                              #     px per bin at 1.6 m, docs/detectors.md)
+  strict_unseen: false       # [-] true: masked/invalid depth hides the channel's start end and ends a free
+                             #     stretch (right in principle); false: the paper's fixed-mask semantics, unseen
+                             #     bins count as free unless the memory saw a brick there.  Measured (ROS trial
+                             #     seed 31, one UAV, 400 s): true -> no complete spot over the slot, 0 placed
+                             #     (ALIGN timeouts); false -> 3 correct, 0 bounced (session-4 code: 2 correct,
+                             #     3 bounced); docs/detectors.md "Unseen stretches"
   memory: 4.0                # [s] a stretch of the channel unseen now (the leg's and the carried brick's
                              #     shadow lie right under the UAV, over the spot) takes the state an earlier
                              #     frame of the request saw there, at most this old; an unseen stretch never

@@ -142,7 +142,8 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   std::vector<int> wall_level;
   std::vector<uint8_t> wall_edge;
   // Unseen: invalid or masked depth, grown by what the erosion removed next to it (+1 px).
-  cv::Mat unseen = nan_mask.clone();
+  // (strict_unseen: see PlaceParams; otherwise only the image border hides the start end)
+  cv::Mat unseen = p.strict_unseen ? nan_mask.clone() : cv::Mat(H, W, CV_8UC1, cv::Scalar(0));
   cv::dilate(unseen, unseen, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px + 2, p.erode_px + 2)));
   // The image border counts as unseen as deep as the morphology reaches (the erosion removes the
   // wall's outermost pixels there: a wall cut by the border must still touch "unseen").
@@ -458,7 +459,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       // (else the row's end is where earlier frames saw it: a spot, not complete)
       pending = false;
     }
-    else if (o == Occ::UNKNOWN && !pending && ++unseen_bins >= p.min_brick_bins)
+    else if (o == Occ::UNKNOWN && !pending && ++unseen_bins >= p.min_brick_bins && p.strict_unseen)
     {
       // A stretch not seen long enough to hide a brick (e.g. under the carried brick) is never
       // part of the free stretch: it restarts after it, its left border unseen.  Shorter gaps
@@ -472,7 +473,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       prev = o;
     else if (pending)
       prev = Occ::UNKNOWN;
-    if (!pending && o == Occ::FREE && b_hi - start >= length + p.end_gap)
+    if (!pending && (o == Occ::FREE || !p.strict_unseen) && b_hi - start >= length + p.end_gap)
     {
       res.spot = true;
       break;

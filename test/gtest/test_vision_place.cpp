@@ -55,6 +55,14 @@ double wrap(double a)
   return std::remainder(a, 2.0 * M_PI);
 }
 
+/// The pipeline's parameters; `strict`: place.strict_unseen.
+vn::PipelineParams params(bool strict)
+{
+  vn::PipelineParams pp;
+  pp.place.strict_unseen = strict;
+  return pp;
+}
+
 struct PlaceRun
 {
   std::vector<vn::PlaceResult> results;
@@ -63,12 +71,12 @@ struct PlaceRun
 /// PLACE frames of a RED brick on layer 1; camera 1.6 m above the channel floor over `above`,
 /// image x at yaw[i] (one frame each).
 PlaceRun place(const rd::Scene& s, const Eigen::Vector2d& above, const std::vector<double>& yaws, bool has_heading,
-          double heading, bool noise = false, uint64_t seed = 1)
+          double heading, bool noise = false, uint64_t seed = 1, bool strict = false)
 {
   rd::DepthNoiseParams np;
   np.noise = noise;
   rd::DepthCameraSim sim(d435(), np, 0.0, seed);
-  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+  vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), params(strict));
   pipe.setMode(placeRequest(has_heading, heading));
   cv::Mat mm(480, 848, CV_16UC1);
   PlaceRun r;
@@ -177,7 +185,7 @@ TEST(PlacePipeline, NoSpotInAStretchNotSeen)
 // hid the first brick while the channel's start and the free floor before the brick were seen: the
 // old detector let the unseen bins extend that floor into a "complete" spot at 0.2 m, on the hidden
 // brick (the mission released there: it bounced).  Every complete spot must be the slot after the
-// second brick, with or without the leg.
+// second brick, with or without the leg (place.strict_unseen; the default's memory: the next test).
 TEST(PlacePipeline, CompleteSpotsOnlyAfterTheBricksDuringTheDescent)
 {
   const double h = 0.0, surface = 1.7, slot = 0.821 + 0.05 + 0.15;
@@ -200,7 +208,7 @@ TEST(PlacePipeline, CompleteSpotsOnlyAfterTheBricksDuringTheDescent)
   {
     const double zb = surface + c.above;
     rd::DepthCameraSim sim(d435(), np, 0.0, 7);
-    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), params(true));
     pipe.setMode(placeRequest(true, h));
     cv::Mat mm(480, 848, CV_16UC1);
     bool any = false;
@@ -241,7 +249,7 @@ TEST(PlacePipeline, StretchHiddenUnderTheLegTakenFromEarlierFrames)
   np.noise = false;
   const auto flight = [&](const std::vector<double>& bodies_at) {
     rd::DepthCameraSim sim(d435(), np, 0.0, 7);
-    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), params(true));
     pipe.setMode(placeRequest(true, h));
     cv::Mat mm(480, 848, CV_16UC1);
     std::vector<vn::PlaceResult> out;
@@ -287,7 +295,7 @@ TEST(PlacePipeline, StartUnderTheMaskIsNotVisible)
   // 0.4 m below the camera over the start: its shadow on the channel covers -0.4 .. +0.4 m
   bodies.push_back(body(uint8_t(rd::BodyType::UGV_WALL), "carried", { 0.0, 0.0, 2.9 }, { 0.2, 0.8, 0.05 }, h));
   const rd::Scene s = rd::buildScene(bodies, "", rd::SceneConfig());
-  const PlaceRun r = place(s, Eigen::Vector2d(0.0, 0.0), std::vector<double>(7, h), true, h);
+  const PlaceRun r = place(s, Eigen::Vector2d(0.0, 0.0), std::vector<double>(7, h), true, h, false, 1, true);
   for (size_t i = 5; i < r.results.size(); ++i)
   {
     const vn::PlaceResult& p = r.results[i];

@@ -51,6 +51,12 @@ struct PlaceParams
   int mask_frames = 5;        ///< frames accumulated into the mask
   double mask_tolerance = 0.1;  ///< [m] a masked pixel is dropped while its depth is within this beyond
                                 ///< the attached object's (it still sees the brick or leg)
+  /// true: a stretch not seen (masked, invalid) hides the channel's start end and ends a free
+  /// stretch; false: only the image border hides the start and unseen bins count as free (the
+  /// paper's fixed mask), unless the memory saw a brick there.  true is right in principle but,
+  /// with the mission's placing geometry (the spot and its neighbour under the body), leaves no
+  /// complete spot (docs/detectors.md "Unseen stretches").
+  bool strict_unseen = false;
   double memory = 4.0;  ///< [s] a stretch unseen now (under a leg, the carried brick) takes the state an
                         ///< earlier frame of the request saw there, at most this old
 };
