@@ -510,3 +510,34 @@ TEST(PlaceChannel, RefinedAxisStaysWithinTheSearchedRange)
   EXPECT_LE(std::abs(axis), 0.1 + 1e-9);
   EXPECT_LT(std::abs(offset), 0.05);
 }
+
+// The memory's merge: a new observation replaces what was seen at the same place (within half a
+// bin), entries older than the age limit are dropped, others are kept.
+TEST(PlaceMemory, NewestStatePerPlaceWithinTheAgeLimit)
+{
+  std::vector<vn::SeenBin> seen;
+  const auto bin = [](double x, bool occ, double t) {
+    vn::SeenBin b;
+    b.xy = Eigen::Vector2d(x, 0.0);
+    b.occupied = occ;
+    b.t = t;
+    return b;
+  };
+  vn::rememberSeen(seen, { bin(0.0, false, 1.0), bin(0.05, true, 1.0) }, 1.0, 4.0, 0.05);
+  ASSERT_EQ(seen.size(), 2u);
+  vn::rememberSeen(seen, { bin(0.01, true, 2.0) }, 2.0, 4.0, 0.05);  // the same place, now occupied
+  ASSERT_EQ(seen.size(), 2u);
+  int at0 = 0;
+  for (const vn::SeenBin& e : seen)
+    if (e.xy.x() < 0.03)
+    {
+      ++at0;
+      EXPECT_TRUE(e.occupied);
+      EXPECT_EQ(e.t, 2.0);
+    }
+  EXPECT_EQ(at0, 1);
+  vn::rememberSeen(seen, { bin(1.0, false, 5.5) }, 5.5, 4.0, 0.05);  // the t = 1 entry is 4.5 s old
+  ASSERT_EQ(seen.size(), 2u);
+  for (const vn::SeenBin& e : seen)
+    EXPECT_GE(e.t, 2.0);
+}
