@@ -197,6 +197,10 @@ team:                        # sharing the arena (mission/coordination.py, docs/
   hold_margin: 1.0           # [m] H: a level leg holds this far outside a claimed column: one relay
                              # + one decision period (~0.2 s) at the 2-3 m/s transfer speed plus
                              # the ~0.5 m braking distance of the medium constraints; chosen
+  lock_confirm: 1.0          # [s] an area lock is taken only after no peer blocked it this long:
+                             # > 2 x the latency of a peer's state (relay heartbeat 10 Hz,
+                             # relay.yaml, + one 0.1 s decision period), so two UAVs entering
+                             # AREA_LOCK at once both see the other waiting (rule 6 b); chosen
   hold_timeout: 180.0        # [s] a transfer held by the rules longer than this fails (a grasp is
                              # retried, a held brick let go beside the wall): longer than
                              # lock_timeout, since the peers it waits for finish their attempt and

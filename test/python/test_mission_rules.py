@@ -78,11 +78,25 @@ def test_a_grasping_peer_claims_its_column_up_to_its_own_layer_only():
     assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, g2, TEAM) == []
 
 
-def test_a_lower_index_peer_with_a_target_nearby_wins_the_tie():
-    peers = {'uav1': Peer('uav1', True, position=(2.0, 20.0, 3.0), target=(10.5, 20.0, 0.0))}
+def test_a_lower_index_peer_waiting_for_the_area_wins_the_tie():
+    peers = {'uav1': Peer('uav1', True, position=(10.0, 17.0, 3.0), target=(10.5, 20.0, 0.0),
+                          state='S10_GRASPING/AREA_LOCK')}
     assert lock_blockers(1, (10.0, 20.0), peers, TEAM, (0.0, 4.0)) == ['uav1']
-    hi = {'uav2': Peer('uav2', True, position=(2.0, 20.0, 4.0), target=(10.5, 20.0, 0.0))}
+    hi = {'uav2': Peer('uav2', True, position=(10.0, 17.0, 4.0), target=(10.5, 20.0, 0.0),
+                       state='S10_GRASPING/AREA_LOCK')}
     assert lock_blockers(0, (10.0, 20.0), hi, TEAM, (0.0, 3.5)) == []          # uav1 goes first
+
+
+def test_a_lower_index_peer_still_on_its_way_does_not_hold_the_area():
+    # seed 31 (1500 s): uav3 waited in AREA_LOCK at the stack whenever uav2 had a target in the
+    # neighbouring stack part, also while uav2 was still flying (or held) on its way there
+    peers = {'uav2': Peer('uav2', True, position=(24.0, 31.0, 4.0), target=(15.0, 20.5, 0.0),
+                          state='S10_GRASPING/FLY_TO_GRASP')}
+    assert lock_blockers(2, (13.0, 19.5), peers, TEAM, (0.0, 5.0)) == []
+    # once it is there, working, it holds the area whatever its index
+    peers['uav2'] = Peer('uav2', True, position=(15.0, 20.5, 2.0), target=(15.0, 20.5, 0.0),
+                         state='S10_GRASPING/DESCEND_GPS')
+    assert lock_blockers(2, (13.0, 19.5), peers, TEAM, (0.0, 5.0)) == ['uav2']
 
 
 def test_a_peer_hovering_on_its_layer_over_the_place_blocks_the_descent():
@@ -203,3 +217,59 @@ def test_landed_peers_mark_where_they_came_down():
     assert landed_points(peers) == [(3.0, 4.0), (5.0, 6.0)]
     assert landed_points({'uav3': Peer('uav3', False, position=(5.0, 6.0, 4.0))}) == []
     assert landed_points({'uav1': Peer('uav1', True, landed=True)}) == []           # no position
+
+
+def test_a_peer_on_its_layer_claims_its_layer_not_its_hover_error():
+    # seed 31: uav2 hovering at 3.95 m on its 4 m layer held uav1's level legs at 3 m for minutes
+    low = {'uav2': Peer('uav2', True, position=(20.0, 30.5, 3.95), state='S12_PLACING/FLY_TO_WAIT')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 3.0, low, TEAM) == []
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, low, TEAM) == []
+    # a climb through its layer still waits for it
+    assert column_blockers((20.5, 30.0), 3.5, 5.0, low, TEAM) == ['uav2']
+    # a grasper overshooting its layer at the end of the climb out claims [0, layer] only
+    up = {'uav1': Peer('uav1', True, position=(20.0, 30.5, 3.05), target=(20.0, 30.5, 0.0),
+                       state='S10_GRASPING/ASCEND')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, up, TEAM) == []
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 3.0, up, TEAM) == ['uav1']
+
+
+def test_a_level_leg_flies_on_to_the_edge_of_a_claim_far_ahead():
+    # seed 31: uav1 grasped at the stack (18.6, 23.1) and hovered there for minutes while uav2
+    # worked at the wall 15 m away: it flies on to R + H short of uav2's claim and holds there
+    from wall_building.mission.coordination import level_leg
+    peers = {'uav2': Peer('uav2', True, position=(30.0, 30.0, 2.5), target=(30.0, 30.0, 1.8),
+                          state=PLACING)}
+    who, p = level_leg((10.0, 30.0), (32.0, 30.0), 3.0, peers, TEAM)
+    assert who == ['uav2'] and abs(p[0] - 26.0) < 1e-6 and abs(p[1] - 30.0) < 1e-6
+    # there it holds (hovers where it is)
+    who, p = level_leg((26.0, 30.0), (32.0, 30.0), 3.0, peers, TEAM)
+    assert who == ['uav2'] and math.hypot(p[0] - 26.0, p[1] - 30.0) < 1e-6
+    # a leg that only passes by, outside R + H, is free
+    assert level_leg((10.0, 35.0), (40.0, 35.0), 3.0, peers, TEAM) == ([], (40.0, 35.0))
+
+
+def test_a_level_uav_in_the_column_of_a_waiting_climb_backs_away():
+    # seed 31, t = 173-356 s: uav3 at 3.5 m after placing waited to climb to 5 m for uav2 hovering
+    # at 4 m 2.8 m away, and uav2 held its level leg past uav3's column for uav3: 180 s, both
+    from wall_building.mission.coordination import level_leg
+    u3 = Peer('uav3', True, position=(24.0, 31.5, 3.6), state='S10_GRASPING/FLY_TO_GRASP')
+    u2 = Peer('uav2', True, position=(26.3, 33.3, 4.0), state='S10_GRASPING/FLY_TO_GRASP')
+    assert column_blockers(u3.position, 3.6, 5.0, {'uav2': u2}, TEAM) == ['uav2']
+    who, p = level_leg(u2.position, (15.7, 20.9, 4.0), 4.0, {'uav3': u3}, TEAM)
+    assert who == ['uav3']
+    d0 = math.hypot(u2.position[0] - 24.0, u2.position[1] - 31.5)
+    d1 = math.hypot(p[0] - 24.0, p[1] - 31.5)
+    assert d0 < TEAM.radius and abs(d1 - (TEAM.radius + TEAM.hold)) < 1e-6
+    # from there the climb is free
+    back = Peer('uav2', True, position=(p[0], p[1], 4.0), state=u2.state)
+    assert column_blockers(u3.position, 3.6, 5.0, {'uav2': back}, TEAM) == []
+
+
+def test_backing_away_never_runs_toward_another_claim():
+    from wall_building.mission.coordination import level_leg
+    peers = {'uav3': Peer('uav3', True, position=(24.0, 31.5, 3.6), state='S10_GRASPING/FLY_TO_GRASP'),
+             'uav1': Peer('uav1', True, position=(28.5, 33.0, 2.0), target=(28.5, 33.0, 1.8),
+                          state='S12_PLACING/DESCEND')}
+    here = (26.3, 32.9, 4.0)
+    who, p = level_leg(here, (15.7, 20.9), 4.0, peers, TEAM)
+    assert who == ['uav3'] and math.hypot(p[0] - here[0], p[1] - here[1]) < 1e-6     # hovers

@@ -255,13 +255,17 @@ class MissionState(smach.State):
             ctx.tick()
 
     def _leg(self, leg, heading, tol, each, held):
-        from .coordination import column_blockers, path_blockers
+        """One leg of :meth:`transfer`: a vertical one waits (hovers) while a claim is in its
+        column (rule 4); a level one flies on while blocked to the last point R + H outside the
+        blocking claims and holds there, or backs away from a claim it stands in (rule 5,
+        coordination.level_leg).  Blocked time counts toward team.hold_timeout."""
+        from .coordination import column_blockers, level_leg
         ctx, port = self.ctx, self.ctx.port
         rules = ctx.team_rules()
         od = port.odometry()
         vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
         z0 = od.position[2]
-        moving, shown, t_last = False, None, port.now()
+        cmd, shown, t_last = None, None, port.now()     # cmd: the point commanded now
         t_end = port.now() + ctx.flight_timeout(leg)
         while True:
             r = self.interrupted() or (each() if each is not None else None)
@@ -273,27 +277,41 @@ class MissionState(smach.State):
             if vertical:
                 who = column_blockers(leg, min(z0, od.position[2], leg[2]),
                                       max(z0, od.position[2], leg[2]), peers, rules)
+                point = None
             else:
-                who = path_blockers(od.position, leg, leg[2], peers, rules)
+                who, xy = level_leg(od.position, leg, leg[2], peers, rules)
+                point = None if not who or dist2(xy, od.position) < 0.2 else (xy[0], xy[1], leg[2])
             if who:
                 held[0] += now - t_last
                 t_end += now - t_last
-                if moving or shown is None:
-                    ctx.goto(od.position, od.heading if moving else heading)
-                    moving = False
-                if shown != who:
-                    ctx.info('holding at (%.1f, %.1f, %.1f) for %s (%s leg)' % (
-                        od.position[0], od.position[1], od.position[2], ', '.join(who),
+                if point is None:
+                    what = 'holding'
+                elif dist2(point, leg) < dist2(od.position, leg):
+                    what = 'flying on to (%.1f, %.1f)' % point[:2]
+                else:
+                    what = 'backing away to (%.1f, %.1f)' % point[:2]
+                if point is None and cmd != 'hover':
+                    ctx.goto(od.position, od.heading if cmd is not None else heading)
+                    cmd = 'hover'
+                elif point is not None and (not isinstance(cmd, tuple) or dist2(cmd, point) > 0.2):
+                    ctx.goto(point, heading)
+                    cmd = point
+                msg = (what.split(' to ')[0], tuple(who))
+                if shown != msg:
+                    ctx.info('%s at (%.1f, %.1f, %.1f) for %s (%s leg)' % (
+                        what, od.position[0], od.position[1], od.position[2], ', '.join(who),
                         'vertical' if vertical else 'level'))
-                    shown = who
+                    shown = msg
                 if held[0] > ctx.p.team.hold_timeout:
                     ctx.warn('transfer blocked for %.0f s by %s' % (held[0], ', '.join(who)))
                     return 'failed'
             else:
-                if not moving:
+                if cmd != 'leg':
                     if not ctx.goto(leg, heading)[0]:
                         return 'failed'
-                    moving, shown = True, []
+                    if shown:
+                        ctx.info('leg free: on to (%.1f, %.1f, %.1f)' % tuple(leg))
+                    cmd, shown = 'leg', None
                 elif ctx.arrived(leg, tol):
                     return None
             if now > t_end:

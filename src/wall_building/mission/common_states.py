@@ -1,12 +1,14 @@
 """States used by both sub-machines (ROS-free): the area lock of coordination.py."""
 from .base import MissionState
-from .coordination import clear_point, in_the_way, lock_blockers, work_top
+from .coordination import clear_point, in_the_way, lock_blockers, path_blockers, work_top
 
 
 class AreaLock(MissionState):
     """Wait on the transit layer until no peer blocks working at ``ctx.target`` (coordination.py
-    rule 6); while refused, step out of the column a blocker will sweep (rule 7).  'free', or
-    'failed' after ``team.lock_timeout``."""
+    rule 6) nor the level leg there (rule 5: the lock is not held hovering on the way) for
+    ``team.lock_confirm`` (every peer has seen this UAV waiting: the tie of rule 6 b); while
+    refused, step out of the column a blocker will sweep (rule 7).  'free', or 'failed' after
+    ``team.lock_timeout``."""
 
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['free', 'failed'])
@@ -19,21 +21,31 @@ class AreaLock(MissionState):
         rules = ctx.team_rules()
         z = ctx.transit_altitude()
         band = (0.0, work_top(self.path, z, rules))                # rule 6 (c)
-        t0 = ctx.port.now()
+        t0 = t_free = ctx.port.now()
         shown, aside = None, None
         while True:
             r = self.interrupted()
             if r:
                 return r
             peers = ctx.port.team()
+            od = ctx.port.odometry()
             blockers = lock_blockers(ctx.index, ctx.target, peers, rules, band)
-            if not blockers:
+            blockers += [n for n in path_blockers(od.position, ctx.target, z, peers, rules)
+                         if n not in blockers]
+            now = ctx.port.now()
+            if blockers:
+                t_free = None
+            elif t_free is None:
+                t_free = now
+            if not blockers and now - t_free >= p.lock_confirm:
                 return 'free'
+            if not blockers:
+                ctx.tick()
+                continue
             if blockers != shown:
                 ctx.info('waiting for the area of (%.1f, %.1f): %s' % (
                     ctx.target[0], ctx.target[1], ', '.join(blockers)))
                 shown = blockers
-            od = ctx.port.odometry()
             way = in_the_way(od.position, z, blockers, peers, rules)
             if way and way != aside:
                 aside = way

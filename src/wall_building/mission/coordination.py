@@ -93,7 +93,8 @@ def work_top(state, layer, team):
 
 def claim(peer, team):
     """(centres [(x, y)], lo, hi) [m] of the space a peer holds (rule 3), or None (dead, landed,
-    nothing known)."""
+    nothing known).  A peer within m of its layer counts as at its layer (the layer discipline,
+    rule 1): its hover error (3.95 m on the 4 m layer) must not make it claim the next layer."""
     if not peer.alive or peer.landed:
         return None
     layer = team.layers.get(peer.name, (None, None))[1]
@@ -102,14 +103,17 @@ def claim(peer, team):
         centres = [p[:2] for p in (pos, tgt) if p is not None]
         if not centres:
             return None
+        top = work_top(peer.state, layer or 0.0, team)
         z = pos[2] if pos is not None else 0.0
-        return centres, 0.0, max(work_top(peer.state, layer or 0.0, team), z)
+        return centres, 0.0, top if z <= top + team.margin else z
     if pos is None:
         return None
     z = float(pos[2])
-    if layer is not None and abs(z - layer) > team.margin:
+    if layer is None:
+        return [pos[:2]], z, z
+    if abs(z - layer) > team.margin:
         return [pos[:2]], min(z, layer), max(z, layer)
-    return [pos[:2]], z, z
+    return [pos[:2]], layer, layer
 
 
 def _band_conflict(lo, hi, a, b, c):
@@ -158,6 +162,85 @@ def seg_dist(p, a, b):
     return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
 
 
+def _leg_entry(ct, here, goal, r):
+    """Fraction t in [0, 1] of the leg here-goal at which it first comes nearer than r [m] to ct
+    (horizontally), or None when it never does."""
+    ax, ay = here[0] - ct[0], here[1] - ct[1]
+    dx, dy = goal[0] - here[0], goal[1] - here[1]
+    a = dx * dx + dy * dy
+    c = ax * ax + ay * ay - r * r
+    if c < 0.0:
+        return 0.0
+    if a < 1e-12:
+        return None
+    b = ax * dx + ay * dy
+    disc = b * b - a * c
+    if b >= 0.0 or disc <= 0.0:
+        return None
+    t = (-b - math.sqrt(disc)) / a
+    return t if t <= 1.0 else None
+
+
+def level_leg(here, goal, z, peers, team):
+    """(blockers, point) of a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5).
+    Blockers: the peers with a claim whose band is within c of z and whose centre the rest of the
+    leg passes closer than R + H, unless the leg never comes nearer than the UAV already is (it
+    leads away).  point (x, y): where to fly now: ``goal`` when free; else the last point of the
+    leg that stays R + H outside every blocking claim (the UAV flies on to it and holds there);
+    ``here`` (hover) when that is not ahead; a point R + H straight away from a blocking claim
+    the UAV stands within R + H/2 of (it backs away: the claim's owner, e.g. a climb waiting for
+    this UAV in its column, rule 4, gets its column free)."""
+    reach = team.radius + team.hold
+    out, t_stop, inside = [], 1.0, []
+    for name in sorted(peers):
+        cl = claim(peers[name], team)
+        if cl is None:
+            continue
+        centres, lo, hi = cl
+        if not _band_conflict(lo, hi, z, z, team.clearance):
+            continue
+        hit = False
+        for ct in centres:
+            d = dist2(ct, here)
+            if d >= reach:
+                t = _leg_entry(ct, here, goal, reach)
+            else:
+                t = 0.0 if seg_dist(ct, here, goal) < d - 0.05 else None
+            if t is None:
+                continue
+            hit = True
+            t_stop = min(t_stop, t)
+            if d < team.radius + 0.5 * team.hold:
+                inside.append((d, ct))
+        if hit:
+            out.append(name)
+    if not out:
+        return out, (goal[0], goal[1])
+    if inside:
+        d, ct = min(inside)
+        if d < 1e-3:
+            return out, (here[0], here[1])
+        k = (reach - d) / d
+        back = (here[0] + k * (here[0] - ct[0]), here[1] + k * (here[1] - ct[1]))
+        if _away(here, back, z, peers, team):          # never toward another claim
+            return out, back
+        return out, (here[0], here[1])
+    p = (here[0] + t_stop * (goal[0] - here[0]), here[1] + t_stop * (goal[1] - here[1]))
+    return out, p
+
+
+def _away(here, back, z, peers, team):
+    """The leg here-back never comes nearer to any claim within c of z than the UAV is."""
+    for name in peers:
+        cl = claim(peers[name], team)
+        if cl is None or not _band_conflict(cl[1], cl[2], z, z, team.clearance):
+            continue
+        for ct in cl[0]:
+            if seg_dist(ct, here, back) < dist2(ct, here) - 0.05:
+                return False
+    return True
+
+
 def path_blockers(here, goal, z, peers, team):
     """Peers that hold a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5): a claim
     whose band is within c of z and whose centre the rest of the leg passes closer than R + H,
@@ -179,9 +262,16 @@ def path_blockers(here, goal, z, peers, team):
     return out
 
 
+def waiting_for_lock(state):
+    """The peer waits in an area lock (rule 6 b): S10 / S12 AREA_LOCK."""
+    return state.endswith('/AREA_LOCK')
+
+
 def lock_blockers(me_index, target, peers, team, my_band):
     """Names of the peers that keep this UAV (index ``me_index``) from leaving its layer to work at
-    ``target`` (rule 6); my_band: (lo, hi) [m] this UAV will sweep there."""
+    ``target`` (rule 6); my_band: (lo, hi) [m] this UAV will sweep there.  (b) is the tie of two
+    UAVs both waiting in an area lock for places within R: a lower-index peer still on its way
+    to its target does not hold the area (first come, first served)."""
     out = []
     col = set(column_blockers(target, my_band[0], my_band[1], peers, team))
     for name in sorted(peers):
@@ -193,7 +283,8 @@ def lock_blockers(me_index, target, peers, team, my_band):
         busy = working(peer.state) or off
         near_pos = peer.position is not None and dist2(peer.position, target) < team.radius
         near_tgt = peer.target is not None and dist2(peer.target, target) < team.radius
-        if (busy and (near_pos or near_tgt)) or (idx < me_index and near_tgt) or name in col:
+        tie = idx < me_index and near_tgt and waiting_for_lock(peer.state)
+        if (busy and (near_pos or near_tgt)) or tie or name in col:
             out.append(name)
     return out
 

@@ -51,7 +51,8 @@ SCHEMA = {
               'check_camera_offset': NONNEG, 'check_camera_below': NONNEG,
               'spot_gap': NONNEG, 'align_above_layer': POS, 'spot_min_height': POS},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
-             'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS},
+             'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS,
+             'lock_confirm': NONNEG},
 }
 
 
