@@ -1,13 +1,15 @@
 """States used by both sub-machines (ROS-free): the area lock of coordination.py."""
 from .base import MissionState
-from .coordination import clear_point, in_the_way, lock_blockers, path_blockers, work_top
+from .coordination import (clear_point, in_the_way, lock_blockers, path_blockers, tie_partners,
+                           work_top)
 
 
 class AreaLock(MissionState):
     """Wait on the transit layer until no peer blocks working at ``ctx.target`` (coordination.py
     rule 6) nor the level leg there (rule 5: the lock is not held hovering on the way) for
-    ``team.lock_confirm`` (every peer has seen this UAV waiting: the tie of rule 6 b); while
-    refused, step out of the column a blocker will sweep (rule 7).  'free', or 'failed' after
+    ``team.lock_confirm`` when a peer has a target within R (that peer has seen this UAV waiting
+    before either takes the lock: the tie of rule 6 b); while refused, step out of the column a
+    blocker will sweep (rule 7).  'free', or 'failed' after
     ``team.lock_timeout``."""
 
     def __init__(self, ctx):
@@ -37,7 +39,8 @@ class AreaLock(MissionState):
                 t_free = None
             elif t_free is None:
                 t_free = now
-            if not blockers and now - t_free >= p.lock_confirm:
+            if not blockers and (now - t_free >= p.lock_confirm or
+                                 not tie_partners(ctx.target, peers, rules)):
                 return 'free'
             if not blockers:
                 ctx.tick()

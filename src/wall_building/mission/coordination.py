@@ -289,6 +289,14 @@ def lock_blockers(me_index, target, peers, team, my_band):
     return out
 
 
+def tie_partners(target, peers, team):
+    """Peers (alive, not landed) with a target within R of ``target``: the only ones that could
+    enter an area lock for the same area at the same time (rule 6 b; the target is published
+    before the flight there)."""
+    return [n for n in sorted(peers) if peers[n].alive and not peers[n].landed and
+            peers[n].target is not None and dist2(peers[n].target, target) < team.radius]
+
+
 def in_the_way(here, z, blockers, peers, team):
     """Blocking peers whose position or target lies within R + H of ``here`` and whose working band
     [0, max(layer, W)] comes within c of this UAV's altitude z: this UAV stands in the column they
