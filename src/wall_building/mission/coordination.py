@@ -17,25 +17,40 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    4 m layer into uav2).
 3. **Claims.**  A live, not landed peer P at altitude z with layer z_P claims a vertical band over
    the discs of radius R around its position (and, while it works, its target) (:func:`claim`):
-   working (a grasping/placing state after its area lock, ``WORKING``): [0, max(top, z)] with
-   top = z_P when grasping, max(z_P, W) when placing (all it sweeps until it is back on its
-   layer; :func:`work_top`); off its layer by more than m (climbing, descending,
-   taking off): [min(z, z_P), max(z, z_P)]; on its layer: [z, z].
+   working (a grasping/placing state after its area lock, ``WORKING``): [0, top] with top = z_P
+   when grasping, max(z_P, W) when placing (all it sweeps until it is back on its layer;
+   :func:`work_top`), or [0, z] when it is more than m above top; off its layer by more than m
+   (climbing, descending, taking off): [min(z, z_P), max(z, z_P)]; on its layer (within m):
+   [z_P, z_P].  The layer, not the altitude: two UAVs on their layers are >= c - 2m = 0.5 m apart
+   (> the 0.3 m collision height), and with the altitude a peer hovering at 3.95 m on the 4 m
+   layer conflicted with the 3 m layer (strict test below): ROS trial seed 31 (1500 s), every UAV
+   held ~60 % of its flight for peers that were only flying their own layers.
 4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
    (4b) The climb out of a grasp (S10 ASCEND, RECOVER) waits while a peer is physically above it
    in that column (:func:`above_blockers`), at most ``hold_timeout``.
-5. **Level legs** (:func:`path_blockers`): before and during a level leg at z_i, a UAV holds
-   (hovers where it is) while the rest of the leg comes within R + H of a claim whose band is
-   within c of z_i, unless the leg leads away from it (never nearer than the UAV already is).
-   H covers a relay period, a decision period and the braking distance at transfer speed.
+5. **Level legs** (:func:`level_leg`): a level leg at z_i is blocked while the rest of the leg
+   comes within R + H of a claim whose band is within c of z_i, unless the leg leads away from it
+   (never nearer than the UAV already is).  Blocked, the UAV flies on along the leg to its last
+   point R + H outside every blocking claim and holds there (it used to hover where it was: seed
+   31, uav1 hovered at the stack for 130 s for a peer working 15 m away at the wall); standing
+   within R + H/2 of a blocking claim (the claim came to it: a neighbour's ALIGN / CHECK moves
+   along its channel, a climb started beside it) it backs away, straight from that claim to
+   R + H, unless that runs toward another claim.  H covers a relay period, a decision period
+   and the braking distance at transfer speed.
 6. **Area locks** (:func:`lock_blockers`).  Before leaving its layer to grasp or to place at its
    target p (published before the flight there, ``mission/target``), a UAV waits while a peer
    (a) is working or off its layer with its position or target within R of p, or (b) has a lower
-   index (UAV1 < UAV2 < UAV3) and a target within R of p, or (c) claims a band within c of this
+   index (UAV1 < UAV2 < UAV3), a target within R of p and waits in an area lock itself (the tie;
+   a lower-index peer still on its way does not hold the area: seed 31, uav3 waited 310 s at the
+   stack for uav2 flying or held elsewhere), or (c) claims a band within c of this
    UAV's working band [0, max(z_i, W)] within R of p (rule 4 for the whole descent: e.g. uav2
    hovering at 4.0 m while uav1 would place at 3.5 m under it, trial_short seed 5); the working
-   band is [0, z_i] for a grasp, [0, max(z_i, W)] for a placing.
+   band is [0, z_i] for a grasp, [0, max(z_i, W)] for a placing; or (d) blocks its level leg to
+   above p (rule 5: the lock is not held hovering on the way, blocking the others).  With a
+   peer's target within R of p (:func:`tie_partners`) the lock is taken only after nothing
+   blocked it for ``lock_confirm`` (> twice a peer state's latency): two UAVs entering AREA_LOCK
+   at once then both see the other waiting before either leaves its layer, and (b) lets one go.
 7. **Waiting out of the way** (:func:`clear_point`).  The wait position beside the channel is on
    the side whose distance from the other UAVs' channels is at least R (at the W joint the UAV's
    own side can be right above the neighbouring channel: trial_short seed 5); while the area
@@ -49,15 +64,21 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    uav2 crashed into it at t = 311 s).
 
 No deadlock (waits end anyway after ``lock_timeout`` / ``hold_timeout`` with a soft failure,
-but they do not form cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
-working UAV (the lock holder) waits only for peers in its own column; waiters of rule 6 have moved
-out of it (rule 7), level legs hold R + H outside every claim (rule 5) and a peer in a vertical
-move started only with the column free (rule 4), so nobody the holder waits for waits for the
-holder; it finishes and climbs back.  Rule 6 (b) orders the remaining ties by index (acyclic).
-A level leg waits only for working or off-layer peers, which never wait for a UAV outside their
-column.  Two UAVs that start in the same relay period stop each other where they are (both hover:
-safe) and the one in a level leg can always back away (rule 5 lets a leg lead away).  Dead peers
-(no heartbeat) and landed peers are ignored by rules 3-7.
+but they do not form cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's
+swept space.  A working UAV (the lock holder) waits only for peers physically above it in its own
+column (4b); waiters of rule 6 have moved out of it (rule 7), level legs hold R + H outside every
+claim and back away from one that reaches them (rule 5), and a peer in a vertical move started
+only with the column free (rule 4), so nobody the holder waits for waits for the holder; it
+finishes and climbs back.  Rule 6 (b) orders the remaining ties by index (acyclic), among UAVs
+that wait in a lock only, so a waiter never waits for a peer that is itself held on its way.  A
+level leg waits only for working or off-layer peers (on-layer peers claim their layer, rule 3),
+which never wait for a UAV outside their column; a level UAV inside a vertical mover's column
+(which waits for it by rule 4) backs away out of it instead of waiting for it (seed 31: uav3's
+climb from the wall and uav2's level leg past it waited for each other 180 s).  Two UAVs that
+start in the same relay period stop each other where they are (both hover: safe) and the one in
+a level leg can always back away.  Left to the timeouts: two vertical movers within R of each
+other (each waits for the other's claim) and a backing away that would run toward another claim
+(the UAV hovers).  Dead peers (no heartbeat) and landed peers are ignored by rules 3-7.
 """
 import math
 
