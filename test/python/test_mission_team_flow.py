@@ -1,0 +1,97 @@
+"""Team rules 5 and 6 flown by the mission's states on the ROS-free simulator (one UAV, the peers
+scripted): a blocked level leg flies on to the edge of the claim; the area lock's tie."""
+import math
+import os
+
+import pytest
+
+from mission_plant import SimPort, airborne, make_context, with_plan
+from wall_building.arena import load_arena
+from wall_building.mission.base import MissionState
+from wall_building.mission.common_states import AreaLock
+from wall_building.mission.port import Peer
+
+ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
+
+
+@pytest.fixture(scope='module')
+def arena():
+    return load_arena(ARENA)
+
+
+def flying(arena, name, seed):
+    port = SimPort(arena, name, seed=seed, time_limit=200.0)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    return port, ctx
+
+
+class Fly(MissionState):
+    OUTCOMES = ['arrived', 'failed']
+
+    def __init__(self, ctx, goal):
+        MissionState.__init__(self, ctx)
+        self.goal = goal
+
+    def run(self):
+        return self.transfer(self.goal, 0.0) or 'arrived'
+
+
+def test_a_blocked_level_leg_flies_on_to_the_edge_of_the_claim_and_holds_there(arena):
+    # seed 31 (ROS, 1500 s): uav1 hovered at the stack for 130 s while the claim that blocked its
+    # leg was at the wall 15 m away; now it flies on and holds R + H short of the claim
+    port, ctx = flying(arena, 'uav1', seed=5)
+    z = ctx.transit_altitude()
+    Fly(ctx, (port.odometry().position[0], port.odometry().position[1], z)).execute(None)
+    start = port.odometry().position
+    goal = (start[0] + 16.0, start[1], z)
+    work = (start[0] + 15.0, start[1] + 1.0, 2.0)                 # a peer placing near the goal
+    near = []
+
+    def peer_works(p):
+        on = p.now() < 60.0 + p.t_start
+        p.peers = {'uav3': Peer('uav3', True, work, target=work, state='S12_PLACING/DESCEND')} \
+            if on else {}
+        if on:
+            tr = p.uav.truth.position
+            near.append(math.hypot(tr[0] - work[0], tr[1] - work[1]))
+        return False
+    port.t_start = port.now()
+    port.stop = peer_works
+    assert Fly(ctx, goal).execute(None) == 'arrived'
+    reach = ctx.p.team.lock_radius + ctx.p.team.hold_margin
+    assert min(near) > reach - 0.3                          # never inside R + H of the claim
+    assert min(near) < reach + 0.5                          # it got to the edge, not the start
+    assert any('flying on to' in t and 'uav3' in t for _, _, t in port.log)
+    assert math.hypot(port.odometry().position[0] - goal[0],
+                      port.odometry().position[1] - goal[1]) < 0.5
+
+
+def lock_run(arena, peer_state):
+    """uav2 in AREA_LOCK above its grasp target; uav1 (lower index) with a target 1 m away in
+    ``peer_state`` for the first 20 s, then gone: the time uav2 took the lock."""
+    port, ctx = flying(arena, 'uav2', seed=7)
+    od = port.odometry()
+    ctx.target = (od.position[0], od.position[1], 0.0)
+    other = (od.position[0] + 1.0, od.position[1], 0.0)
+    t0 = port.now()
+
+    def peer(p):
+        p.peers = {'uav1': Peer('uav1', True, (other[0] + 8.0, other[1], 3.0), target=other,
+                                state=peer_state)} if p.now() - t0 < 20.0 else {}
+        return False
+    port.stop = peer
+    lock = AreaLock(ctx)
+    lock.path = 'S10_GRASPING/AREA_LOCK'
+    assert lock.execute(None) == 'free'
+    return port.now() - t0, ctx
+
+
+def test_the_lock_goes_to_the_lower_index_only_when_it_waits_for_it_too(arena):
+    # seed 31: uav3 waited 310 s at the stack for uav2, whose target was in the neighbouring part
+    # while it flew (or was held) elsewhere
+    dt, ctx = lock_run(arena, 'S10_GRASPING/FLY_TO_GRASP')
+    # first come, first served, after the confirmation window (the peer must see it waiting)
+    assert ctx.p.team.lock_confirm <= dt < ctx.p.team.lock_confirm + 0.5
+    dt, ctx = lock_run(arena, 'S10_GRASPING/AREA_LOCK')
+    assert dt >= 20.0                                       # the tie: uav1 first
