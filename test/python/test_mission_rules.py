@@ -132,6 +132,12 @@ def test_transfers_change_altitude_only_vertically():
     assert transfer_legs((0, 0, 5.0), (10, 0, 3.5), 0.25, 0.3) == [(10, 0, 5.0), (10, 0, 3.5)]
     assert transfer_legs((0, 0, 3.0), (10, 0, 3.1), 0.25, 0.3) == [(10, 0, 3.1)]
     assert transfer_legs((0, 0, 3.0), (0.1, 0, 5.0), 0.25, 0.3) == [(0.1, 0, 5.0)]
+    # on the layer: uav1 leaving the 3.5 m place height descends to its 3 m layer first (seed 31:
+    # it flew level at 3.5 m, claiming the 4 m layer, and uav2 and uav1 held for each other)
+    assert transfer_legs((0, 0, 3.5), (10, 0, 3.0), 0.25, 0.3, 3.0) == [(0, 0, 3.0), (10, 0, 3.0)]
+    assert transfer_legs((0, 0, 3.5), (10, 0, 5.0), 0.25, 0.3, 5.0) == [(0, 0, 5.0), (10, 0, 5.0)]
+    assert transfer_legs((0, 0, 5.0), (10, 0, 3.5), 0.25, 0.3, 5.0) == [(10, 0, 5.0), (10, 0, 3.5)]
+    assert transfer_legs((0, 0, 3.1), (10, 0, 3.0), 0.25, 0.3, 3.0) == [(10, 0, 3.0)]
 
 
 def test_the_wait_position_at_the_w_joint_is_not_above_the_neighbouring_channel(arena_map):
@@ -273,3 +279,14 @@ def test_backing_away_never_runs_toward_another_claim():
     here = (26.3, 32.9, 4.0)
     who, p = level_leg(here, (15.7, 20.9), 4.0, peers, TEAM)
     assert who == ['uav3'] and math.hypot(p[0] - here[0], p[1] - here[1]) < 1e-6     # hovers
+
+
+def test_a_peer_discarding_claims_what_a_transfer_claims():
+    # S12 DISCARD flies back to the wait position by the transfer rules: on its 5 m layer it no
+    # longer claims [0, 5] over its place (seed 31: uav2 at 4 m held 100 s for uav3 discarding)
+    on = {'uav3': Peer('uav3', True, position=(22.0, 30.0, 5.0), target=(23.0, 32.0, 1.8),
+                       state='S12_PLACING/DISCARD')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, on, TEAM) == []
+    low = {'uav3': Peer('uav3', True, position=(22.0, 30.0, 3.5), target=(23.0, 32.0, 1.8),
+                        state='S12_PLACING/DISCARD')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, low, TEAM) == ['uav3']   # climbing

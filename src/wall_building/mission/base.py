@@ -197,7 +197,8 @@ class MissionState(smach.State):
 
     def transfer(self, goal, heading, tol=None, each=None):
         """Fly to ``goal`` by the team rules 2, 4 and 5 (coordination.py): altitude changed only
-        vertically (climb at the start, descent at the end); before and during each leg the UAV
+        vertically (to the transit layer at the start, to the goal's altitude at the end), level
+        on the layer; before and during each leg the UAV
         hovers where it is while a peer blocks it (at most team.hold_timeout in all).  ``each()``
         is called every tick and may return an outcome that ends the flight (e.g. 'dropped').
         None on arrival; 'failed' (refused, blocked too long, flight timeout), PREEMPTED / HARD."""
@@ -207,7 +208,7 @@ class MissionState(smach.State):
         if od is None:
             return 'failed'
         legs = transfer_legs(od.position, goal, ctx.p.team.layer_margin,
-                             ctx.p.altitudes.arrive_tolerance)
+                             ctx.p.altitudes.arrive_tolerance, ctx.transit_altitude())
         held = [0.0]
         for k, leg in enumerate(legs):
             r = self._leg(leg, heading, tol if k == len(legs) - 1 else None, each, held)

@@ -11,8 +11,8 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
 
 1. **Layers.**  Every transfer (stack <-> wall, wait positions, home) is flown level at z_i; the
    layers are 1 m = c apart, so level transfers never conflict with each other.
-2. **Vertical altitude changes.**  A transfer changes altitude only vertically: a climb at its
-   start point, a descent at its end point (:func:`transfer_legs`).  A diagonal climb sweeps a
+2. **Vertical altitude changes.**  A transfer changes altitude only vertically: to its layer at
+   its start point, to the goal's altitude at its end point (:func:`transfer_legs`).  A diagonal climb sweeps a
    lower layer over a long distance (ROS trial seed 31: uav3 climbed from channel 2 through the
    4 m layer into uav2).
 3. **Claims.**  A live, not landed peer P at altitude z with layer z_P claims a vertical band over
@@ -88,8 +88,9 @@ WORKING = frozenset(
     ['S10_GRASPING/' + s for s in ('ALIGN_GPS', 'DESCEND_GPS', 'REALIGN', 'ALIGN_BRICK',
                                    'DESCEND_MAGNET', 'ASCEND', 'RECOVER_FAILED',
                                    'RECOVER_ABANDONED')] +
-    ['S12_PLACING/' + s for s in ('ABOVE_CHANNEL', 'ALIGN', 'DESCEND', 'RELEASE', 'CHECK',
-                                  'DISCARD')])
+    ['S12_PLACING/' + s for s in ('ABOVE_CHANNEL', 'ALIGN', 'DESCEND', 'RELEASE', 'CHECK')])
+# not S12 DISCARD: it flies back to the wait position by the transfer rules 4 and 5 and claims
+# what a transfer claims (rule 3); as working it claimed [0, layer] around the place all the way
 
 
 class Team:
@@ -357,13 +358,25 @@ def clear_point(place, heading, here, offset, avoid_segments, avoid_points, clea
     return best
 
 
-def transfer_legs(position, goal, margin, min_move):
+def transfer_legs(position, goal, margin, min_move, layer=None):
     """Waypoints of a transfer from ``position`` to ``goal`` ((x, y, z) [m]) that changes altitude
     only vertically (rule 2): a climb at the start point, a descent at the end point.  One leg
-    when the altitude change is within ``margin`` or the horizontal move below ``min_move``."""
+    when the altitude change is within ``margin`` or the horizontal move below ``min_move``.
+    With ``layer`` [m] (the UAV's transit altitude) the level leg is flown on it: vertically to
+    the layer at the start (down too: uav1 leaving the 3.5 m place height flew level at 3.5 m,
+    off its 3 m layer, claiming the 4 m layer all the way to the stack: ROS trial seed 31), then
+    vertically to the goal's altitude at the end."""
     p, g = tuple(float(v) for v in position), tuple(float(v) for v in goal)
-    if abs(g[2] - p[2]) <= margin or dist2(p, g) < min_move:
+    if abs(g[2] - p[2]) <= margin and (layer is None or abs(g[2] - layer) <= margin) \
+            or dist2(p, g) < min_move:
         return [g]
+    if layer is not None:
+        z = float(layer)
+        legs = [(p[0], p[1], z)] if abs(p[2] - z) > margin else []
+        legs.append((g[0], g[1], z) if abs(g[2] - z) > margin else g)
+        if abs(g[2] - z) > margin:
+            legs.append(g)
+        return legs
     if g[2] > p[2]:
         return [(p[0], p[1], g[2]), g]
     return [(g[0], g[1], p[2]), g]
