@@ -281,7 +281,9 @@ class MissionState(smach.State):
                 point = None
             else:
                 who, xy = level_leg(od.position, leg, leg[2], peers, rules)
-                point = None if not who or dist2(xy, od.position) < 0.2 else (xy[0], xy[1], leg[2])
+                # hovering, fly on only for a step worth it (the claims jitter with GPS noise)
+                step = 1.0 if cmd == 'hover' else 0.2
+                point = None if not who or dist2(xy, od.position) < step else (xy[0], xy[1], leg[2])
             if who:
                 held[0] += now - t_last
                 t_end += now - t_last
