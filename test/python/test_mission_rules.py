@@ -290,3 +290,25 @@ def test_a_peer_discarding_claims_what_a_transfer_claims():
     low = {'uav3': Peer('uav3', True, position=(22.0, 30.0, 3.5), target=(23.0, 32.0, 1.8),
                         state='S12_PLACING/DISCARD')}
     assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, low, TEAM) == ['uav3']   # climbing
+
+
+def test_a_leg_across_a_working_column_flies_round_it():
+    # seed 31: uav2's leg from channel 1 to the stack crossed channel 2, where uav3 placed: it held
+    # ~30 s a cycle; a via point R + H + 0.5 m from the claim's centres frees both legs
+    from wall_building.mission.coordination import detour, level_leg
+    u3 = Peer('uav3', True, position=(23.0, 32.0, 2.5), target=(23.5, 32.3, 1.8), state=PLACING)
+    peers = {'uav3': u3}
+    here, goal = (27.5, 33.5), (15.5, 22.2)          # held R + H from the claim
+    who, _ = level_leg(here, goal, 4.0, peers, TEAM)
+    assert who == ['uav3']
+    via = detour(here, goal, 4.0, who, peers, TEAM)
+    assert via is not None
+    # the first leg keeps R + H/2 clear (the UAV was held at R + H), the second R + H
+    assert path_blockers(here, via, 4.0, peers, TEAM, TEAM.radius + 0.5 * TEAM.hold) == []
+    assert path_blockers(via, goal, 4.0, peers, TEAM) == []
+    extra = (math.hypot(via[0] - here[0], via[1] - here[1]) +
+             math.hypot(goal[0] - via[0], goal[1] - via[1]) - math.hypot(goal[0] - here[0],
+                                                                       goal[1] - here[1]))
+    assert 0.0 < extra < 15.0
+    # a goal inside the claim cannot be flown round
+    assert detour(here, (23.5, 31.0), 4.0, who, peers, TEAM) is None

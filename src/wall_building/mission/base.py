@@ -255,18 +255,20 @@ class MissionState(smach.State):
             t_last = now
             ctx.tick()
 
-    def _leg(self, leg, heading, tol, each, held):
+    def _leg(self, leg, heading, tol, each, held, detours=True, reach=None):
         """One leg of :meth:`transfer`: a vertical one waits (hovers) while a claim is in its
         column (rule 4); a level one flies on while blocked to the last point R + H outside the
         blocking claims and holds there, or backs away from a claim it stands in (rule 5,
-        coordination.level_leg).  Blocked time counts toward team.hold_timeout."""
-        from .coordination import column_blockers, level_leg
+        coordination.level_leg), unless it can fly round them (coordination.detour: a via
+        point, at most 3 per leg).  Blocked time counts toward team.hold_timeout."""
+        from .coordination import column_blockers, detour, level_leg
         ctx, port = self.ctx, self.ctx.port
         rules = ctx.team_rules()
         od = port.odometry()
         vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
         z0 = od.position[2]
         cmd, shown, t_last = None, None, port.now()     # cmd: the point commanded now
+        n_detours = 0
         t_end = port.now() + ctx.flight_timeout(leg)
         while True:
             r = self.interrupted() or (each() if each is not None else None)
@@ -280,7 +282,20 @@ class MissionState(smach.State):
                                       max(z0, od.position[2], leg[2]), peers, rules)
                 point = None
             else:
-                who, xy = level_leg(od.position, leg, leg[2], peers, rules)
+                who, xy = level_leg(od.position, leg, leg[2], peers, rules, reach)
+                via = detour(od.position, leg, leg[2], who, peers, rules) \
+                    if who and n_detours < 3 and detours else None
+                if via is not None:            # round the blocking claims (at most 3 times)
+                    n_detours += 1
+                    ctx.info('round %s: via (%.1f, %.1f) at %.1f m' % (
+                        ', '.join(who), via[0], via[1], leg[2]))
+                    r = self._leg((via[0], via[1], leg[2]), heading, None, each, held, False,
+                                  rules.radius + 0.5 * rules.hold)
+                    if r:
+                        return r
+                    t_end += port.now() - now
+                    cmd, shown, t_last = None, None, port.now()
+                    continue
                 # hovering, fly on only for a step worth it (the claims jitter with GPS noise)
                 step = 1.0 if cmd == 'hover' else 0.2
                 point = None if not who or dist2(xy, od.position) < step else (xy[0], xy[1], leg[2])

@@ -203,7 +203,7 @@ def _leg_entry(ct, here, goal, r):
     return t if t <= 1.0 else None
 
 
-def level_leg(here, goal, z, peers, team):
+def level_leg(here, goal, z, peers, team, reach=None):
     """(blockers, point) of a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5).
     Blockers: the peers with a claim whose band is within c of z and whose centre the rest of the
     leg passes closer than R + H, unless the leg never comes nearer than the UAV already is (it
@@ -211,8 +211,9 @@ def level_leg(here, goal, z, peers, team):
     leg that stays R + H outside every blocking claim (the UAV flies on to it and holds there);
     ``here`` (hover) when that is not ahead; a point R + H straight away from a blocking claim
     the UAV stands within R + H/2 of (it backs away: the claim's owner, e.g. a climb waiting for
-    this UAV in its column, rule 4, gets its column free)."""
-    reach = team.radius + team.hold
+    this UAV in its column, rule 4, gets its column free).  ``reach`` [m]: R + H unless given
+    (the first leg of a detour: R + H/2)."""
+    reach = team.radius + team.hold if reach is None else reach
     out, t_stop, inside = [], 1.0, []
     for name in sorted(peers):
         cl = claim(peers[name], team)
@@ -232,7 +233,7 @@ def level_leg(here, goal, z, peers, team):
                 continue
             hit = True
             t_stop = min(t_stop, t)
-            if d < team.radius + 0.5 * team.hold:
+            if d < 0.5 * (team.radius + reach):
                 inside.append((d, ct))
         if hit:
             out.append(name)
@@ -251,6 +252,35 @@ def level_leg(here, goal, z, peers, team):
     return out, p
 
 
+def detour(here, goal, z, blockers, peers, team, directions=16, max_extra=15.0):
+    """(x, y) [m] of a via point R + H + 0.5 m from the centres of the claims of ``blockers`` such
+    that the level legs here-via (kept R + H/2 outside the claims: the UAV was held at R + H) and
+    via-goal (R + H) at z are free (:func:`path_blockers`), the shortest one at most
+    ``max_extra`` longer than the direct leg; None when there is none (rule 5: a UAV whose leg
+    crosses a peer's working column flies round it instead of waiting: seed 31, uav2's legs from
+    channel 1 to the stack crossed channel 2, where uav3 placed, ~30 s a cycle)."""
+    r = team.radius + team.hold + 0.5
+    near = team.radius + 0.5 * team.hold          # the first leg, from where the UAV was held
+    direct = dist2(here, goal)
+    best, best_len = None, direct + max_extra
+    for name in blockers:
+        cl = claim(peers[name], team)
+        if cl is None:
+            continue
+        for ct in cl[0]:
+            for k in range(directions):
+                a = 2.0 * math.pi * k / directions
+                via = (ct[0] + r * math.cos(a), ct[1] + r * math.sin(a))
+                n = dist2(here, via) + dist2(via, goal)
+                if n >= best_len:
+                    continue
+                if path_blockers(here, via, z, peers, team, near) or \
+                        path_blockers(via, goal, z, peers, team):
+                    continue
+                best, best_len = via, n
+    return best
+
+
 def _away(here, back, z, peers, team):
     """The leg here-back never comes nearer to any claim within c of z than the UAV is."""
     for name in peers:
@@ -263,12 +293,12 @@ def _away(here, back, z, peers, team):
     return True
 
 
-def path_blockers(here, goal, z, peers, team):
+def path_blockers(here, goal, z, peers, team, reach=None):
     """Peers that hold a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5): a claim
-    whose band is within c of z and whose centre the rest of the leg passes closer than R + H,
-    unless the leg never comes nearer than the UAV already is (it leads away)."""
+    whose band is within c of z and whose centre the rest of the leg passes closer than ``reach``
+    (default R + H), unless the leg never comes nearer than the UAV already is (it leads away)."""
     out = []
-    reach = team.radius + team.hold
+    reach = team.radius + team.hold if reach is None else reach
     for name in sorted(peers):
         cl = claim(peers[name], team)
         if cl is None:
