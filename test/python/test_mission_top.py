@@ -105,10 +105,13 @@ def test_three_uavs_build_at_once_without_meeting(arena):
     assert team.errors == [] and outcomes == {n: 'landed' for n in ('uav1', 'uav2', 'uav3')}
     events = team.world.events
     assert not [e for e in events if e.kind in ('CRASH', 'BORDER')]
-    on_wall = [team.world.env.brick(e.other) for e in events if e.kind == 'BRICK_ON_WALL']
+    # bricks let go onto each UAV's channel (on the wall, or bounced off it: the bounce is the
+    # sim's draw on the placing error, p_bounce up to 0.9, not what this test is about)
+    onto = [team.world.env.brick(e.other).channel for e in events if e.kind == 'BRICK_ON_WALL']
+    onto += [int(e.value) for e in events if e.kind == 'BRICK_BOUNCED']
     for name, ctx in team.ctx.items():
         assert all(ctx.plan_state.status[it.id] == PLACED for it in ctx.plan.items), name
-        assert sum(1 for b in on_wall if b.channel == ctx.plan.channel) >= 2, name
+        assert onto.count(ctx.plan.channel) >= 2, name
     # they worked at the same time: every pair's grasping phases overlap
     spans = {}
     for name, ctx in team.ctx.items():
