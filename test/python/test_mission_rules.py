@@ -312,3 +312,19 @@ def test_a_leg_across_a_working_column_flies_round_it():
     assert 0.0 < extra < 15.0
     # a goal inside the claim cannot be flown round
     assert detour(here, (23.5, 31.0), 4.0, who, peers, TEAM) is None
+
+
+def test_a_grasping_peer_seen_in_the_brick_frame_claims_the_whole_search_disc():
+    # ROS trial seed 31: uav1 ascending from its grasp was on the BRICK estimator: its heartbeat
+    # said (0.0, 0.0, 1.5); uav2 took its lock 2.7 m from it (3.8 m from uav1's target), collided
+    team = Team(ALTS, radius=3.0, clearance=1.0, margin=0.25, hold=1.0, work_top=3.5,
+                excursion=2.5)
+    u1 = Peer('uav1', True, position=(0.01, 0.02, 1.49), target=(18.9, 23.12, 0.0),
+              state='S10_GRASPING/ASCEND')
+    assert lock_blockers(1, (15.2, 22.13), {'uav1': u1}, team, (0.0, 4.0)) == ['uav1']
+    # with a believable position, the discs of R around it and its target
+    gps = Peer('uav1', True, position=(19.5, 23.3, 1.49), target=(18.9, 23.12, 0.0),
+               state='S10_GRASPING/ASCEND')
+    assert lock_blockers(1, (15.2, 22.13), {'uav1': gps}, team, (0.0, 4.0)) == []
+    # a target 5.7 m away: outside R + s
+    assert lock_blockers(1, (13.2, 23.12), {'uav1': u1}, team, (0.0, 4.0)) == []

@@ -153,7 +153,7 @@ class MissionContext:
             alts = getattr(self.split_params, 'altitudes', (3.0, 4.0, 5.0))
             layers = {n: (i, float(alts[i])) for i, n in enumerate(self.uav_names)}
         return Team(layers, tp.lock_radius, tp.vertical_clearance, tp.layer_margin,
-                    tp.hold_margin, self.p.altitudes.place_height)
+                    tp.hold_margin, self.p.altitudes.place_height, self.p.grasp.search_radius)
 
     def transit_altitude(self):
         if self.plan is not None:

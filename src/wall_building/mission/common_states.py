@@ -1,5 +1,5 @@
 """States used by both sub-machines (ROS-free): the area lock of coordination.py."""
-from .base import MissionState
+from .base import MissionState, dist2
 from .coordination import (clear_point, in_the_way, lock_blockers, path_blockers, tie_partners,
                            work_top)
 
@@ -41,6 +41,16 @@ class AreaLock(MissionState):
                 t_free = now
             if not blockers and (now - t_free >= p.lock_confirm or
                                  not tie_partners(ctx.target, peers, rules)):
+                if self.path.startswith('S10_') and \
+                        dist2(od.position, ctx.target) > ctx.p.altitudes.arrive_tolerance:
+                    # stepped aside (rule 7): back above the grasp target first, then ask again
+                    # (ALIGN_GPS descends toward the brick from where the UAV is: seed 31, uav2
+                    # descended from its aside point 2 m toward uav1)
+                    r = self.transfer((ctx.target[0], ctx.target[1], z), od.heading)
+                    if r in ('preempted', 'hard_failure'):
+                        return r
+                    aside, t_free = None, None
+                    continue
                 return 'free'
             if not blockers:
                 ctx.tick()

@@ -98,12 +98,14 @@ WORKING = frozenset(
 
 class Team:
     """The team rules' parameters: ``layers`` {name: (index, transit altitude [m])}; radius R,
-    clearance c, margin m, hold H [m]; work_top W [m] (the place height)."""
+    clearance c, margin m, hold H [m]; work_top W [m] (the place height); excursion s [m] (the
+    grasp's search radius: how far from its target a grasping UAV may be)."""
 
-    def __init__(self, layers, radius, clearance, margin, hold, work_top):
+    def __init__(self, layers, radius, clearance, margin, hold, work_top, excursion=0.0):
         self.layers = dict(layers)
         self.radius, self.clearance, self.margin = float(radius), float(clearance), float(margin)
         self.hold, self.work_top = float(hold), float(work_top)
+        self.excursion = float(excursion)    # [m] how far a grasp may work from its target
 
 
 def working(state):
@@ -125,7 +127,17 @@ def claim(peer, team):
     layer = team.layers.get(peer.name, (None, None))[1]
     pos, tgt = peer.position, peer.target
     if working(peer.state):
-        centres = [p[:2] for p in (pos, tgt) if p is not None]
+        if pos is not None and tgt is not None and peer.state.startswith('S10_') and \
+                dist2(pos, tgt) > team.excursion + 0.5:
+            # not where it can be: a position in the BRICK frame (the estimator of the close
+            # grasp, origin at the brick; ROS trial seed 31: uav2 took its lock 2.7 m from uav1
+            # ascending, seen at (0.0, 0.0), and they collided): the disc of R + s around the
+            # target, as the target and 12 points at s around it
+            ring = [(tgt[0] + team.excursion * math.cos(k * math.pi / 6.0),
+                     tgt[1] + team.excursion * math.sin(k * math.pi / 6.0)) for k in range(12)]
+            pos, centres = None, [tgt[:2]] + (ring if team.excursion > 0.0 else [])
+        else:
+            centres = [p[:2] for p in (pos, tgt) if p is not None]
         if not centres:
             return None
         top = work_top(peer.state, layer or 0.0, team)
