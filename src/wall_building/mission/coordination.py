@@ -21,7 +21,10 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    when grasping, max(z_P, W) when placing (all it sweeps until it is back on its layer;
    :func:`work_top`), or [0, z] when it is more than m above top; off its layer by more than m
    (climbing, descending, taking off): [min(z, z_P), max(z, z_P)]; on its layer (within m):
-   [z_P, z_P].  The layer, not the altitude: two UAVs on their layers are >= c - 2m = 0.5 m apart
+   [z_P, z_P].  A grasping peer whose position is farther than s (``excursion``, the grasp's
+   search radius) + 0.5 m from its target is not believed (its heartbeat carries the BRICK
+   frame's position during the close grasp, near (0, 0)): it claims R + s around its target.
+   The layer, not the altitude: two UAVs on their layers are >= c - 2m = 0.5 m apart
    (> the 0.3 m collision height), and with the altitude a peer hovering at 3.95 m on the 4 m
    layer conflicted with the 3 m layer (strict test below): ROS trial seed 31 (1500 s), every UAV
    held ~60 % of its flight for peers that were only flying their own layers.
