@@ -78,11 +78,25 @@ def test_a_grasping_peer_claims_its_column_up_to_its_own_layer_only():
     assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, g2, TEAM) == []
 
 
-def test_a_lower_index_peer_with_a_target_nearby_wins_the_tie():
-    peers = {'uav1': Peer('uav1', True, position=(2.0, 20.0, 3.0), target=(10.5, 20.0, 0.0))}
+def test_a_lower_index_peer_waiting_for_the_area_wins_the_tie():
+    peers = {'uav1': Peer('uav1', True, position=(10.0, 17.0, 3.0), target=(10.5, 20.0, 0.0),
+                          state='S10_GRASPING/AREA_LOCK')}
     assert lock_blockers(1, (10.0, 20.0), peers, TEAM, (0.0, 4.0)) == ['uav1']
-    hi = {'uav2': Peer('uav2', True, position=(2.0, 20.0, 4.0), target=(10.5, 20.0, 0.0))}
+    hi = {'uav2': Peer('uav2', True, position=(10.0, 17.0, 4.0), target=(10.5, 20.0, 0.0),
+                       state='S10_GRASPING/AREA_LOCK')}
     assert lock_blockers(0, (10.0, 20.0), hi, TEAM, (0.0, 3.5)) == []          # uav1 goes first
+
+
+def test_a_lower_index_peer_still_on_its_way_does_not_hold_the_area():
+    # seed 31 (1500 s): uav3 waited in AREA_LOCK at the stack whenever uav2 had a target in the
+    # neighbouring stack part, also while uav2 was still flying (or held) on its way there
+    peers = {'uav2': Peer('uav2', True, position=(24.0, 31.0, 4.0), target=(15.0, 20.5, 0.0),
+                          state='S10_GRASPING/FLY_TO_GRASP')}
+    assert lock_blockers(2, (13.0, 19.5), peers, TEAM, (0.0, 5.0)) == []
+    # once it is there, working, it holds the area whatever its index
+    peers['uav2'] = Peer('uav2', True, position=(15.0, 20.5, 2.0), target=(15.0, 20.5, 0.0),
+                         state='S10_GRASPING/DESCEND_GPS')
+    assert lock_blockers(2, (13.0, 19.5), peers, TEAM, (0.0, 5.0)) == ['uav2']
 
 
 def test_a_peer_hovering_on_its_layer_over_the_place_blocks_the_descent():
@@ -118,6 +132,12 @@ def test_transfers_change_altitude_only_vertically():
     assert transfer_legs((0, 0, 5.0), (10, 0, 3.5), 0.25, 0.3) == [(10, 0, 5.0), (10, 0, 3.5)]
     assert transfer_legs((0, 0, 3.0), (10, 0, 3.1), 0.25, 0.3) == [(10, 0, 3.1)]
     assert transfer_legs((0, 0, 3.0), (0.1, 0, 5.0), 0.25, 0.3) == [(0.1, 0, 5.0)]
+    # on the layer: uav1 leaving the 3.5 m place height descends to its 3 m layer first (seed 31:
+    # it flew level at 3.5 m, claiming the 4 m layer, and uav2 and uav1 held for each other)
+    assert transfer_legs((0, 0, 3.5), (10, 0, 3.0), 0.25, 0.3, 3.0) == [(0, 0, 3.0), (10, 0, 3.0)]
+    assert transfer_legs((0, 0, 3.5), (10, 0, 5.0), 0.25, 0.3, 5.0) == [(0, 0, 5.0), (10, 0, 5.0)]
+    assert transfer_legs((0, 0, 5.0), (10, 0, 3.5), 0.25, 0.3, 5.0) == [(10, 0, 5.0), (10, 0, 3.5)]
+    assert transfer_legs((0, 0, 3.1), (10, 0, 3.0), 0.25, 0.3, 3.0) == [(10, 0, 3.0)]
 
 
 def test_the_wait_position_at_the_w_joint_is_not_above_the_neighbouring_channel(arena_map):
@@ -203,3 +223,108 @@ def test_landed_peers_mark_where_they_came_down():
     assert landed_points(peers) == [(3.0, 4.0), (5.0, 6.0)]
     assert landed_points({'uav3': Peer('uav3', False, position=(5.0, 6.0, 4.0))}) == []
     assert landed_points({'uav1': Peer('uav1', True, landed=True)}) == []           # no position
+
+
+def test_a_peer_on_its_layer_claims_its_layer_not_its_hover_error():
+    # seed 31: uav2 hovering at 3.95 m on its 4 m layer held uav1's level legs at 3 m for minutes
+    low = {'uav2': Peer('uav2', True, position=(20.0, 30.5, 3.95), state='S12_PLACING/FLY_TO_WAIT')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 3.0, low, TEAM) == []
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 5.0, low, TEAM) == []
+    # a climb through its layer still waits for it
+    assert column_blockers((20.5, 30.0), 3.5, 5.0, low, TEAM) == ['uav2']
+    # a grasper overshooting its layer at the end of the climb out claims [0, layer] only
+    up = {'uav1': Peer('uav1', True, position=(20.0, 30.5, 3.05), target=(20.0, 30.5, 0.0),
+                       state='S10_GRASPING/ASCEND')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, up, TEAM) == []
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 3.0, up, TEAM) == ['uav1']
+
+
+def test_a_level_leg_flies_on_to_the_edge_of_a_claim_far_ahead():
+    # seed 31: uav1 grasped at the stack (18.6, 23.1) and hovered there for minutes while uav2
+    # worked at the wall 15 m away: it flies on to R + H short of uav2's claim and holds there
+    from wall_building.mission.coordination import level_leg
+    peers = {'uav2': Peer('uav2', True, position=(30.0, 30.0, 2.5), target=(30.0, 30.0, 1.8),
+                          state=PLACING)}
+    who, p = level_leg((10.0, 30.0), (32.0, 30.0), 3.0, peers, TEAM)
+    assert who == ['uav2'] and abs(p[0] - 26.0) < 1e-6 and abs(p[1] - 30.0) < 1e-6
+    # there it holds (hovers where it is)
+    who, p = level_leg((26.0, 30.0), (32.0, 30.0), 3.0, peers, TEAM)
+    assert who == ['uav2'] and math.hypot(p[0] - 26.0, p[1] - 30.0) < 1e-6
+    # a leg that only passes by, outside R + H, is free
+    assert level_leg((10.0, 35.0), (40.0, 35.0), 3.0, peers, TEAM) == ([], (40.0, 35.0))
+
+
+def test_a_level_uav_in_the_column_of_a_waiting_climb_backs_away():
+    # seed 31, t = 173-356 s: uav3 at 3.5 m after placing waited to climb to 5 m for uav2 hovering
+    # at 4 m 2.8 m away, and uav2 held its level leg past uav3's column for uav3: 180 s, both
+    from wall_building.mission.coordination import level_leg
+    u3 = Peer('uav3', True, position=(24.0, 31.5, 3.6), state='S10_GRASPING/FLY_TO_GRASP')
+    u2 = Peer('uav2', True, position=(26.3, 33.3, 4.0), state='S10_GRASPING/FLY_TO_GRASP')
+    assert column_blockers(u3.position, 3.6, 5.0, {'uav2': u2}, TEAM) == ['uav2']
+    who, p = level_leg(u2.position, (15.7, 20.9, 4.0), 4.0, {'uav3': u3}, TEAM)
+    assert who == ['uav3']
+    d0 = math.hypot(u2.position[0] - 24.0, u2.position[1] - 31.5)
+    d1 = math.hypot(p[0] - 24.0, p[1] - 31.5)
+    assert d0 < TEAM.radius and abs(d1 - (TEAM.radius + TEAM.hold)) < 1e-6
+    # from there the climb is free
+    back = Peer('uav2', True, position=(p[0], p[1], 4.0), state=u2.state)
+    assert column_blockers(u3.position, 3.6, 5.0, {'uav2': back}, TEAM) == []
+
+
+def test_backing_away_never_runs_toward_another_claim():
+    from wall_building.mission.coordination import level_leg
+    peers = {'uav3': Peer('uav3', True, position=(24.0, 31.5, 3.6), state='S10_GRASPING/FLY_TO_GRASP'),
+             'uav1': Peer('uav1', True, position=(28.5, 33.0, 2.0), target=(28.5, 33.0, 1.8),
+                          state='S12_PLACING/DESCEND')}
+    here = (26.3, 32.9, 4.0)
+    who, p = level_leg(here, (15.7, 20.9), 4.0, peers, TEAM)
+    assert who == ['uav3'] and math.hypot(p[0] - here[0], p[1] - here[1]) < 1e-6     # hovers
+
+
+def test_a_peer_discarding_claims_what_a_transfer_claims():
+    # S12 DISCARD flies back to the wait position by the transfer rules: on its 5 m layer it no
+    # longer claims [0, 5] over its place (seed 31: uav2 at 4 m held 100 s for uav3 discarding)
+    on = {'uav3': Peer('uav3', True, position=(22.0, 30.0, 5.0), target=(23.0, 32.0, 1.8),
+                       state='S12_PLACING/DISCARD')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, on, TEAM) == []
+    low = {'uav3': Peer('uav3', True, position=(22.0, 30.0, 3.5), target=(23.0, 32.0, 1.8),
+                        state='S12_PLACING/DISCARD')}
+    assert path_blockers((10.0, 30.0), (30.0, 30.0), 4.0, low, TEAM) == ['uav3']   # climbing
+
+
+def test_a_leg_across_a_working_column_flies_round_it():
+    # seed 31: uav2's leg from channel 1 to the stack crossed channel 2, where uav3 placed: it held
+    # ~30 s a cycle; a via point R + H + 0.5 m from the claim's centres frees both legs
+    from wall_building.mission.coordination import detour, level_leg
+    u3 = Peer('uav3', True, position=(23.0, 32.0, 2.5), target=(23.5, 32.3, 1.8), state=PLACING)
+    peers = {'uav3': u3}
+    here, goal = (27.5, 33.5), (15.5, 22.2)          # held R + H from the claim
+    who, _ = level_leg(here, goal, 4.0, peers, TEAM)
+    assert who == ['uav3']
+    via = detour(here, goal, 4.0, who, peers, TEAM)
+    assert via is not None
+    # the first leg keeps R + H/2 clear (the UAV was held at R + H), the second R + H
+    assert path_blockers(here, via, 4.0, peers, TEAM, TEAM.radius + 0.5 * TEAM.hold) == []
+    assert path_blockers(via, goal, 4.0, peers, TEAM) == []
+    extra = (math.hypot(via[0] - here[0], via[1] - here[1]) +
+             math.hypot(goal[0] - via[0], goal[1] - via[1]) - math.hypot(goal[0] - here[0],
+                                                                       goal[1] - here[1]))
+    assert 0.0 < extra < 15.0
+    # a goal inside the claim cannot be flown round
+    assert detour(here, (23.5, 31.0), 4.0, who, peers, TEAM) is None
+
+
+def test_a_grasping_peer_seen_in_the_brick_frame_claims_the_whole_search_disc():
+    # ROS trial seed 31: uav1 ascending from its grasp was on the BRICK estimator: its heartbeat
+    # said (0.0, 0.0, 1.5); uav2 took its lock 2.7 m from it (3.8 m from uav1's target), collided
+    team = Team(ALTS, radius=3.0, clearance=1.0, margin=0.25, hold=1.0, work_top=3.5,
+                excursion=2.5)
+    u1 = Peer('uav1', True, position=(0.01, 0.02, 1.49), target=(18.9, 23.12, 0.0),
+              state='S10_GRASPING/ASCEND')
+    assert lock_blockers(1, (15.2, 22.13), {'uav1': u1}, team, (0.0, 4.0)) == ['uav1']
+    # with a believable position, the discs of R around it and its target
+    gps = Peer('uav1', True, position=(19.5, 23.3, 1.49), target=(18.9, 23.12, 0.0),
+               state='S10_GRASPING/ASCEND')
+    assert lock_blockers(1, (15.2, 22.13), {'uav1': gps}, team, (0.0, 4.0)) == []
+    # a target 5.7 m away: outside R + s
+    assert lock_blockers(1, (13.2, 23.12), {'uav1': u1}, team, (0.0, 4.0)) == []

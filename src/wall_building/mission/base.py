@@ -153,7 +153,7 @@ class MissionContext:
             alts = getattr(self.split_params, 'altitudes', (3.0, 4.0, 5.0))
             layers = {n: (i, float(alts[i])) for i, n in enumerate(self.uav_names)}
         return Team(layers, tp.lock_radius, tp.vertical_clearance, tp.layer_margin,
-                    tp.hold_margin, self.p.altitudes.place_height)
+                    tp.hold_margin, self.p.altitudes.place_height, self.p.grasp.search_radius)
 
     def transit_altitude(self):
         if self.plan is not None:
@@ -197,7 +197,8 @@ class MissionState(smach.State):
 
     def transfer(self, goal, heading, tol=None, each=None):
         """Fly to ``goal`` by the team rules 2, 4 and 5 (coordination.py): altitude changed only
-        vertically (climb at the start, descent at the end); before and during each leg the UAV
+        vertically (to the transit layer at the start, to the goal's altitude at the end), level
+        on the layer; before and during each leg the UAV
         hovers where it is while a peer blocks it (at most team.hold_timeout in all).  ``each()``
         is called every tick and may return an outcome that ends the flight (e.g. 'dropped').
         None on arrival; 'failed' (refused, blocked too long, flight timeout), PREEMPTED / HARD."""
@@ -207,7 +208,7 @@ class MissionState(smach.State):
         if od is None:
             return 'failed'
         legs = transfer_legs(od.position, goal, ctx.p.team.layer_margin,
-                             ctx.p.altitudes.arrive_tolerance)
+                             ctx.p.altitudes.arrive_tolerance, ctx.transit_altitude())
         held = [0.0]
         for k, leg in enumerate(legs):
             r = self._leg(leg, heading, tol if k == len(legs) - 1 else None, each, held)
@@ -254,14 +255,20 @@ class MissionState(smach.State):
             t_last = now
             ctx.tick()
 
-    def _leg(self, leg, heading, tol, each, held):
-        from .coordination import column_blockers, path_blockers
+    def _leg(self, leg, heading, tol, each, held, detours=True, reach=None):
+        """One leg of :meth:`transfer`: a vertical one waits (hovers) while a claim is in its
+        column (rule 4); a level one flies on while blocked to the last point R + H outside the
+        blocking claims and holds there, or backs away from a claim it stands in (rule 5,
+        coordination.level_leg), unless it can fly round them (coordination.detour: a via
+        point, at most 3 per leg).  Blocked time counts toward team.hold_timeout."""
+        from .coordination import column_blockers, detour, level_leg
         ctx, port = self.ctx, self.ctx.port
         rules = ctx.team_rules()
         od = port.odometry()
         vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
         z0 = od.position[2]
-        moving, shown, t_last = False, None, port.now()
+        cmd, shown, t_last = None, None, port.now()     # cmd: the point commanded now
+        n_detours = 0
         t_end = port.now() + ctx.flight_timeout(leg)
         while True:
             r = self.interrupted() or (each() if each is not None else None)
@@ -273,27 +280,56 @@ class MissionState(smach.State):
             if vertical:
                 who = column_blockers(leg, min(z0, od.position[2], leg[2]),
                                       max(z0, od.position[2], leg[2]), peers, rules)
+                point = None
             else:
-                who = path_blockers(od.position, leg, leg[2], peers, rules)
+                who, xy = level_leg(od.position, leg, leg[2], peers, rules, reach)
+                via = detour(od.position, leg, leg[2], who, peers, rules) \
+                    if who and n_detours < 3 and detours else None
+                if via is not None:            # round the blocking claims (at most 3 times)
+                    n_detours += 1
+                    ctx.info('round %s: via (%.1f, %.1f) at %.1f m' % (
+                        ', '.join(who), via[0], via[1], leg[2]))
+                    r = self._leg((via[0], via[1], leg[2]), heading, None, each, held, False,
+                                  rules.radius + 0.5 * rules.hold)
+                    if r:
+                        return r
+                    t_end += port.now() - now
+                    cmd, shown, t_last = None, None, port.now()
+                    continue
+                # hovering, fly on only for a step worth it (the claims jitter with GPS noise)
+                step = 1.0 if cmd == 'hover' else 0.2
+                point = None if not who or dist2(xy, od.position) < step else (xy[0], xy[1], leg[2])
             if who:
                 held[0] += now - t_last
                 t_end += now - t_last
-                if moving or shown is None:
-                    ctx.goto(od.position, od.heading if moving else heading)
-                    moving = False
-                if shown != who:
-                    ctx.info('holding at (%.1f, %.1f, %.1f) for %s (%s leg)' % (
-                        od.position[0], od.position[1], od.position[2], ', '.join(who),
+                if point is None:
+                    what = 'holding'
+                elif dist2(point, leg) < dist2(od.position, leg):
+                    what = 'flying on to (%.1f, %.1f)' % point[:2]
+                else:
+                    what = 'backing away to (%.1f, %.1f)' % point[:2]
+                if point is None and cmd != 'hover':
+                    ctx.goto(od.position, od.heading if cmd is not None else heading)
+                    cmd = 'hover'
+                elif point is not None and (not isinstance(cmd, tuple) or dist2(cmd, point) > 0.2):
+                    ctx.goto(point, heading)
+                    cmd = point
+                msg = (what.split(' to ')[0], tuple(who))
+                if shown != msg:
+                    ctx.info('%s at (%.1f, %.1f, %.1f) for %s (%s leg)' % (
+                        what, od.position[0], od.position[1], od.position[2], ', '.join(who),
                         'vertical' if vertical else 'level'))
-                    shown = who
+                    shown = msg
                 if held[0] > ctx.p.team.hold_timeout:
                     ctx.warn('transfer blocked for %.0f s by %s' % (held[0], ', '.join(who)))
                     return 'failed'
             else:
-                if not moving:
+                if cmd != 'leg':
                     if not ctx.goto(leg, heading)[0]:
                         return 'failed'
-                    moving, shown = True, []
+                    if shown:
+                        ctx.info('leg free: on to (%.1f, %.1f, %.1f)' % tuple(leg))
+                    cmd, shown = 'leg', None
                 elif ctx.arrived(leg, tol):
                     return None
             if now > t_end:

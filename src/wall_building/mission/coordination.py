@@ -11,31 +11,52 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
 
 1. **Layers.**  Every transfer (stack <-> wall, wait positions, home) is flown level at z_i; the
    layers are 1 m = c apart, so level transfers never conflict with each other.
-2. **Vertical altitude changes.**  A transfer changes altitude only vertically: a climb at its
-   start point, a descent at its end point (:func:`transfer_legs`).  A diagonal climb sweeps a
+2. **Vertical altitude changes.**  A transfer changes altitude only vertically: to its layer at
+   its start point, to the goal's altitude at its end point (:func:`transfer_legs`).  A diagonal climb sweeps a
    lower layer over a long distance (ROS trial seed 31: uav3 climbed from channel 2 through the
    4 m layer into uav2).
 3. **Claims.**  A live, not landed peer P at altitude z with layer z_P claims a vertical band over
    the discs of radius R around its position (and, while it works, its target) (:func:`claim`):
-   working (a grasping/placing state after its area lock, ``WORKING``): [0, max(top, z)] with
-   top = z_P when grasping, max(z_P, W) when placing (all it sweeps until it is back on its
-   layer; :func:`work_top`); off its layer by more than m (climbing, descending,
-   taking off): [min(z, z_P), max(z, z_P)]; on its layer: [z, z].
+   working (a grasping/placing state after its area lock, ``WORKING``): [0, top] with top = z_P
+   when grasping, max(z_P, W) when placing (all it sweeps until it is back on its layer;
+   :func:`work_top`), or [0, z] when it is more than m above top; off its layer by more than m
+   (climbing, descending, taking off): [min(z, z_P), max(z, z_P)]; on its layer (within m):
+   [z_P, z_P].  A grasping peer whose position is farther than s (``excursion``, the grasp's
+   search radius) + 0.5 m from its target is not believed (its heartbeat carries the BRICK
+   frame's position during the close grasp, near (0, 0)): it claims R + s around its target.
+   The layer, not the altitude: two UAVs on their layers are >= c - 2m = 0.5 m apart
+   (> the 0.3 m collision height), and with the altitude a peer hovering at 3.95 m on the 4 m
+   layer conflicted with the 3 m layer (strict test below): ROS trial seed 31 (1500 s), every UAV
+   held ~60 % of its flight for peers that were only flying their own layers.
 4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
    (4b) The climb out of a grasp (S10 ASCEND, RECOVER) waits while a peer is physically above it
    in that column (:func:`above_blockers`), at most ``hold_timeout``.
-5. **Level legs** (:func:`path_blockers`): before and during a level leg at z_i, a UAV holds
-   (hovers where it is) while the rest of the leg comes within R + H of a claim whose band is
-   within c of z_i, unless the leg leads away from it (never nearer than the UAV already is).
+5. **Level legs** (:func:`level_leg`): a level leg at z_i is blocked while the rest of the leg
+   comes within R + H of a claim whose band is within c of z_i, unless the leg leads away from it
+   (never nearer than the UAV already is).  Blocked, the UAV flies on along the leg to its last
+   point R + H outside every blocking claim and holds there (it used to hover where it was: seed
+   31, uav1 hovered at the stack for 130 s for a peer working 15 m away at the wall); standing
+   within R + H/2 of a blocking claim (the claim came to it: a neighbour's ALIGN / CHECK moves
+   along its channel, a climb started beside it) it backs away, straight from that claim to
+   R + H, unless that runs toward another claim.  Where it can, it flies round the blocking
+   claims instead (:func:`detour`): via a point R + H + 0.5 m from their centres, the first leg
+   kept R + H/2 clear (it starts from the R + H edge), the second R + H, at most 15 m longer
+   (seed 31: uav2's legs from channel 1 to the stack crossed channel 2 while uav3 placed there).
    H covers a relay period, a decision period and the braking distance at transfer speed.
 6. **Area locks** (:func:`lock_blockers`).  Before leaving its layer to grasp or to place at its
    target p (published before the flight there, ``mission/target``), a UAV waits while a peer
    (a) is working or off its layer with its position or target within R of p, or (b) has a lower
-   index (UAV1 < UAV2 < UAV3) and a target within R of p, or (c) claims a band within c of this
+   index (UAV1 < UAV2 < UAV3), a target within R of p and waits in an area lock itself (the tie;
+   a lower-index peer still on its way does not hold the area: seed 31, uav3 waited 310 s at the
+   stack for uav2 flying or held elsewhere), or (c) claims a band within c of this
    UAV's working band [0, max(z_i, W)] within R of p (rule 4 for the whole descent: e.g. uav2
    hovering at 4.0 m while uav1 would place at 3.5 m under it, trial_short seed 5); the working
-   band is [0, z_i] for a grasp, [0, max(z_i, W)] for a placing.
+   band is [0, z_i] for a grasp, [0, max(z_i, W)] for a placing; or (d) blocks its level leg to
+   above p (rule 5: the lock is not held hovering on the way, blocking the others).  With a
+   peer's target within R of p (:func:`tie_partners`) the lock is taken only after nothing
+   blocked it for ``lock_confirm`` (> twice a peer state's latency): two UAVs entering AREA_LOCK
+   at once then both see the other waiting before either leaves its layer, and (b) lets one go.
 7. **Waiting out of the way** (:func:`clear_point`).  The wait position beside the channel is on
    the side whose distance from the other UAVs' channels is at least R (at the W joint the UAV's
    own side can be right above the neighbouring channel: trial_short seed 5); while the area
@@ -49,15 +70,21 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    uav2 crashed into it at t = 311 s).
 
 No deadlock (waits end anyway after ``lock_timeout`` / ``hold_timeout`` with a soft failure,
-but they do not form cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's swept space.  A
-working UAV (the lock holder) waits only for peers in its own column; waiters of rule 6 have moved
-out of it (rule 7), level legs hold R + H outside every claim (rule 5) and a peer in a vertical
-move started only with the column free (rule 4), so nobody the holder waits for waits for the
-holder; it finishes and climbs back.  Rule 6 (b) orders the remaining ties by index (acyclic).
-A level leg waits only for working or off-layer peers, which never wait for a UAV outside their
-column.  Two UAVs that start in the same relay period stop each other where they are (both hover:
-safe) and the one in a level leg can always back away (rule 5 lets a leg lead away).  Dead peers
-(no heartbeat) and landed peers are ignored by rules 3-7.
+but they do not form cycles): a wait by rules 4-6 is always on a peer that is inside the waiter's
+swept space.  A working UAV (the lock holder) waits only for peers physically above it in its own
+column (4b); waiters of rule 6 have moved out of it (rule 7), level legs hold R + H outside every
+claim and back away from one that reaches them (rule 5), and a peer in a vertical move started
+only with the column free (rule 4), so nobody the holder waits for waits for the holder; it
+finishes and climbs back.  Rule 6 (b) orders the remaining ties by index (acyclic), among UAVs
+that wait in a lock only, so a waiter never waits for a peer that is itself held on its way.  A
+level leg waits only for working or off-layer peers (on-layer peers claim their layer, rule 3),
+which never wait for a UAV outside their column; a level UAV inside a vertical mover's column
+(which waits for it by rule 4) backs away out of it instead of waiting for it (seed 31: uav3's
+climb from the wall and uav2's level leg past it waited for each other 180 s).  Two UAVs that
+start in the same relay period stop each other where they are (both hover: safe) and the one in
+a level leg can always back away.  Left to the timeouts: two vertical movers within R of each
+other (each waits for the other's claim) and a backing away that would run toward another claim
+(the UAV hovers).  Dead peers (no heartbeat) and landed peers are ignored by rules 3-7.
 """
 import math
 
@@ -67,18 +94,21 @@ WORKING = frozenset(
     ['S10_GRASPING/' + s for s in ('ALIGN_GPS', 'DESCEND_GPS', 'REALIGN', 'ALIGN_BRICK',
                                    'DESCEND_MAGNET', 'ASCEND', 'RECOVER_FAILED',
                                    'RECOVER_ABANDONED')] +
-    ['S12_PLACING/' + s for s in ('ABOVE_CHANNEL', 'ALIGN', 'DESCEND', 'RELEASE', 'CHECK',
-                                  'DISCARD')])
+    ['S12_PLACING/' + s for s in ('ABOVE_CHANNEL', 'ALIGN', 'DESCEND', 'RELEASE', 'CHECK')])
+# not S12 DISCARD: it flies back to the wait position by the transfer rules 4 and 5 and claims
+# what a transfer claims (rule 3); as working it claimed [0, layer] around the place all the way
 
 
 class Team:
     """The team rules' parameters: ``layers`` {name: (index, transit altitude [m])}; radius R,
-    clearance c, margin m, hold H [m]; work_top W [m] (the place height)."""
+    clearance c, margin m, hold H [m]; work_top W [m] (the place height); excursion s [m] (the
+    grasp's search radius: how far from its target a grasping UAV may be)."""
 
-    def __init__(self, layers, radius, clearance, margin, hold, work_top):
+    def __init__(self, layers, radius, clearance, margin, hold, work_top, excursion=0.0):
         self.layers = dict(layers)
         self.radius, self.clearance, self.margin = float(radius), float(clearance), float(margin)
         self.hold, self.work_top = float(hold), float(work_top)
+        self.excursion = float(excursion)    # [m] how far a grasp may work from its target
 
 
 def working(state):
@@ -93,23 +123,37 @@ def work_top(state, layer, team):
 
 def claim(peer, team):
     """(centres [(x, y)], lo, hi) [m] of the space a peer holds (rule 3), or None (dead, landed,
-    nothing known)."""
+    nothing known).  A peer within m of its layer counts as at its layer (the layer discipline,
+    rule 1): its hover error (3.95 m on the 4 m layer) must not make it claim the next layer."""
     if not peer.alive or peer.landed:
         return None
     layer = team.layers.get(peer.name, (None, None))[1]
     pos, tgt = peer.position, peer.target
     if working(peer.state):
-        centres = [p[:2] for p in (pos, tgt) if p is not None]
+        if pos is not None and tgt is not None and peer.state.startswith('S10_') and \
+                dist2(pos, tgt) > team.excursion + 0.5:
+            # not where it can be: a position in the BRICK frame (the estimator of the close
+            # grasp, origin at the brick; ROS trial seed 31: uav2 took its lock 2.7 m from uav1
+            # ascending, seen at (0.0, 0.0), and they collided): the disc of R + s around the
+            # target, as the target and 12 points at s around it
+            ring = [(tgt[0] + team.excursion * math.cos(k * math.pi / 6.0),
+                     tgt[1] + team.excursion * math.sin(k * math.pi / 6.0)) for k in range(12)]
+            pos, centres = None, [tgt[:2]] + (ring if team.excursion > 0.0 else [])
+        else:
+            centres = [p[:2] for p in (pos, tgt) if p is not None]
         if not centres:
             return None
+        top = work_top(peer.state, layer or 0.0, team)
         z = pos[2] if pos is not None else 0.0
-        return centres, 0.0, max(work_top(peer.state, layer or 0.0, team), z)
+        return centres, 0.0, top if z <= top + team.margin else z
     if pos is None:
         return None
     z = float(pos[2])
-    if layer is not None and abs(z - layer) > team.margin:
+    if layer is None:
+        return [pos[:2]], z, z
+    if abs(z - layer) > team.margin:
         return [pos[:2]], min(z, layer), max(z, layer)
-    return [pos[:2]], z, z
+    return [pos[:2]], layer, layer
 
 
 def _band_conflict(lo, hi, a, b, c):
@@ -158,12 +202,121 @@ def seg_dist(p, a, b):
     return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
 
 
-def path_blockers(here, goal, z, peers, team):
+def _leg_entry(ct, here, goal, r):
+    """Fraction t in [0, 1] of the leg here-goal at which it first comes nearer than r [m] to ct
+    (horizontally), or None when it never does."""
+    ax, ay = here[0] - ct[0], here[1] - ct[1]
+    dx, dy = goal[0] - here[0], goal[1] - here[1]
+    a = dx * dx + dy * dy
+    c = ax * ax + ay * ay - r * r
+    if c < 0.0:
+        return 0.0
+    if a < 1e-12:
+        return None
+    b = ax * dx + ay * dy
+    disc = b * b - a * c
+    if b >= 0.0 or disc <= 0.0:
+        return None
+    t = (-b - math.sqrt(disc)) / a
+    return t if t <= 1.0 else None
+
+
+def level_leg(here, goal, z, peers, team, reach=None):
+    """(blockers, point) of a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5).
+    Blockers: the peers with a claim whose band is within c of z and whose centre the rest of the
+    leg passes closer than R + H, unless the leg never comes nearer than the UAV already is (it
+    leads away).  point (x, y): where to fly now: ``goal`` when free; else the last point of the
+    leg that stays R + H outside every blocking claim (the UAV flies on to it and holds there);
+    ``here`` (hover) when that is not ahead; a point R + H straight away from a blocking claim
+    the UAV stands within R + H/2 of (it backs away: the claim's owner, e.g. a climb waiting for
+    this UAV in its column, rule 4, gets its column free).  ``reach`` [m]: R + H unless given
+    (the first leg of a detour: R + H/2)."""
+    reach = team.radius + team.hold if reach is None else reach
+    out, t_stop, inside = [], 1.0, []
+    for name in sorted(peers):
+        cl = claim(peers[name], team)
+        if cl is None:
+            continue
+        centres, lo, hi = cl
+        if not _band_conflict(lo, hi, z, z, team.clearance):
+            continue
+        hit = False
+        for ct in centres:
+            d = dist2(ct, here)
+            if d >= reach:
+                t = _leg_entry(ct, here, goal, reach)
+            else:
+                t = 0.0 if seg_dist(ct, here, goal) < d - 0.05 else None
+            if t is None:
+                continue
+            hit = True
+            t_stop = min(t_stop, t)
+            if d < 0.5 * (team.radius + reach):
+                inside.append((d, ct))
+        if hit:
+            out.append(name)
+    if not out:
+        return out, (goal[0], goal[1])
+    if inside:
+        d, ct = min(inside)
+        if d < 1e-3:
+            return out, (here[0], here[1])
+        k = (reach - d) / d
+        back = (here[0] + k * (here[0] - ct[0]), here[1] + k * (here[1] - ct[1]))
+        if _away(here, back, z, peers, team):          # never toward another claim
+            return out, back
+        return out, (here[0], here[1])
+    p = (here[0] + t_stop * (goal[0] - here[0]), here[1] + t_stop * (goal[1] - here[1]))
+    return out, p
+
+
+def detour(here, goal, z, blockers, peers, team, directions=16, max_extra=15.0):
+    """(x, y) [m] of a via point R + H + 0.5 m from the centres of the claims of ``blockers`` such
+    that the level legs here-via (kept R + H/2 outside the claims: the UAV was held at R + H) and
+    via-goal (R + H) at z are free (:func:`path_blockers`), the shortest one at most
+    ``max_extra`` longer than the direct leg; None when there is none (rule 5: a UAV whose leg
+    crosses a peer's working column flies round it instead of waiting: seed 31, uav2's legs from
+    channel 1 to the stack crossed channel 2, where uav3 placed, ~30 s a cycle)."""
+    r = team.radius + team.hold + 0.5
+    near = team.radius + 0.5 * team.hold          # the first leg, from where the UAV was held
+    direct = dist2(here, goal)
+    best, best_len = None, direct + max_extra
+    for name in blockers:
+        cl = claim(peers[name], team)
+        if cl is None:
+            continue
+        for ct in cl[0]:
+            for k in range(directions):
+                a = 2.0 * math.pi * k / directions
+                via = (ct[0] + r * math.cos(a), ct[1] + r * math.sin(a))
+                n = dist2(here, via) + dist2(via, goal)
+                if n >= best_len:
+                    continue
+                if path_blockers(here, via, z, peers, team, near) or \
+                        path_blockers(via, goal, z, peers, team):
+                    continue
+                best, best_len = via, n
+    return best
+
+
+def _away(here, back, z, peers, team):
+    """The leg here-back never comes nearer to any claim within c of z than the UAV is."""
+    for name in peers:
+        cl = claim(peers[name], team)
+        if cl is None or not _band_conflict(cl[1], cl[2], z, z, team.clearance):
+            continue
+        for ct in cl[0]:
+            if seg_dist(ct, here, back) < dist2(ct, here) - 0.05:
+                return False
+    return True
+
+
+def path_blockers(here, goal, z, peers, team, reach=None):
     """Peers that hold a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5): a claim
-    whose band is within c of z and whose centre the rest of the leg passes closer than R + H,
-    unless the leg never comes nearer than the UAV already is (it leads away)."""
+    whose band is within c of z and whose centre the rest of the leg passes closer than ``reach``
+    (default R + H), unless the leg never comes nearer than the UAV already is (it leads away)."""
     out = []
-    reach = team.radius + team.hold
+    reach = team.radius + team.hold if reach is None else reach
     for name in sorted(peers):
         cl = claim(peers[name], team)
         if cl is None:
@@ -179,9 +332,16 @@ def path_blockers(here, goal, z, peers, team):
     return out
 
 
+def waiting_for_lock(state):
+    """The peer waits in an area lock (rule 6 b): S10 / S12 AREA_LOCK."""
+    return state.endswith('/AREA_LOCK')
+
+
 def lock_blockers(me_index, target, peers, team, my_band):
     """Names of the peers that keep this UAV (index ``me_index``) from leaving its layer to work at
-    ``target`` (rule 6); my_band: (lo, hi) [m] this UAV will sweep there."""
+    ``target`` (rule 6); my_band: (lo, hi) [m] this UAV will sweep there.  (b) is the tie of two
+    UAVs both waiting in an area lock for places within R: a lower-index peer still on its way
+    to its target does not hold the area (first come, first served)."""
     out = []
     col = set(column_blockers(target, my_band[0], my_band[1], peers, team))
     for name in sorted(peers):
@@ -193,9 +353,18 @@ def lock_blockers(me_index, target, peers, team, my_band):
         busy = working(peer.state) or off
         near_pos = peer.position is not None and dist2(peer.position, target) < team.radius
         near_tgt = peer.target is not None and dist2(peer.target, target) < team.radius
-        if (busy and (near_pos or near_tgt)) or (idx < me_index and near_tgt) or name in col:
+        tie = idx < me_index and near_tgt and waiting_for_lock(peer.state)
+        if (busy and (near_pos or near_tgt)) or tie or name in col:
             out.append(name)
     return out
+
+
+def tie_partners(target, peers, team):
+    """Peers (alive, not landed) with a target within R of ``target``: the only ones that could
+    enter an area lock for the same area at the same time (rule 6 b; the target is published
+    before the flight there)."""
+    return [n for n in sorted(peers) if peers[n].alive and not peers[n].landed and
+            peers[n].target is not None and dist2(peers[n].target, target) < team.radius]
 
 
 def in_the_way(here, z, blockers, peers, team):
@@ -237,13 +406,25 @@ def clear_point(place, heading, here, offset, avoid_segments, avoid_points, clea
     return best
 
 
-def transfer_legs(position, goal, margin, min_move):
+def transfer_legs(position, goal, margin, min_move, layer=None):
     """Waypoints of a transfer from ``position`` to ``goal`` ((x, y, z) [m]) that changes altitude
     only vertically (rule 2): a climb at the start point, a descent at the end point.  One leg
-    when the altitude change is within ``margin`` or the horizontal move below ``min_move``."""
+    when the altitude change is within ``margin`` or the horizontal move below ``min_move``.
+    With ``layer`` [m] (the UAV's transit altitude) the level leg is flown on it: vertically to
+    the layer at the start (down too: uav1 leaving the 3.5 m place height flew level at 3.5 m,
+    off its 3 m layer, claiming the 4 m layer all the way to the stack: ROS trial seed 31), then
+    vertically to the goal's altitude at the end."""
     p, g = tuple(float(v) for v in position), tuple(float(v) for v in goal)
-    if abs(g[2] - p[2]) <= margin or dist2(p, g) < min_move:
+    if abs(g[2] - p[2]) <= margin and (layer is None or abs(g[2] - layer) <= margin) \
+            or dist2(p, g) < min_move:
         return [g]
+    if layer is not None:
+        z = float(layer)
+        legs = [(p[0], p[1], z)] if abs(p[2] - z) > margin else []
+        legs.append((g[0], g[1], z) if abs(g[2] - z) > margin else g)
+        if abs(g[2] - z) > margin:
+            legs.append(g)
+        return legs
     if g[2] > p[2]:
         return [(p[0], p[1], g[2]), g]
     return [(g[0], g[1], p[2]), g]
