@@ -144,6 +144,9 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # again, max_realigns); chosen: waiting longer does not help, the spot is
                              # flown blind and the GPS frame moves on (plant seed 13: 1.5 s -> 0.076 m
                              # across, bounced; 0.5 s -> 0.039 m, stayed)
+  lateral_gate: 0.1          # [m] DESCEND: a place spot (complete or not) this close to the spot across the
+                             # channel corrects the lateral goal (the channel's axis is in every detection;
+                             # ROS place frames jitter +-0.05 m across); chosen: < half the 0.24 m floor
   max_realigns: 1            # [-] more than 2 x release_lateral_tolerance across the channel at the
                              # settle timeout (the brick would bounce off): climb back and align again
                              # this many times per placing, then release anyway; chosen

@@ -44,7 +44,7 @@ SCHEMA = {
               'spot_timeout': POS, 'spot_retries': COUNT0, 'align_timeout': POS, 'release_gap': NONNEG,
               'carried_drop': POS, 'release_tolerance': POS,
               'release_lateral_tolerance': POS,
-              'release_settle_timeout': POS, 'max_realigns': COUNT0, 'release_wait': NONNEG, 'check_timeout': POS,
+              'release_settle_timeout': POS, 'max_realigns': COUNT0, 'lateral_gate': POS, 'release_wait': NONNEG, 'check_timeout': POS,
               'check_frames': COUNT, 'stay_margin': NONNEG, 'check_dead_zone': NONNEG, 'check_view_ahead': NONNEG, 'check_view_behind': NONNEG, 'check_view_tan_forward': POS,
               'check_view_tan_backward': POS,
               'check_back': NONNEG,

@@ -214,6 +214,18 @@ def along(heading, point, origin):
     return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
 
 
+def filter_spot(mean, position, complete, heading, lateral_gate, gain=0.3):
+    """The place spot's low-pass [m] (the spot is noisy frame to frame): across the channel
+    (``heading``) from every detection within ``lateral_gate`` (each lies on the channel's axis),
+    along it only from a complete one."""
+    d_al = along(heading, position, mean)
+    d_lat = along(heading + 0.5 * math.pi, position, mean)
+    k_al = gain if complete else 0.0
+    k_lat = gain if abs(d_lat) < lateral_gate else 0.0
+    c, s = math.cos(heading), math.sin(heading)
+    return [mean[0] + k_al * d_al * c - k_lat * d_lat * s, mean[1] + k_al * d_al * s + k_lat * d_lat * c]
+
+
 class DescendPlace(_PlaceState):
     OUTCOMES = ['reached', 'realign', 'dropped', 'failed']
 
@@ -241,10 +253,10 @@ class DescendPlace(_PlaceState):
                     blind = True
                     port.set_constraints(ctx.p.grasp.transfer_constraints)
                     ctx.goto(goal, h)
-            if s is not None and s.complete and s.stamp > t_last and dist2(s.position, spot) < 0.3:
+            if s is not None and s.stamp > t_last:
                 t_last = s.stamp
-                for i in (0, 1):                      # low-pass: the spot is noisy frame to frame
-                    mean[i] += 0.3 * (s.position[i] - mean[i])
+                mean = filter_spot(mean, s.position, s.complete and dist2(s.position, spot) < 0.3,
+                                   it.place_heading, pp.lateral_gate)
                 if dist2(mean, goal) > 0.5 * pp.release_lateral_tolerance:
                     goal = (mean[0], mean[1], z)
                     ctx.place['spot'] = (mean[0], mean[1])
