@@ -193,6 +193,14 @@ def above_blockers(q, z, z_top, peers, team):
     return out
 
 
+def _level_claims(peers, z, team):
+    """(name, claim centres) of the peers whose claim's band is within c of altitude z [m]."""
+    for name in sorted(peers):
+        cl = claim(peers[name], team)
+        if cl is not None and _band_conflict(cl[1], cl[2], z, z, team.clearance):
+            yield name, cl[0]
+
+
 def seg_dist(p, a, b):
     """Horizontal distance [m] of point p from the segment a-b."""
     ax, ay, bx, by = a[0], a[1], b[0], b[1]
@@ -233,13 +241,7 @@ def level_leg(here, goal, z, peers, team, reach=None):
     (the first leg of a detour: R + H/2)."""
     reach = team.radius + team.hold if reach is None else reach
     out, t_stop, inside = [], 1.0, []
-    for name in sorted(peers):
-        cl = claim(peers[name], team)
-        if cl is None:
-            continue
-        centres, lo, hi = cl
-        if not _band_conflict(lo, hi, z, z, team.clearance):
-            continue
+    for name, centres in _level_claims(peers, z, team):
         hit = False
         for ct in centres:
             d = dist2(ct, here)
@@ -317,13 +319,7 @@ def path_blockers(here, goal, z, peers, team, reach=None):
     (default R + H), unless the leg never comes nearer than the UAV already is (it leads away)."""
     out = []
     reach = team.radius + team.hold if reach is None else reach
-    for name in sorted(peers):
-        cl = claim(peers[name], team)
-        if cl is None:
-            continue
-        centres, lo, hi = cl
-        if not _band_conflict(lo, hi, z, z, team.clearance):
-            continue
+    for name, centres in _level_claims(peers, z, team):
         for ct in centres:
             d = seg_dist(ct, here, goal)
             if d < reach and d < dist2(ct, here) - 0.05:
