@@ -140,10 +140,11 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # (arena constants; the sim's bounce model), but the goal is the last spot
                              # seen above spot_min_height and the GPS frame moves ~0.06 m/s: a tighter
                              # GPS-frame tolerance only makes the UAV wait while it drifts; chosen
-  release_settle_timeout: 0.5  # [s] not within release_tolerance after this: released anyway (or aligned
-                             # again, max_realigns); chosen: waiting longer does not help, the spot is
-                             # flown blind and the GPS frame moves on (plant seed 13: 1.5 s -> 0.076 m
-                             # across, bounced; 0.5 s -> 0.039 m, stayed)
+  release_settle_timeout: 1.5  # [s] not within release_tolerance after this: released anyway (or aligned
+                             # again, max_realigns); with the placing frame (FrameWatch) waiting no
+                             # longer lets the GPS frame carry the UAV off: bench_placing.py --seeds 20
+                             # (occlusion 0.2), seeds 11-30 / 31-50: 0.5 s 16/20, 13/20 stayed; 1.0 s
+                             # -, 14/20; 1.5 s 17/20, 16/20 (lateral max 0.082 / 0.066 m); chosen
   lateral_gate: 0.1          # [m] DESCEND: a place spot (complete or not) this close to the spot across the
                              # channel corrects the lateral goal (the channel's axis is in every detection;
                              # ROS place frames jitter +-0.05 m across); chosen: < half the 0.24 m floor
@@ -160,6 +161,39 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # <= 0.05 m there, 0.10 m at 1.8 m (stereo noise; gtest PlacePipeline.
                              # SpotsDuringTheDescentDownToTheMinimumHeight); the channel's start need
                              # not be in view (a spot is complete next to the brick row's end)
+  view_row_end: 0.3          # [m] ALIGN hovers with the spot's left neighbour's end (or the channel's
+                             # start) this far ahead of the body, in the direction it faces: with a
+                             # brick carried the wall under the body is unseen (the carried brick's and
+                             # the leg's shadows); ROS trial seed 31 (uav3, 600-608 s): complete spots
+                             # with the row's end 0.2-0.25 m ahead of the body, none right above the
+                             # spot (6 ALIGN timeouts); the D435 view reaches 0.81 m ahead at
+                             # align_above_layer (0.23 + check_view_tan_forward x 1.42 m), so a RED
+                             # spot's far end (row end + 0.35) stays in view; chosen
+  search_dwell: 2.0          # [s] ALIGN without any place detection this long: the view point moves
+                             # search_step on along the channel (the free wall begins beyond the view:
+                             # the mapped place is in the scan's GPS frame, which moves up to ~1 m;
+                             # the view reaches only 0.81 m ahead of the body); chosen
+  search_step: 0.4           # [m] half the view's reach ahead of the body; chosen
+  search_steps: 3            # [-] chosen: 1.2 m, with the spot_timeout (8 s) after which ALIGN goes
+                             # back to the mapped place
+  align_window: 2.0          # [s] ALIGN's spot is the median of the complete spots of this long
+                             # (one in five ROS spots was 0.2-0.7 m too far: the start misread);
+                             # short: the GPS frame moves ~0.06 m/s; chosen
+  align_min_spots: 3         # [-] ... of at least this many within align_spread of the median; chosen
+  align_spread: 0.10         # [m] chosen: twice the detector's median spot error (0.053 m, bench_detect)
+  incomplete_after: 2.0      # [s] an incomplete spot (the row's end not in view) moves the UAV only
+                             # when no complete one came for this long (they fall short of the row's
+                             # end when it is hidden under the body); chosen
+  release_settle_radius: 0.15  # [m] DESCEND's release_settle_timeout runs only within this of the
+                             # spot horizontally (the descent from the view point is mostly a flight
+                             # along the channel); chosen
+  release_speed: 0.1         # [m/s] DESCEND releases (and runs release_settle_timeout) only below this
+                             # horizontal speed: the brick leaves with the UAV's velocity and falls
+                             # ~0.4 s from release_gap (0.1 m/s: 0.04 m, release_tolerance); chosen
+  aim_brick: true            # DESCEND aims the carried brick's centre at the spot, not the body: the
+                             # magnet takes the brick where the UAV met the plate (the BRICK estimate
+                             # then: up to 0.07 m off the centre in the plant, 0.006-0.062 m in the ROS
+                             # trial seed 31), and the body-aimed brick landed that far across
   spot_min_height: 1.2       # [m] body above the layer surface below which place detections are not
                              # used (DESCEND holds its goal, CHECK climbs to it): the carried brick
                              # hides the wall's cross-section from the camera lower down (same gtest:

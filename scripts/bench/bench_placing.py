@@ -9,8 +9,11 @@ rendered detector measured) and prints per outcome the counts (the check's verdi
 and the lateral release error the simulator charged.
 
     scripts/ros_env.sh python3 scripts/bench/bench_placing.py [--seeds N] [--first S]
-        [--set section.key=value ...]
+        [--occlusion SHARE] [--set section.key=value ...]
 
+``--occlusion SHARE`` (default 0.2): the plant's detector hides the wall under the body while a
+brick is carried and gives SHARE of complete spots 0.2-0.7 m too far (mission_plant.py), as the
+ROS trials showed; 0 = the ideal detector model.
 ``--set`` overrides mission parameters (e.g. ``--set place.release_gap=0.25``).
 BENCH_PLACING_SEEDS sets N for ``make bench`` (default 10).
 Figures: placing_stayed, placing_check_correct, placing_lateral_median_m.
@@ -42,17 +45,20 @@ def overrides(pairs):
         sec, _, key = k.partition('.')
         if not (sec and key and v):
             raise SystemExit('--set expects section.key=value, got %r' % a)
-        out.setdefault(sec, {})[key] = float(v)
+        out.setdefault(sec, {})[key] = {'true': True, 'false': False}.get(v.lower(), None) \
+            if v.lower() in ('true', 'false') else float(v)
     return out or None
 
 
-def run(seed, ov):
+def run(seed, ov, occlusion=0.0):
     from mission_plant import SimPort, airborne, make_context, with_plan
     from wall_building.arena import load_arena
     from wall_building.mission.grasping import grasping_machine
     from wall_building.mission.placing import placing_machine
     arena = load_arena(os.path.join(ROOT, 'config', 'arenas', 'default.yaml'))
     port = SimPort(arena, 'uav1', seed=seed, time_limit=250.0)
+    if occlusion:
+        port.occlusion, port.spot_outliers = True, occlusion
     ctx = with_plan(make_context(port, overrides=ov))
     airborne(port)
     if grasping_machine(ctx).execute() != 'grasped':
@@ -73,10 +79,15 @@ def main():
     ap.add_argument('--seeds', type=int, default=int(os.environ.get('BENCH_PLACING_SEEDS', 10)))
     ap.add_argument('--first', type=int, default=11)
     ap.add_argument('--set', nargs='*', default=[], metavar='SECTION.KEY=VALUE')
+    ap.add_argument('--occlusion', type=float, default=0.2, metavar='SHARE',
+                    help='the plant\'s place detector as the ROS trials showed it (the wall under the '
+                    'body hidden while a brick is carried) with this share of stray complete spots; '
+                    '0 = the ideal detector model (default 0.2)')
     args = ap.parse_args()
     ov = overrides(args.set)
-    print('placing bench: %d seeds from %d, overrides %s' % (args.seeds, args.first, ov))
-    rows = [run(s, ov) for s in range(args.first, args.first + args.seeds)]
+    print('placing bench: %d seeds from %d, overrides %s, occlusion %.2f' % (
+        args.seeds, args.first, ov, args.occlusion))
+    rows = [run(s, ov, args.occlusion) for s in range(args.first, args.first + args.seeds)]
     released = [r for r in rows if r[1] is not None]
     counts = {}
     for v, t, _ in released:

@@ -17,6 +17,8 @@ paper's measured spread (Sec. 8.2: 0.029 / 0.077 m, 0.077 rad) is of the same or
   backward: the 58 deg axis tilted 7.1 deg toward the body, uav_frames.yaml) the spot is the
   carried brick's centre next to it; when the free wall extends beyond the view's left edge, the leftmost visible point
   (incomplete: move left); nothing when no free wall is in view.
+``optflow`` (default true): the optic-flow estimator's position is offered (MissionPort.
+optflow_position).
 Faults for tests: ``magnet_failures`` (the first N magnet-on commands do nothing), ``blind(port)``
 (no detections while true), ``drop(port)`` (the brick is let go once when true), ``battery``,
 ``flip_left`` (share of place detections measured from the channel's end, heading reversed: the
@@ -27,7 +29,12 @@ pi/2, on either side at random per frame, and eq. 6 keeps no axis: the real dete
 heading at close range, ROS trial seed 31), ``right_is_front`` (as the real detector was seen to do with this D435 mount: its image right is
 the UAV's front, so the free wall is measured from the channel's end while the UAV faces the
 channel's start), ``right_is_back`` (the opposite mount: measured from the end while the UAV faces
-it).
+it), ``occlusion`` (the place detector as the ROS trials showed it while a brick is carried: the
+wall under the body up to HIDDEN_AHEAD ahead of it is unseen, and unseen is taken for free
+(place.strict_unseen false): complete spots only while the row's end is in view ahead of the body,
+else spots short of the row's end, incomplete; the free wall beyond the view is taken for free),
+``spot_outliers`` (share of complete place spots 0.2-0.7 m beyond the right one along the channel:
+the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40).
 """
 import math
 
@@ -46,6 +53,10 @@ DETECT_PERIOD = 0.05    # [s] 20 Hz (the fish-eye rate, config/cameras.yaml)
 SPOT_GAP = 0.05         # [m] the spot after its left neighbour (detection.yaml place.end_gap)
 HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
                         # wall from the depth camera (gtest: wrong spots from 1.1 m down)
+HIDDEN_AHEAD = 0.2      # [m] ``occlusion``: the carried brick's and the front leg's shadows hide the
+                        # wall from behind the view to this far ahead of the body (ROS trial seed 31,
+                        # uav3 600-608 s: complete spots with the row's end 0.2-0.25 m ahead of the
+                        # body, short incomplete ones with it 0.1 m behind)
 
 
 def wrap(a):
@@ -80,6 +91,9 @@ class SimPort(MissionPort):
         self.right_is_front = False
         self.right_is_back = False
         self.close_heading_flip = 0.0
+        self.occlusion = False
+        self.optflow = True
+        self.spot_outliers = 0.0
         self.published = []
         self.commands = []
         self.magnet_calls = 0
@@ -109,6 +123,11 @@ class SimPort(MissionPort):
         e = self.uav.estimate()
         return Odom(tuple(e['position'].tolist()), tuple(e['velocity'].tolist()), e['heading'],
                     e['frame'], self.world.t)
+
+    def optflow_position(self):
+        if not self.optflow:
+            return None
+        return tuple(self.uav.estimate_of('OPTFLOW')['position'].tolist()), self.world.t
 
     def uav_status(self):
         d = self.uav.diagnostics()
@@ -264,8 +283,13 @@ class SimPort(MissionPort):
             (cam - 0.406 * hc, cam + 0.734 * hc)
         free = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
         length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
-        if free + length > ch.length + 0.02 or free + length > view_hi:
-            self._spot = None                 # no free wall of the layer in view
+        if self.occlusion and self.env.gripper_state(self.name).brick_id:
+            self._detect_place_occluded(ch, layer, free, length, a_uav, fwd, view_lo, view_hi)
+            return
+        if free + length > ch.length + 0.02 or free > view_hi:
+            # no free wall of the layer in view (beyond the view it is taken for free, as the
+            # detector does with place.strict_unseen false)
+            self._spot = None
             return
         off, _ = self._gps_offset()
         z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
@@ -293,6 +317,37 @@ class SimPort(MissionPort):
             a, heading = ch.length - a, wrap(ch.heading + math.pi)
         x, y = ch.point(a - ch.half, lat)
         self._spot = PlaceSpot((x + off[0], y + off[1], z), heading, complete, self.world.t)
+
+    def _detect_place_occluded(self, ch, layer, free, length, a_uav, fwd, view_lo, view_hi):
+        """PLACE mode with ``occlusion`` (the module docstring); facing along the channel only."""
+        self._spot = None
+        up = self.uav.truth.position
+        z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
+        if free + length > ch.length + 0.02 or up[2] - z < HIDDEN_BELOW:
+            return
+        if fwd:
+            seen_lo = a_uav + HIDDEN_AHEAD
+            if free > view_hi:
+                return                           # no free wall in view
+            if free >= seen_lo:
+                a = free + 0.5 * length + SPOT_GAP + self.rng.normal(0.0, SIGMA_POS)
+                if self.rng.random() < self.spot_outliers:
+                    a += self.rng.uniform(0.2, 0.7)
+                complete = True
+            else:
+                # the row's end is unseen, taken for free: the stretch begins short of it
+                a = max(0.5 * length, free + 0.5 * length + SPOT_GAP - self.rng.uniform(0.2, 0.5))
+                complete = False
+        else:
+            # facing the channel's start: the view behind the body is hidden
+            if free < view_lo or free > a_uav - HIDDEN_AHEAD:
+                return
+            a = free + 0.5 * length + SPOT_GAP + self.rng.normal(0.0, SIGMA_POS)
+            complete = True
+        lat = self.rng.normal(0.0, 0.5 * SIGMA_POS) + self.spot_lateral_bias
+        off, _ = self._gps_offset()
+        x, y = ch.point(a - ch.half, lat)
+        self._spot = PlaceSpot((x + off[0], y + off[1], z), ch.heading, complete, self.world.t)
 
 
 def until(port, cond, limit):

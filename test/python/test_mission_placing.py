@@ -110,7 +110,8 @@ def test_a_brick_that_bounces_off_is_detected_and_planned_again(arena):
     bid = held_brick(port)
     assert placing_machine(ctx).execute() == 'bad_place'
     assert port.env.brick(bid).state != 'ON_WALL'
-    assert [e.other for e in port.world.events if e.kind == 'BRICK_BOUNCED'] == [bid]
+    # bounced off the channel's edge or fell beside it: not on the wall
+    assert not [e for e in port.world.events if e.kind == 'BRICK_ON_WALL' and e.other == bid]
     assert ctx.status.counters['bounced'] == 1 and ctx.status.counters['placed'] == 0
     assert ctx.plan_state.current == ctx.item.id and ctx.plan_state.status[ctx.item.id] != PLACED
 
@@ -260,3 +261,27 @@ def test_the_descent_corrects_across_the_channel_from_every_spot():
     assert m[0] * c + m[1] * s == pytest.approx(0.3 * 0.1)
     m = filter_spot([0.0, 0.0], (3 * across[0], 3 * across[1]), False, h, 0.1)   # 0.15 m: ignored
     assert m == pytest.approx([0.0, 0.0])
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_the_uav_aligns_behind_the_spot_when_the_wall_under_it_is_hidden(arena, seed):
+    """ROS trial seed 31 (uav3, 600-650 s): with a brick carried the wall under the body is unseen
+    (the carried brick's and the leg's shadows), so a spot is complete only while the row's end is
+    0.2-0.8 m ahead of the body; straight above the spot the detector gives spots short of the row's
+    end, incomplete, and one complete spot in five was 0.2-0.7 m too far.  The UAV chased both and
+    never aligned (6 ALIGN timeouts in the full trial, each a discarded brick).  It must align with
+    the spot seen ahead (place.view_row_end), from the median of the complete spots, and place."""
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    port.occlusion, port.spot_outliers = True, 0.2
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    assert placing_machine(ctx).execute() == 'placed'
+    path = visited(ctx)
+    assert 'S12_PLACING/DISCARD' not in path
+    b = port.env.brick(bid)
+    it = ctx.item
+    assert (b.state, b.channel, b.layer) == ('ON_WALL', it.channel, it.layer)
+    # at its pattern slot (scoring.SLOT_TOL: within half a RED brick of the slot's centre)
+    assert b.along == pytest.approx(0.5 * it.length, abs=0.15)

@@ -285,3 +285,28 @@ def test_params_are_validated(params, frames):
     with pytest.raises(ValueError, match='safety_area'):
         UavSim('uav1', params, frames, safety_area=[[0, 0], [1, 1]], rng=np.random.default_rng(0))
     assert validate_uav_params(quiet_params(params, sensors=True))
+
+
+def test_every_estimator_is_offered_beside_the_active_one(params, frames):
+    # (the MRS estimation manager publishes each estimator's odometry; the placing measures the GPS
+    # frame's motion against the optic flow)
+    f = Flight(params, frames, quiet=False, seed=4)
+    u = f.u
+    f.airborne().run(20.0)
+    tr = u.truth.position
+    g, o = u.estimate_of('GPS'), u.estimate_of('OPTFLOW')
+    assert np.allclose(g['position'], u.estimate()['position'])       # GPS is active
+    assert not np.allclose(g['position'][:2], o['position'][:2], atol=1e-6)
+    for e in (g, o):
+        assert np.linalg.norm(e['position'][:2] - tr[:2]) < 3.0
+        R = e['rotation']
+        assert math.atan2(R[1, 0], R[0, 0]) == pytest.approx(e['heading'], abs=1e-9)
+    # the optic-flow frame moves far less than the GPS frame over a few seconds
+    d0 = (g['position'] - o['position'])[:2]
+    e0 = (o['position'] - tr)[:2]
+    f.run(4.0)
+    g, o, tr = u.estimate_of('GPS'), u.estimate_of('OPTFLOW'), u.truth.position
+    assert np.linalg.norm((o['position'] - tr)[:2] - e0) < 0.1
+    assert np.isfinite(d0).all()
+    with pytest.raises(ValueError):
+        u.estimate_of('BRICK')

@@ -31,6 +31,7 @@ import math
 from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2, wrap
 from .common_states import AreaLock
 from .coordination import landed_points
+from .place_rules import held_offset
 from .port import BRICK, DET_GRASP, DET_OFF, GPS
 from .smach_compat import smach
 
@@ -313,6 +314,7 @@ class DescendMagnet(_GraspState):
         ctx = self.ctx
         port, g = ctx.port, ctx.p.grasp
         ctx.grasp['attempts'] += 1
+        ctx.grasp['held_offset'] = None
         port.set_constraints(g.grasp_constraints)
         port.set_magnet(True)
         od = port.odometry()
@@ -346,6 +348,10 @@ class DescendMagnet(_GraspState):
                 # the held brick hides its plate from the camera: the BRICK estimator may time out
                 # now, which is no reason to let go
                 pending = None
+                if t_hall is None and od is not None and od.frame == BRICK:
+                    # where on the brick the magnet took it: the placing aims the brick, not the
+                    # body, at the spot (place_rules.held_offset)
+                    ctx.grasp['held_offset'] = held_offset(od.position, od.heading)
                 t_hall = now if t_hall is None else t_hall
                 if now - t_hall >= g.hall_confirm_time:
                     return 'gripped'

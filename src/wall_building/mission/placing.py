@@ -5,16 +5,20 @@
 * FLY_TO_WAIT: at the transit altitude, heading along the flight direction (the brick, held with
   its long axis along body x, then meets the air end-on: the least drag), to the wait position
   ``wait_offset`` beside the brick's place on the channel, on the side of the UAV.
-* ABOVE_CHANNEL: to ``place_height`` above the planned place, heading along the channel (the
-  brick's long axis along the channel); the detector is set to PLACE (channel, layer, carried).
-* ALIGN: move to the place spot of the detector; while the channel's left end is not in view the
-  spot is the leftmost visible wall point (move left, Sec. 7.1).  Without a complete spot for
-  ``spot_timeout`` back over the planned place to align again, at most ``spot_retries`` times;
-  then the placing fails (DISCARD): a brick is never released over the channel without a
-  confirmed spot.
-* DESCEND: down to the release height (brick bottom ``release_gap`` above the layer surface)
-  aiming at the spot (low-passed detections) until within ``release_tolerance`` along and
-  ``release_lateral_tolerance`` across the channel.
+* ABOVE_CHANNEL: to the planned place's view point (place_rules.view_point: the row's end ahead
+  of the body, where the depth camera sees the wall past the carried brick) at the alignment
+  height, heading along the channel; the detector is set to PLACE (channel, layer, carried); the
+  placing frame starts (place_rules.FrameWatch: the GPS frame's motion measured against the optic
+  flow, so the placing's points do not move with the GPS).
+* ALIGN: hover at the view point of the median complete spot (AlignPlace); while the channel's
+  free part begins beyond the view, to the leftmost visible wall point (move left, Sec. 7.1);
+  nothing in view: farther along.  Without a complete spot for ``spot_timeout`` back to the
+  planned place to align again, at most ``spot_retries`` times; then the placing fails
+  (DISCARD): a brick is never released over the channel without a confirmed spot.
+* DESCEND: along onto the spot and down to the release height (brick bottom ``release_gap`` above
+  the layer surface), aiming the carried brick's centre (where the magnet took it) at the spot
+  (low-passed detections) until within ``release_tolerance`` along and
+  ``release_lateral_tolerance`` across the channel, slower than ``release_speed``.
 * RELEASE: magnet off; CHECK: place detection confirms that the free wall now begins after the
   brick (it stayed), else it bounced: 'bad_place' (CheckPlace); then up to the place height.
 The brick lost (Hall sensors) before the release -> 'dropped'.  Any other failure: the brick is
@@ -30,6 +34,8 @@ from .common_states import AreaLock
 from ..arena import constants as K
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
+from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
+                          brick_shift, check_viewpoint, filter_spot, robust_spot, view_point)
 from .smach_compat import smach
 
 
@@ -141,50 +147,95 @@ class AboveChannel(_PlaceState):
         # at the free wall after the spot, so the release check sees it without a climb
         h = wrap(it.place_heading)
         ctx.place['heading'] = h
-        # level on the layer to above the place, then vertically to the place height (rule 2)
-        r = self.fly((it.place[0], it.place[1], ctx.transit_altitude()), h)
+        # level on the layer to above the place's view point (the detector sees the spot from
+        # there: view_point), then vertically to the alignment height (rule 2)
+        v = view_point(it.place, it.length, h, it.place_heading, ctx.p.place)
+        r = self.fly((v[0], v[1], ctx.transit_altitude()), h)
         if r:
             return r
         z = ctx.place['align_z'] = align_height(it, ctx.p)
-        return self.fly((it.place[0], it.place[1], z), h) or 'above'
+        r = self.fly((v[0], v[1], z), h)
+        if r:
+            return r
+        # from here on the placing's points are kept in the GPS frame of now (FrameWatch)
+        fw = ctx.place['frame'] = FrameWatch(port)
+        if not fw.start():
+            ctx.warn('S12: no optic-flow estimate beside the GPS: the placing flies in the '
+                     'drifting GPS frame')
+        return 'above'
 
 
 class AlignPlace(_PlaceState):
+    """Hover at the spot's ``view_point`` (the row's end ahead of the body, where the detector
+    sees it) until the median of the complete spots of the last ``align_window`` is steady
+    (``align_min_spots`` within ``align_spread``) and the UAV is within ``align_tolerance`` of
+    its view point.  An incomplete spot (the left end not in view) moves the view point only when
+    no complete spot came for ``incomplete_after``: straight above the row's end the detector's
+    spots fall short of it.  No spot at all for ``search_dwell``: the view point moves
+    ``search_step`` farther along (``search_steps`` times).  Without a complete spot for
+    ``spot_timeout``: back to the mapped place's view point (``spot_retries`` times), then failed:
+    no blind release."""
     OUTCOMES = ['aligned', 'dropped', 'failed']
 
     def run(self):
         ctx = self.ctx
         port, pp, it = ctx.port, ctx.p.place, ctx.item
         z, h = ctx.place['align_z'], ctx.place['heading']
-        t0 = t_complete = port.now()
-        last, turns, wrong0, retries = None, 0, 0, 0
+        fw = ctx.place['frame']
+        t0 = t_complete = t_any = port.now()
+        last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
+        steps, t_step = 0, t0
+        recent = []                                 # [(stamp, (x, y))] complete spots
+
+        def view(spot):
+            """The view point of a spot of the placing frame, in the GPS frame of now."""
+            v = view_point(spot, it.length, h, it.place_heading, pp)
+            return fw.to_gps((v[0], v[1], z))
         while True:
             r = self.stopped()
             if r:
                 return r
             od, s, now = port.odometry(), self.spot(), port.now()
-            fresh = s is not None and now - s.stamp < 1.0
+            new = s is not None and now - s.stamp < 1.0 and s.stamp > t_seen
+            if new:
+                t_seen = t_any = s.stamp
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
             turning = abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2
+            goal = None
             if turning:
                 wrong0, t_complete = wrong, now        # still turning: count from the new heading
-            elif not fresh and wrong - wrong0 >= pp.turn_after and turns < 2:
+            elif now - t_any > 1.0 and wrong - wrong0 >= pp.turn_after and turns < 2:
                 # the detector measures from the channel's end at this heading: turn around
                 turns, wrong0, t_complete = turns + 1, wrong, now
                 h = ctx.place['heading'] = math.remainder(h + math.pi, 2.0 * math.pi)
+                recent = []
                 ctx.info('S12: place detections run the wrong way: turning to heading %.2f' % h)
                 g = last or (od.position[0], od.position[1], z)
                 ctx.goto(g, h)
                 last = g
-            if fresh and s.complete:
+            if new and s.complete:
                 t_complete = now
-                goal = (s.position[0], s.position[1], z)
+                recent.append((s.stamp, fw.to_placing(s.position[:2])))
+            recent = [(t, p) for t, p in recent if now - t <= pp.align_window]
+            spot, steady = robust_spot([p for _, p in recent], pp.align_spread, pp.align_min_spots)
+            if steady:
+                goal = view(spot)
                 if dist2(od.position, goal) < pp.align_tolerance and not turning:
-                    ctx.place['spot'] = (s.position[0], s.position[1])
+                    ctx.place['spot'] = spot
                     return 'aligned'
-            elif fresh:
-                goal = (s.position[0], s.position[1], z)     # the left end is not in view
-            elif now - t_complete > pp.spot_timeout:
+            elif new and not s.complete and now - t_complete > pp.incomplete_after:
+                goal = view(fw.to_placing(s.position[:2]))   # the left end is not in view: move left
+            elif spot is None and now - max(t_any, t_step) > pp.search_dwell and \
+                    steps < pp.search_steps:
+                # no free wall in view: the row ends farther on than planned (the map's GPS frame
+                # has moved since the scan): look farther along, in the direction faced
+                steps, t_step = steps + 1, now
+                v = view_point(it.place, it.length, h, it.place_heading, pp)
+                d = steps * pp.search_step
+                goal = fw.to_gps((v[0] + d * math.cos(h), v[1] + d * math.sin(h), z))
+                ctx.info('S12: no place detection for %.0f s: looking %.1f m farther along the '
+                         'channel' % (pp.search_dwell, d))
+            elif spot is None and now - t_complete > pp.spot_timeout:
                 # never released blind at the mapped place: the map is in the GPS frame of the
                 # scan, the GPS has drifted since (docs/mission.md "No blind release")
                 if retries >= pp.spot_retries:
@@ -195,35 +246,17 @@ class AlignPlace(_PlaceState):
                 ctx.warn('S12: no place spot for %.0f s (%s): back over the mapped place, '
                          'aligning again (%d/%d)' % (pp.spot_timeout, self.rejections(), retries,
                                                      pp.spot_retries))
-                goal = (it.place[0], it.place[1], z)
-                t_complete = now
-                last = None
-            else:
-                goal = last
+                goal = view(it.place)
+                t_complete = t_step = now
+                steps, last = 0, None
             if goal is not None and (last is None or dist2(goal, last) > 0.03):
                 if ctx.goto(goal, h)[0]:
                     last = goal
             if now - t0 > pp.align_timeout:
-                ctx.warn('S12: alignment with the channel not reached in %.0f s' % pp.align_timeout)
+                ctx.warn('S12: alignment with the channel not reached in %.0f s (%d complete spots '
+                         'in the last %.0f s)' % (pp.align_timeout, len(recent), pp.align_window))
                 return 'failed'
             ctx.tick()
-
-
-def along(heading, point, origin):
-    """Signed distance [m] of point from origin along heading."""
-    return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
-
-
-def filter_spot(mean, position, complete, heading, lateral_gate, gain=0.3):
-    """The place spot's low-pass [m] (the spot is noisy frame to frame): across the channel
-    (``heading``) from every detection within ``lateral_gate`` (each lies on the channel's axis),
-    along it only from a complete one."""
-    d_al = along(heading, position, mean)
-    d_lat = along(heading + 0.5 * math.pi, position, mean)
-    k_al = gain if complete else 0.0
-    k_lat = gain if abs(d_lat) < lateral_gate else 0.0
-    c, s = math.cos(heading), math.sin(heading)
-    return [mean[0] + k_al * d_al * c - k_lat * d_lat * s, mean[1] + k_al * d_al * s + k_lat * d_lat * c]
 
 
 class DescendPlace(_PlaceState):
@@ -235,9 +268,13 @@ class DescendPlace(_PlaceState):
         surface = it.place[2] - 0.1                   # layer surface: place z is the brick centre
         z = surface + pp.release_gap + pp.carried_drop
         ctx.place['release_z'] = z
-        spot = ctx.place['spot']
+        spot = ctx.place['spot']                      # in the placing frame (FrameWatch)
         h = ctx.place['heading']
-        goal = (spot[0], spot[1], z)
+        fw = ctx.place['frame']
+        # the body aims so that the brick's centre (where the magnet took it) meets the spot
+        off = (getattr(ctx, 'grasp', None) or {}).get('held_offset') if pp.aim_brick else None
+        sh = ctx.place['brick_shift'] = brick_shift(off, h)
+        goal = fw.to_gps((spot[0] - sh[0], spot[1] - sh[1], z))
         ctx.goto(goal, h)
         t0 = port.now()
         mean, t_last, t_low, blind = list(spot), port.now(), None, False
@@ -255,13 +292,18 @@ class DescendPlace(_PlaceState):
                     ctx.goto(goal, h)
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
-                mean = filter_spot(mean, s.position, s.complete and dist2(s.position, spot) < 0.3,
+                p = fw.to_placing(s.position[:2])
+                mean = filter_spot(mean, p, s.complete and dist2(p, mean) < pp.align_spread,
                                    it.place_heading, pp.lateral_gate)
-                if dist2(mean, goal) > 0.5 * pp.release_lateral_tolerance:
-                    goal = (mean[0], mean[1], z)
-                    ctx.place['spot'] = (mean[0], mean[1])
-                    ctx.goto(goal, h)
-            if abs(od.position[2] - z) < 0.05:
+                ctx.place['spot'] = (mean[0], mean[1])
+            g = fw.to_gps((mean[0] - sh[0], mean[1] - sh[1], z))
+            if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance:
+                goal = g
+                ctx.goto(goal, h)
+            # the brick leaves with the UAV's velocity (0.3 m/s over the ~0.7 s fall: 0.2 m)
+            slow = math.hypot(od.velocity[0], od.velocity[1]) < pp.release_speed
+            if abs(od.position[2] - z) < 0.05 and slow and \
+                    dist2(od.position, goal) < pp.release_settle_radius:
                 t_low = now if t_low is None else t_low
                 e_along = along(it.place_heading, od.position, goal)
                 e_lat = along(it.place_heading + 0.5 * math.pi, od.position, goal)
@@ -294,62 +336,11 @@ class Release(_PlaceState):
         t0 = port.now()
         ctx.place['release_t'] = t0
         od = port.odometry()
-        ctx.place['release_xy'] = (od.position[0], od.position[1])
+        sh = ctx.place.get('brick_shift', (0.0, 0.0))        # the brick's centre, let go
+        ctx.place['release_xy'] = ctx.place['frame'].to_placing((od.position[0] + sh[0],
+                                                                 od.position[1] + sh[1]))
         r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
         return r or 'released'
-
-
-def align_height(item, p):
-    """Body z [m] (GPS frame) of the alignment over the channel: ``place.align_above_layer`` above
-    the layer surface (place z is the brick centre), never above ``altitudes.place_height``."""
-    return min(p.altitudes.place_height, item.place[2] - 0.1 + p.place.align_above_layer)
-
-
-def check_viewpoint(rel_xy, length, channel_heading, pp):
-    """(x, y) [m] of the release check: ``0.5 * length + check_back`` before where the brick was let
-    go, along the channel.  Straight above it the shadow of the front leg next to the depth camera
-    crosses the wall right under the body (the leg runs from beside the camera toward the body's
-    centre): the placed brick was unseen and its slot read as free (vision_bench view with the
-    UAV model: 4 of 6 frames).  From behind, the shadow falls on the neighbour (or before the
-    channel's start) and the slot is in view."""
-    d = 0.5 * length + pp.check_back
-    return (rel_xy[0] - d * math.cos(channel_heading), rel_xy[1] - d * math.sin(channel_heading))
-
-
-def check_height(surface, length, heading, channel_heading, pp):
-    """Body z [m] (GPS frame) of the release check from ``check_viewpoint``, facing ``heading``:
-    the depth camera (``check_camera_offset`` forward of the body) high enough above the layer
-    surface that its view along the channel (``check_view_tan_*`` x its height) holds the neighbour's
-    end before the slot (``check_view_behind``) and a RED spot after the brick
-    (``check_view_ahead``); at least the alignment height (lower, the ROS place detections were
-    mostly incomplete and jittered by +-0.1 m: trial seed 31, 1.25 m above the layer), at most
-    ``altitudes.place_height`` (docs/mission.md "The release check")."""
-    fwd = math.cos(heading - channel_heading) >= 0.0       # facing along the channel
-    c = pp.check_camera_offset * (1.0 if fwd else -1.0)     # camera along the channel
-    # the camera is tilted toward the body: its view reaches less far forward than backward
-    t_ahead, t_behind = (pp.check_view_tan_forward, pp.check_view_tan_backward) if fwd else \
-        (pp.check_view_tan_backward, pp.check_view_tan_forward)
-    b = 0.5 * length + pp.check_back                        # body behind the brick's centre
-    ahead = b + 0.5 * length + pp.check_view_ahead - c
-    behind = 0.5 * length + pp.check_view_behind - b + c
-    cam = max(ahead / t_ahead, behind / t_behind)
-    z = max(surface + pp.check_camera_below + cam, surface + pp.align_above_layer)
-    return z
-
-
-def check_verdict(votes, margin, dead_zone):
-    """'placed', 'bounced' or 'unconfirmed' from the release check's votes [m] (where the free wall
-    begins, from where the brick was let go, along the channel): the median beyond ``margin`` +-
-    ``dead_zone``; within it (the GPS frame moved between the release and the check) or without
-    votes: 'unconfirmed' (the brick is taken as placed)."""
-    if not votes:
-        return 'unconfirmed'
-    m = sorted(votes)[len(votes) // 2]
-    if m > margin + dead_zone:
-        return 'placed'
-    if m < margin - dead_zone:
-        return 'bounced'
-    return 'unconfirmed'
 
 
 class CheckPlace(_PlaceState):
@@ -371,7 +362,8 @@ class CheckPlace(_PlaceState):
         ctx = self.ctx
         port, pp, it = ctx.port, ctx.p.place, ctx.item
         h = it.place_heading
-        rel = ctx.place['release_xy']
+        rel = ctx.place['release_xy']                 # in the placing frame (FrameWatch)
+        fw = ctx.place['frame']
         port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer, carried=BRICK_TYPE['RED'],
                           heading=h)
         check_len = K.BRICK_TYPES['RED'].length
@@ -389,7 +381,7 @@ class CheckPlace(_PlaceState):
         if r:
             return r
         v = check_viewpoint(rel, it.length, h, pp)
-        goal = (v[0], v[1], up[2])
+        goal = fw.to_gps((v[0], v[1], up[2]))
         ctx.goto(goal, ctx.place['heading'])
         r = self.wait(lambda: dist2(port.odometry().position, goal) < 0.05, ctx.flight_timeout(goal),
                       None)
@@ -404,7 +396,8 @@ class CheckPlace(_PlaceState):
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 if s.complete:
-                    votes.append(along(h, s.position, rel) - pp.spot_gap - 0.5 * check_len)
+                    votes.append(along(h, fw.to_placing(s.position[:2]), rel) - pp.spot_gap -
+                                 0.5 * check_len)
             return len(votes) >= pp.check_frames
         r = self.wait(enough, pp.check_timeout, 'timeout')
         if r in (PREEMPTED, HARD):

@@ -120,6 +120,12 @@ class MissionPort:
     def odometry(self):
         raise NotImplementedError
 
+    def optflow_position(self):
+        """(x, y, z) [m] of the optic-flow estimator (running beside the active one, in its own
+        frame) and its stamp [s], or None: the placing measures the GPS frame's motion with it
+        (mission/placing.py FrameWatch)."""
+        return None
+
     def uav_status(self):
         raise NotImplementedError
 

@@ -3,7 +3,8 @@ UAV's namespace (launch/mission.launch).  ``RosPort`` implements the mission's p
 and services of the MRS-like UAV interface (README "sim_world"), the detector (README
 "detector") and the relay (config/relay.yaml); all names are relative.
 
-Subscribed: estimation_manager/odom_main (nav_msgs/Odometry), control_manager/diagnostics
+Subscribed: estimation_manager/odom_main and estimation_manager/optflow/odom (nav_msgs/Odometry),
+  control_manager/diagnostics
   (ControlDiagnostics), control_manager/mass_estimate (MassEstimate), control_manager/control_error
   (ControlError), gripper/state (GripperState), detections (DetectionArray: bricks of the GRASP
   colour), detector/place (DetectionArray), bluefox/camera_info and rgbd/depth/camera_info
@@ -83,6 +84,7 @@ class RosPort(P.MissionPort):
         self._last_pred = None
         S = rospy.Subscriber
         S('estimation_manager/odom_main', Odometry, self._store, 'odom', queue_size=5)
+        S('estimation_manager/optflow/odom', Odometry, self._store, 'optflow', queue_size=5)
         S('control_manager/diagnostics', ControlDiagnostics, self._store, 'diag', queue_size=5)
         S('control_manager/mass_estimate', MassEstimate, self._store, 'mass', queue_size=5)
         S('control_manager/control_error', ControlError, self._store, 'error', queue_size=5)
@@ -216,6 +218,13 @@ class RosPort(P.MissionPort):
     def _get(self, key):
         with self._lock:
             return self._m.get(key)
+
+    def optflow_position(self):
+        m = self._get('optflow')
+        if m is None:
+            return None
+        p = m.pose.pose.position
+        return (p.x, p.y, p.z), m.header.stamp.to_sec()
 
     def odometry(self):
         m = self._get('odom')

@@ -9,7 +9,9 @@ Services (all answer ``success=False`` with a message on bad input; the UAV keep
   estimation_manager/change_estimator                              wall_building/SetString
   constraint_manager/set_constraints                               wall_building/SetString
   gripper/set_magnet                                               std_srvs/SetBool
-Topics published: estimation_manager/odom_main (nav_msgs/Odometry), imu (sensor_msgs/Imu),
+Topics published: estimation_manager/odom_main (nav_msgs/Odometry: the active estimator),
+  estimation_manager/optflow/odom (nav_msgs/Odometry: the optic-flow estimator, always running, in
+  its own frame 'world'; the mission measures the GPS frame's motion with it), imu (sensor_msgs/Imu),
   garmin/range (sensor_msgs/Range), battery/state (sensor_msgs/BatteryState),
   control_manager/diagnostics, control_manager/mass_estimate, control_manager/control_error,
   gripper/state; ground truth on sim/<uav_name>/ground_truth (nav_msgs/Odometry, tests/scoring only).
@@ -50,10 +52,12 @@ class UavRosInterface:
         pub = rospy.Publisher
         # the 100 Hz topics are written directly (direct_publisher.py), the others queued
         self.pub_odom = direct_publisher(ns + 'estimation_manager/odom_main', Odometry)
+        self.pub_optflow = direct_publisher(ns + 'estimation_manager/optflow/odom', Odometry)
         self.pub_truth = direct_publisher('sim/' + ns + 'ground_truth', Odometry)
         self.pub_imu = direct_publisher(ns + 'imu', Imu)
         self.pub_garmin = direct_publisher(ns + 'garmin/range', Range)
         self._msg_odom = _odometry('world', name + '/fcu')
+        self._msg_optflow = _odometry('world', name + '/fcu_optflow')
         self._msg_truth = _odometry('world', name + '/fcu_truth')
         self._msg_imu = Imu()
         self._msg_imu.header.frame_id = name + '/fcu'
@@ -140,6 +144,13 @@ class UavRosInterface:
     # can be reused at once.  A topic without subscribers costs one connection count; sensors with
     # noise are still sampled at their rate, so that the noise streams do not depend on who listens.
     def publish_odom(self, stamp):
+        if self.pub_optflow.get_num_connections():
+            e = self.uav.estimate_of('OPTFLOW')
+            r = e['rotation']
+            _fill_odom(self._msg_optflow, stamp, e['position'],
+                       quaternion_from_rows(r.ravel().tolist()), r, e['velocity'],
+                       (self.uav.af.wx, self.uav.af.wy, self.uav.af.wz))
+            self.pub_optflow.publish(self._msg_optflow)
         if not self.pub_odom.get_num_connections():
             return
         est = self.uav.estimate()

@@ -317,6 +317,18 @@ class UavSim(UavCommands):
                 'heading': h, 'frame': self.active,
                 'frame_offset': {'translation': np.array(tr), 'yaw': yaw}}
 
+    def estimate_of(self, name):
+        """Estimator ``name``'s (GPS or OPTFLOW: both run side by side, each in its own frame, as
+        the MRS estimation manager publishes every estimator's odometry) position (3,) [m], velocity
+        (3,) [m/s], rotation (3, 3) body -> its frame and heading [rad], as of its last update."""
+        if name not in ('GPS', 'OPTFLOW'):
+            raise ValueError('estimate_of: %r is not GPS or OPTFLOW' % (name,))
+        p, v, h = self.est.pose(name)
+        R = self.af.rotation()
+        R = rot_yaw_left(h - math.atan2(R[3], R[0]), R)
+        return {'position': np.array(p), 'velocity': np.array(v),
+                'rotation': np.array(R).reshape(3, 3), 'heading': h}
+
     def diagnostics(self):
         """Control-manager-like diagnostics (dict); see the keys below."""
         trk, t = self.trk, self._t

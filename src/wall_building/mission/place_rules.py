@@ -1,0 +1,162 @@
+"""The placing's geometry and rules, ROS-free and side-effect free (mission/placing.py uses them):
+where to look from, the robust spot, the descent's low-pass, the release check's viewpoint and
+verdict, and FrameWatch (the GPS frame's motion during a placing, measured with the optic-flow
+estimator)."""
+import math
+
+from .port import GPS
+
+
+class FrameWatch:
+    """The GPS frame's horizontal motion [m] since ``start()``, measured against the optic-flow
+    estimator: m(t) = (gps(t) - of(t)) - (gps(t0) - of(t0)).  The GPS frame moves ~0.06 m/s in
+    the sim (config/control.yaml gps: 0.7 m Gauss-Markov, tau 300 s, and the fused white noise),
+    the optic-flow frame ~0.01 m/s (control.yaml optflow velocity bias), so the placing keeps its
+    points (spots, the release position) in the GPS frame of ``start()`` (``to_placing``) and sends
+    goals in the GPS frame of now (``to_gps``): the blind part of the descent and the release check
+    ~4 s later then do not move with the GPS.  Without an optic-flow estimate (a UAV without one,
+    a stale one, another estimator active) the last motion measured is held: the placing works in
+    the drifting GPS frame (docs/mission.md "The placing frame")."""
+
+    def __init__(self, port, max_age=0.5):
+        self.port, self.max_age = port, max_age
+        self.ref, self.last, self.samples = None, (0.0, 0.0), 0
+
+    def _offset(self):
+        od, of = self.port.odometry(), self.port.optflow_position()
+        if od is None or of is None or od.frame != GPS or abs(od.stamp - of[1]) > self.max_age:
+            return None
+        return (od.position[0] - of[0][0], od.position[1] - of[0][1])
+
+    def start(self):
+        self.ref, self.last = self._offset(), (0.0, 0.0)
+        return self.ref is not None
+
+    def motion(self):
+        """(dx, dy) [m]: the GPS frame's motion since start (held when not measurable)."""
+        e = self._offset()
+        if e is None:
+            return self.last
+        if self.ref is None:
+            self.ref = e
+        self.samples += 1
+        self.last = (e[0] - self.ref[0], e[1] - self.ref[1])
+        return self.last
+
+    def to_placing(self, p):
+        m = self.motion()
+        return (p[0] - m[0], p[1] - m[1]) + tuple(p[2:])
+
+    def to_gps(self, p):
+        m = self.motion()
+        return (p[0] + m[0], p[1] + m[1]) + tuple(p[2:])
+
+
+def held_offset(position, heading):
+    """(x, y) [m] of the carried brick's centre from the body origin, in the body frame, from the
+    BRICK estimate when the magnet took it: the UAV ``position`` (x, y, z) and ``heading`` [rad] in
+    the brick's frame (brick centre at the origin, port.py)."""
+    c, s = math.cos(heading), math.sin(heading)
+    return (-(c * position[0] + s * position[1]), -(-s * position[0] + c * position[1]))
+
+
+def brick_shift(offset, heading):
+    """(dx, dy) [m] from the body origin to the carried brick's centre in the frame where the body
+    faces ``heading``: ``offset`` (held_offset, body frame) rotated by it; (0, 0) without one."""
+    if offset is None:
+        return (0.0, 0.0)
+    c, s = math.cos(heading), math.sin(heading)
+    return (c * offset[0] - s * offset[1], s * offset[0] + c * offset[1])
+
+
+def view_point(spot, length, heading, channel_heading, pp):
+    """(x, y) [m] from which the depth camera sees the place ``spot`` (x, y) of a brick of
+    ``length`` [m] complete, facing ``heading``: the spot's left neighbour's end (or the channel's
+    start), ``0.5 * length + spot_gap`` before the spot along the channel, ``view_row_end`` ahead
+    of the body.  With a brick carried the wall under the body is unseen (the carried brick's and
+    the leg's shadows: docs/mission.md "The view point")."""
+    e = 0.5 * length + pp.spot_gap
+    c = (spot[0] - e * math.cos(channel_heading), spot[1] - e * math.sin(channel_heading))
+    return (c[0] - pp.view_row_end * math.cos(heading), c[1] - pp.view_row_end * math.sin(heading))
+
+
+def robust_spot(spots, spread, min_spots):
+    """The median (x, y) [m] of ``spots`` [(x, y)] and whether at least ``min_spots`` lie within
+    ``spread`` of it (a stray spot, the free stretch's start misread, does not move it)."""
+    if not spots:
+        return None, False
+    xs, ys = sorted(p[0] for p in spots), sorted(p[1] for p in spots)
+    n = len(spots)
+    m = (0.5 * (xs[(n - 1) // 2] + xs[n // 2]), 0.5 * (ys[(n - 1) // 2] + ys[n // 2]))
+    near = sum(1 for p in spots if math.hypot(p[0] - m[0], p[1] - m[1]) <= spread)
+    return m, near >= min_spots
+
+
+def along(heading, point, origin):
+    """Signed distance [m] of point from origin along heading."""
+    return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
+
+
+def filter_spot(mean, position, complete, heading, lateral_gate, gain=0.3):
+    """The place spot's low-pass [m] (the spot is noisy frame to frame): across the channel
+    (``heading``) from every detection within ``lateral_gate`` (each lies on the channel's axis),
+    along it only from a complete one."""
+    d_al = along(heading, position, mean)
+    d_lat = along(heading + 0.5 * math.pi, position, mean)
+    k_al = gain if complete else 0.0
+    k_lat = gain if abs(d_lat) < lateral_gate else 0.0
+    c, s = math.cos(heading), math.sin(heading)
+    return [mean[0] + k_al * d_al * c - k_lat * d_lat * s, mean[1] + k_al * d_al * s + k_lat * d_lat * c]
+
+
+def align_height(item, p):
+    """Body z [m] (GPS frame) of the alignment over the channel: ``place.align_above_layer`` above
+    the layer surface (place z is the brick centre), never above ``altitudes.place_height``."""
+    return min(p.altitudes.place_height, item.place[2] - 0.1 + p.place.align_above_layer)
+
+
+def check_viewpoint(rel_xy, length, channel_heading, pp):
+    """(x, y) [m] of the release check: ``0.5 * length + check_back`` before where the brick was let
+    go, along the channel.  Straight above it the shadow of the front leg next to the depth camera
+    crosses the wall right under the body (the leg runs from beside the camera toward the body's
+    centre): the placed brick was unseen and its slot read as free (vision_bench view with the
+    UAV model: 4 of 6 frames).  From behind, the shadow falls on the neighbour (or before the
+    channel's start) and the slot is in view."""
+    d = 0.5 * length + pp.check_back
+    return (rel_xy[0] - d * math.cos(channel_heading), rel_xy[1] - d * math.sin(channel_heading))
+
+
+def check_height(surface, length, heading, channel_heading, pp):
+    """Body z [m] (GPS frame) of the release check from ``check_viewpoint``, facing ``heading``:
+    the depth camera (``check_camera_offset`` forward of the body) high enough above the layer
+    surface that its view along the channel (``check_view_tan_*`` x its height) holds the neighbour's
+    end before the slot (``check_view_behind``) and a RED spot after the brick
+    (``check_view_ahead``); at least the alignment height (lower, the ROS place detections were
+    mostly incomplete and jittered by +-0.1 m: trial seed 31, 1.25 m above the layer), at most
+    ``altitudes.place_height`` (docs/mission.md "The release check")."""
+    fwd = math.cos(heading - channel_heading) >= 0.0       # facing along the channel
+    c = pp.check_camera_offset * (1.0 if fwd else -1.0)     # camera along the channel
+    # the camera is tilted toward the body: its view reaches less far forward than backward
+    t_ahead, t_behind = (pp.check_view_tan_forward, pp.check_view_tan_backward) if fwd else \
+        (pp.check_view_tan_backward, pp.check_view_tan_forward)
+    b = 0.5 * length + pp.check_back                        # body behind the brick's centre
+    ahead = b + 0.5 * length + pp.check_view_ahead - c
+    behind = 0.5 * length + pp.check_view_behind - b + c
+    cam = max(ahead / t_ahead, behind / t_behind)
+    z = max(surface + pp.check_camera_below + cam, surface + pp.align_above_layer)
+    return z
+
+
+def check_verdict(votes, margin, dead_zone):
+    """'placed', 'bounced' or 'unconfirmed' from the release check's votes [m] (where the free wall
+    begins, from where the brick was let go, along the channel): the median beyond ``margin`` +-
+    ``dead_zone``; within it (the GPS frame moved between the release and the check) or without
+    votes: 'unconfirmed' (the brick is taken as placed)."""
+    if not votes:
+        return 'unconfirmed'
+    m = sorted(votes)[len(votes) // 2]
+    if m > margin + dead_zone:
+        return 'placed'
+    if m < margin - dead_zone:
+        return 'bounced'
+    return 'unconfirmed'

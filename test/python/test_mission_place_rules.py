@@ -1,0 +1,116 @@
+"""The placing's geometry and rules (mission/place_rules.py), on constructed inputs."""
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from wall_building.mission.place_rules import (FrameWatch, brick_shift, held_offset, robust_spot,
+                                               view_point)
+from wall_building.mission.port import BRICK, GPS, Odom
+
+
+class FakePort:
+    """odometry() in the GPS frame = truth + gps_off, optflow_position() = truth + of_off."""
+
+    def __init__(self):
+        self.truth = [10.0, 20.0, 3.0]
+        self.gps_off = [0.5, -0.3]
+        self.of_off = [-2.0, 1.0]
+        self.t = 0.0
+        self.frame = GPS
+        self.optflow = True
+
+    def odometry(self):
+        p = (self.truth[0] + self.gps_off[0], self.truth[1] + self.gps_off[1], self.truth[2])
+        return Odom(p, (0.0, 0.0, 0.0), 0.0, self.frame, self.t)
+
+    def optflow_position(self):
+        if not self.optflow:
+            return None
+        return (self.truth[0] + self.of_off[0], self.truth[1] + self.of_off[1], self.truth[2]), self.t
+
+
+def test_the_frame_watch_follows_the_gps_frames_motion_not_the_uavs():
+    port = FakePort()
+    fw = FrameWatch(port)
+    assert fw.start()
+    spot_gps = (12.0, 21.0)                            # a spot seen now, in the GPS frame
+    spot = fw.to_placing(spot_gps)
+    assert spot == pytest.approx(spot_gps)
+    # the UAV flies 1 m east, the GPS frame moves 0.2 m north: the same place in the world is
+    # 0.2 m farther north in the GPS frame now
+    port.truth[0] += 1.0
+    port.gps_off[1] += 0.2
+    port.t += 3.0
+    assert fw.motion() == pytest.approx((0.0, 0.2))
+    assert fw.to_gps(spot) == pytest.approx((12.0, 21.2))
+    # a point of the GPS frame of now back into the placing frame
+    assert fw.to_placing((12.0, 21.2, 2.5)) == pytest.approx((12.0, 21.0, 2.5))
+
+
+def test_the_frame_watch_holds_its_last_motion_without_an_optic_flow_estimate():
+    port = FakePort()
+    fw = FrameWatch(port)
+    fw.start()
+    port.gps_off[0] += 0.1
+    assert fw.motion() == pytest.approx((0.1, 0.0))
+    port.optflow = False                               # stream lost
+    port.gps_off[0] += 0.3
+    assert fw.motion() == pytest.approx((0.1, 0.0))
+    port.optflow, port.frame = True, BRICK             # another estimator flies: not the GPS frame
+    assert fw.motion() == pytest.approx((0.1, 0.0))
+    port.frame = GPS
+    assert fw.motion() == pytest.approx((0.4, 0.0))
+
+
+def test_without_any_optic_flow_the_placing_frame_is_the_gps_frame():
+    port = FakePort()
+    port.optflow = False
+    fw = FrameWatch(port)
+    assert not fw.start()
+    port.gps_off[0] += 0.3
+    assert fw.to_gps((1.0, 2.0)) == (1.0, 2.0)
+
+
+def test_a_stale_optic_flow_estimate_is_not_used():
+    port = FakePort()
+    fw = FrameWatch(port, max_age=0.5)
+    fw.start()
+    stale = port.optflow_position
+    port.optflow_position = lambda: (stale()[0], port.t - 2.0)
+    port.gps_off[0] += 0.3
+    assert fw.motion() == (0.0, 0.0)
+
+
+def test_the_held_offset_puts_the_brick_where_the_magnet_took_it():
+    # the UAV 0.05 m along the brick's axis and 0.02 m across from its centre, heading along it:
+    # the brick's centre is 0.05 m behind and 0.02 m to the right of the body
+    off = held_offset((0.05, 0.02, 0.5), 0.0)
+    assert off == pytest.approx((-0.05, -0.02))
+    # the same UAV turned by pi in the brick's frame (eq. 6 took the other axis)
+    off2 = held_offset((-0.05, -0.02, 0.5), math.pi)
+    assert off2 == pytest.approx((-0.05, -0.02), abs=1e-12)
+    # flying at heading pi/2 the brick's centre is 0.05 m south and 0.02 m east of the body
+    assert brick_shift(off, 0.5 * math.pi) == pytest.approx((0.02, -0.05))
+    assert brick_shift(None, 1.0) == (0.0, 0.0)
+
+
+def test_the_view_point_has_the_row_end_ahead_of_the_body():
+    pp = SimpleNamespace(spot_gap=0.05, view_row_end=0.3)
+    h = 0.7
+    spot = (5.0, 5.0)
+    v = view_point(spot, 0.3, h, h, pp)               # facing along the channel
+    d = ((spot[0] - v[0]) * math.cos(h) + (spot[1] - v[1]) * math.sin(h))
+    assert d == pytest.approx(0.15 + 0.05 + 0.3)      # the row end 0.3 m ahead of the body
+    v = view_point(spot, 0.6, h + math.pi, h, pp)      # facing the channel's start
+    d = ((v[0] - spot[0]) * math.cos(h) + (v[1] - spot[1]) * math.sin(h))
+    assert d == pytest.approx(0.3 - 0.35)             # the row end 0.3 m ahead, toward the start
+
+
+def test_the_robust_spot_ignores_a_stray_spot_and_needs_agreement():
+    spots = [(1.0, 0.0), (1.02, 0.01), (0.99, -0.01), (1.6, 0.0)]
+    m, steady = robust_spot(spots, 0.1, 3)
+    assert steady and m[0] == pytest.approx(1.01, abs=0.011) and abs(m[1]) < 0.01
+    m, steady = robust_spot([(1.0, 0.0), (1.5, 0.0), (2.0, 0.0)], 0.1, 3)
+    assert not steady
+    assert robust_spot([], 0.1, 3) == (None, False)
