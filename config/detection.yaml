@@ -83,6 +83,14 @@ place:
                              #     seed 31, one UAV, 400 s): true -> no complete spot over the slot, 0 placed
                              #     (ALIGN timeouts); false -> 3 correct, 0 bounced (session-4 code: 2 correct,
                              #     3 bounced); docs/detectors.md "Unseen stretches"
+  open_end: 0.25             # [m] a free stretch after the row's end that runs to the image border (the wall
+                             #     continues beyond the view) and is at least this long gives the spot, the rest
+                             #     beyond the view taken as free: the channel is filled from its start end.  The
+                             #     D435's view along the channel (its 58 deg axis, uav_frames.yaml) reaches
+                             #     0.81 m ahead of the body at the alignment height and the carried brick's
+                             #     shadow hides ~0.2 m: a GREEN (0.65 m with the gap) or BLUE spot never fits
+                             #     (full trial seed 31: rows stopped at their first GREEN slot).  Chosen: a
+                             #     RED brick's near part; 0 = off
   memory: 4.0                # [s] a stretch of the channel unseen now (the leg's and the carried brick's
                              #     shadow lie right under the UAV, over the spot) takes the state an earlier
                              #     frame of the request saw there, at most this old; an unseen stretch never

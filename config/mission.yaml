@@ -115,8 +115,8 @@ place:                       # S12, Fig. 19, Sec. 7.2
   turn_after: 10             # [-] place detections in a row measured from the channel's end (heading
                              # reversed): the UAV turns by pi so the detector's left is the channel's
                              # start (docs/mission.md "Place detections"); chosen
-  spot_timeout: 8.0          # [s] no complete spot this long: back over the mapped place and align
-                             # again; chosen
+  spot_timeout: 10.0         # [s] no complete spot this long: back over the mapped place and align
+                             # again; chosen: after the search (search_steps x search_dwell = 8 s)
   spot_retries: 1            # [-] such re-alignments before the placing fails (DISCARD: the brick is
                              # let go beside the wall, reported to be planned again): a brick is never
                              # released over the channel without a confirmed spot (docs/mission.md
@@ -169,21 +169,26 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # spot (6 ALIGN timeouts); the D435 view reaches 0.81 m ahead at
                              # align_above_layer (0.23 + check_view_tan_forward x 1.42 m), so a RED
                              # spot's far end (row end + 0.35) stays in view; chosen
-  search_dwell: 2.0          # [s] ALIGN without any place detection this long: the view point moves
-                             # search_step on along the channel (the free wall begins beyond the view:
-                             # the mapped place is in the scan's GPS frame, which moves up to ~1 m;
-                             # the view reaches only 0.81 m ahead of the body); chosen
+  incomplete_behind: 0.3     # [m] ALIGN flies to an incomplete spot (the free wall's left end not in view)
+                             # only when it lies this far behind the body: it is then the leftmost visible
+                             # wall point (Sec. 7.1: move left).  Nearer ones are the unseen bins under
+                             # the carried brick taken as free (ROS trial seed 31, session 6: incomplete
+                             # spots within 0.15 m of the body led the UAV back past the channel's start);
+                             # chosen
+  search_dwell: 2.0          # [s] ALIGN without a complete place spot this long: the view point moves
+                             # search_step along the channel, alternately on and back (first back when
+                             # incomplete spots came: the free wall's left end is not in view; else on:
+                             # no free wall in view, the row ends beyond the view).  The mapped place is
+                             # in the scan's GPS frame, which moves up to ~1 m; the view reaches 0.81 m
+                             # ahead of the body; chosen
   search_step: 0.4           # [m] half the view's reach ahead of the body; chosen
-  search_steps: 3            # [-] chosen: 1.2 m, with the spot_timeout (8 s) after which ALIGN goes
-                             # back to the mapped place
+  search_steps: 4            # [-] +-0.8 m; then, at spot_timeout (8 s) without a complete spot, back to
+                             # the mapped place (spot_retries); chosen
   align_window: 2.0          # [s] ALIGN's spot is the median of the complete spots of this long
                              # (one in five ROS spots was 0.2-0.7 m too far: the start misread);
                              # short: the GPS frame moves ~0.06 m/s; chosen
   align_min_spots: 3         # [-] ... of at least this many within align_spread of the median; chosen
   align_spread: 0.10         # [m] chosen: twice the detector's median spot error (0.053 m, bench_detect)
-  incomplete_after: 2.0      # [s] an incomplete spot (the row's end not in view) moves the UAV only
-                             # when no complete one came for this long (they fall short of the row's
-                             # end when it is hidden under the body); chosen
   release_settle_radius: 0.15  # [m] DESCEND's release_settle_timeout runs only within this of the
                              # spot horizontally (the descent from the view point is mostly a flight
                              # along the channel); chosen

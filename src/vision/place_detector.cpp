@@ -479,6 +479,17 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       break;
     }
   }
+  if (!res.spot && p.open_end > 0 && !pending && best_last >= 0)
+  {
+    // The wall run reaches the image border at its far end: the channel continues beyond the
+    // view, and after the row's end it is free (filled from the start end).
+    const double s_far = s_lo + (best_last + 1) * p.bin;
+    bool open = false;
+    for (const StripPoint& q : pts)
+      open = open || (q.edge && q.s >= s_far - 2 * p.bin);
+    if (open && s_far - start >= p.open_end + p.end_gap)
+      res.spot = res.open_ended = true;
+  }
   if (!res.spot)
     return res;
   res.complete = anchored;

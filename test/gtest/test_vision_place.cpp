@@ -541,3 +541,53 @@ TEST(PlaceMemory, NewestStatePerPlaceWithinTheAgeLimit)
   for (const vn::SeenBin& e : seen)
     EXPECT_GE(e.t, 2.0);
 }
+
+// A GREEN brick carried (0.6 m): two RED bricks end 0.821 m along the channel, the body 0.42-0.5 m
+// before that end at the alignment height (1.5 m above the layer, the camera 0.23 m ahead, its
+// 58 deg axis along the channel): the view ends ~0.81 m ahead of the body, before the spot's far
+// end.  The free wall runs to the image border, so the channel continues free beyond it: the spot
+// is complete (the row's end is seen) and open-ended at the slot after the second brick.  Without
+// place.open_end no spot fits the view (full trial seed 31: every row stopped at its first GREEN).
+TEST(PlacePipeline, LongBrickSpotOpenEndedBeyondTheView)
+{
+  const double h = 0.0, zb = 1.7 + 1.5, slot = 0.821 + 0.05 + 0.3;
+  const Eigen::Vector2d start(0.0, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  for (double open_end : { 0.25, 0.0 })
+  {
+    int complete = 0, frames = 0;
+    for (double x : { 0.32, 0.4 })
+    {
+      rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+      vn::PipelineParams pp = params(false);
+      pp.place.open_end = open_end;
+      vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), pp);
+      vn::ModeRequest m = placeRequest(true, h);
+      m.carried = vn::TYPE_GREEN;
+      pipe.setMode(m);
+      cv::Mat mm(480, 848, CV_16UC1);
+      for (int i = 0; i < 6; ++i)
+      {
+        std::vector<rd::Body> bodies = wall;
+        bodies.push_back(brick(rd::BodyType::BRICK_GREEN, { x, 0.0, zb - 0.426 }, h));
+        const Eigen::Isometry3d T = downCamera(Eigen::Vector3d(x + cam.x(), cam.y(), zb - 0.08), h + M_PI / 2);
+        sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+        const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+        if (i < 5)
+          continue;  // the automatic mask is built from the first frames
+        ++frames;
+        if (!p.spot || !p.complete)
+          continue;
+        ++complete;
+        EXPECT_TRUE(p.open_ended) << "body at " << x;
+        EXPECT_NEAR(p.position.x(), slot, 0.05) << "body at " << x << ", open_end " << open_end;
+      }
+    }
+    if (open_end > 0)
+      EXPECT_EQ(complete, frames);
+    else
+      EXPECT_EQ(complete, 0);
+  }
+}

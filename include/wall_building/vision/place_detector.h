@@ -59,6 +59,11 @@ struct PlaceParams
   bool strict_unseen = false;
   double memory = 4.0;  ///< [s] a stretch unseen now (under a leg, the carried brick) takes the state an
                         ///< earlier frame of the request saw there, at most this old
+  /// [m] a free stretch after the row's end that runs to the image border (the wall continues
+  /// beyond the view) and is at least this long gives the spot even when shorter than the carried
+  /// brick: the channel is filled from its start, so the wall after the row's end is free (a
+  /// GREEN or BLUE spot never fits the D435's view along the channel); 0 = off
+  double open_end = 0.25;
 };
 
 /// One along-channel bin a frame saw free or occupied (the detector's memory of the request).
@@ -81,6 +86,7 @@ struct PlaceResult
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] world: centre of the brick's bottom at the spot
   Eigen::Vector3d left_end = Eigen::Vector3d::Zero();  ///< [m] leftmost wall point
   double heading = 0;             ///< [rad] channel axis pointing away from its start end (see above)
+  bool open_ended = false;        ///< the spot runs beyond the view (PlaceParams::open_end)
   bool row_end_seen = false;      ///< the end of the bricks before the spot was seen in this frame
   Eigen::Vector2d row_end = Eigen::Vector2d::Zero();  ///< [m] world: that end (on the channel axis)
   std::vector<SeenBin> observed;  ///< the bins this frame saw free or occupied (for the memory)

@@ -169,10 +169,10 @@ class AlignPlace(_PlaceState):
     """Hover at the spot's ``view_point`` (the row's end ahead of the body, where the detector
     sees it) until the median of the complete spots of the last ``align_window`` is steady
     (``align_min_spots`` within ``align_spread``) and the UAV is within ``align_tolerance`` of
-    its view point.  An incomplete spot (the left end not in view) moves the view point only when
-    no complete spot came for ``incomplete_after``: straight above the row's end the detector's
-    spots fall short of it.  No spot at all for ``search_dwell``: the view point moves
-    ``search_step`` farther along (``search_steps`` times).  Without a complete spot for
+    its view point.  No complete spot for ``search_dwell``: the view point moves along the channel
+    by ``search_step``, alternately on and back (``search_steps`` times), first back when
+    incomplete spots came; an incomplete spot more than ``incomplete_behind`` behind the body (the
+    leftmost visible wall point: the left end is farther back) moves the view point to it.  Without a complete spot for
     ``spot_timeout``: back to the mapped place's view point (``spot_retries`` times), then failed:
     no blind release."""
     OUTCOMES = ['aligned', 'dropped', 'failed']
@@ -184,7 +184,7 @@ class AlignPlace(_PlaceState):
         fw = ctx.place['frame']
         t0 = t_complete = t_any = port.now()
         last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
-        steps, t_step = 0, t0
+        steps, t_step, first = 0, t0, 1.0
         recent = []                                 # [(stamp, (x, y))] complete spots
 
         def view(spot):
@@ -223,18 +223,27 @@ class AlignPlace(_PlaceState):
                 if dist2(od.position, goal) < pp.align_tolerance and not turning:
                     ctx.place['spot'] = spot
                     return 'aligned'
-            elif new and not s.complete and now - t_complete > pp.incomplete_after:
-                goal = view(fw.to_placing(s.position[:2]))   # the left end is not in view: move left
-            elif spot is None and now - max(t_any, t_step) > pp.search_dwell and \
+            elif new and not s.complete and spot is None and \
+                    along(h, od.position, s.position) > pp.incomplete_behind:
+                # the leftmost visible wall point well behind the body: the free wall's left end
+                # is farther back (Sec. 7.1 "move left").  Incomplete spots near the body are not
+                # flown to: with unseen bins taken as free they lie wherever the carried brick's
+                # shadow ends (ROS trial seed 31, session 6)
+                goal, t_step = view(fw.to_placing(s.position[:2])), now
+            elif spot is None and now - max(t_complete, t_step) > pp.search_dwell and \
                     steps < pp.search_steps:
-                # no free wall in view: the row ends farther on than planned (the map's GPS frame
-                # has moved since the scan): look farther along, in the direction faced
+                # no complete spot in view: look along the channel, alternately farther on and
+                # back, first back when incomplete spots came (the free wall's left end is not in
+                # view: Sec. 7.1 "move left"), else farther on (no free wall in view: the row ends
+                # beyond the view, the map's GPS frame has moved since the scan)
+                if steps == 0:
+                    first = -1.0 if now - t_any < pp.search_dwell else 1.0
                 steps, t_step = steps + 1, now
+                d = first * (1.0 if steps % 2 else -1.0) * ((steps + 1) // 2) * pp.search_step
                 v = view_point(it.place, it.length, h, it.place_heading, pp)
-                d = steps * pp.search_step
                 goal = fw.to_gps((v[0] + d * math.cos(h), v[1] + d * math.sin(h), z))
-                ctx.info('S12: no place detection for %.0f s: looking %.1f m farther along the '
-                         'channel' % (pp.search_dwell, d))
+                ctx.info('S12: no complete place spot for %.0f s: looking %+.1f m along the '
+                         'channel from the planned place' % (pp.search_dwell, d))
             elif spot is None and now - t_complete > pp.spot_timeout:
                 # never released blind at the mapped place: the map is in the GPS frame of the
                 # scan, the GPS has drifted since (docs/mission.md "No blind release")
