@@ -244,6 +244,10 @@ def test_the_check_verdict_leaves_the_middle_unconfirmed():
     assert check_verdict([-0.24, -0.27, -0.22, -0.27, -0.23], 0.0, 0.08) == 'bounced'
     assert check_verdict([], 0.0, 0.08) == 'unconfirmed'
     assert check_verdict([-0.1, 0.09, 0.2], 0.0, 0.08) == 'placed'   # the median decides
+    # one stray vote is no bounce (ROS trial seed 31, session 6); three are
+    assert check_verdict([-0.32], 0.0, 0.08, 3) == 'unconfirmed'
+    assert check_verdict([-0.32, -0.3, -0.28], 0.0, 0.08, 3) == 'bounced'
+    assert check_verdict([0.32], 0.0, 0.08, 3) == 'placed'
 
 
 def test_the_descent_corrects_across_the_channel_from_every_spot():

@@ -147,13 +147,20 @@ def check_height(surface, length, heading, channel_heading, pp):
     return z
 
 
-def check_verdict(votes, margin, dead_zone):
+def check_verdict(votes, margin, dead_zone, min_bounced=1):
     """'placed', 'bounced' or 'unconfirmed' from the release check's votes [m] (where the free wall
     begins, from where the brick was let go, along the channel): the median beyond ``margin`` +-
     ``dead_zone``; within it (the GPS frame moved between the release and the check) or without
-    votes: 'unconfirmed' (the brick is taken as placed)."""
+    votes: 'unconfirmed' (the brick is taken as placed).  'bounced' needs at least ``min_bounced``
+    votes: one stray spot must not send the next brick onto a placed one."""
     if not votes:
         return 'unconfirmed'
+    m = sorted(votes)[len(votes) // 2]
+    if m > margin + dead_zone:
+        return 'placed'
+    if m < margin - dead_zone and len(votes) >= min_bounced:
+        return 'bounced'
+    return 'unconfirmed'
     m = sorted(votes)[len(votes) // 2]
     if m > margin + dead_zone:
         return 'placed'
