@@ -161,14 +161,16 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # <= 0.05 m there, 0.10 m at 1.8 m (stereo noise; gtest PlacePipeline.
                              # SpotsDuringTheDescentDownToTheMinimumHeight); the channel's start need
                              # not be in view (a spot is complete next to the brick row's end)
-  view_row_end: 0.3          # [m] ALIGN hovers with the spot's left neighbour's end (or the channel's
+  view_row_end: 0.4          # [m] ALIGN hovers with the spot's left neighbour's end (or the channel's
                              # start) this far ahead of the body, in the direction it faces: with a
                              # brick carried the wall under the body is unseen (the carried brick's and
-                             # the leg's shadows); ROS trial seed 31 (uav3, 600-608 s): complete spots
-                             # with the row's end 0.2-0.25 m ahead of the body, none right above the
-                             # spot (6 ALIGN timeouts); the D435 view reaches 0.81 m ahead at
-                             # align_above_layer (0.23 + check_view_tan_forward x 1.42 m), so a RED
-                             # spot's far end (row end + 0.35) stays in view; chosen
+                             # the leg's shadows).  Measured: ROS trial seed 31 (sessions 5-6) complete
+                             # spots with the row's end 0.2-0.36 m ahead of the body, none right above
+                             # the spot (6 ALIGN timeouts); bench_detect.py --only place --list-fp
+                             # (session 6, rendered, level): complete RED / GREEN spots with it 0.4-0.55
+                             # m ahead, none at 0.25-0.35 m with two or three bricks; the D435 view
+                             # reaches 0.81 m ahead at align_above_layer (0.23 + check_view_tan_forward
+                             # x 1.42 m); chosen between them (ALIGN searches around it)
   incomplete_behind: 0.3     # [m] ALIGN flies to an incomplete spot (the free wall's left end not in view)
                              # only when it lies this far behind the body: it is then the leftmost visible
                              # wall point (Sec. 7.1: move left).  Nearer ones are the unseen bins under
@@ -195,6 +197,12 @@ place:                       # S12, Fig. 19, Sec. 7.2
   release_speed: 0.1         # [m/s] DESCEND releases (and runs release_settle_timeout) only below this
                              # horizontal speed: the brick leaves with the UAV's velocity and falls
                              # ~0.4 s from release_gap (0.1 m/s: 0.04 m, release_tolerance); chosen
+  frame_smoothing: 0.0       # [s] time constant of a low-pass on the GPS frame's measured motion
+                             # (place_rules.FrameWatch; 0 = off): the GPS estimate's noise moves it
+                             # 0.02-0.05 m within 0.1-0.2 s, and the goal follows (plant seed 15: the UAV
+                             # never settled within 0.04 m).  bench_placing.py --seeds 20, seeds 11-30 +
+                             # 31-50 stayed: 0 s 17 + 17, 0.3 s 13 + 18, 1.0 s 16 + 17 of 40 (session 6):
+                             # no gain beyond the noise, so off
   aim_brick: true            # DESCEND aims the carried brick's centre at the spot, not the body: the
                              # magnet takes the brick where the UAV met the plate (the BRICK estimate
                              # then: up to 0.07 m off the centre in the plant, 0.006-0.062 m in the ROS

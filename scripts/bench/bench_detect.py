@@ -97,12 +97,12 @@ def views(arena, quick):
     # Placing as the mission flies it (docs/mission.md, mission.yaml place.align_above_layer): the
     # body 1.5 m above the layer surface, facing the channel's end (+u), over the slot it places
     # and 0.15 / 0.3 m before it, a RED brick carried under the body (place.carried_drop: bottom
-    # 0.526 m below the body), the channel empty or with two bricks in layer 1.  Static views: the
+    # 0.526 m below the body), the channel empty or with two or three bricks in layer 1 (a GREEN
+    # brick carried over three: open-ended spots, detection.yaml place.open_end).  Static views: the
     # leg and the carried brick hide the channel right under the body, which the detector's memory
     # of earlier frames (a flight) would fill; here such a spot is rightly not complete.
     for c in arena.channels[:3]:
-        for filled in (0, 2):
-            carried = 'RED'
+        for filled, carried in ((0, 'RED'), (2, 'RED'), (3, 'RED'), (3, 'GREEN')):
             L = K.BRICK_TYPES[carried].length
             slots = c.slots(1)
             extra, s = [], 0.05
@@ -116,7 +116,7 @@ def views(arena, quick):
             for k, d in enumerate((-0.9, -0.75, -0.6, -0.45, -0.3, -0.15, 0.0)):
                 xy = gt + d * c.direction
                 brick = body_line(carried, 'carried', (xy[0], xy[1], z - 0.526 + 0.1), c.heading, (L, 0.2, 0.2))
-                out.append(('place%d_%d_%d' % (c.index, filled, k), 'place', 0, 1, TYPE[carried], 2 * rep,
+                out.append(('place%d_%d%s_%d' % (c.index, filled, carried[0], k), 'place', 0, 1, TYPE[carried], 2 * rep,
                             extra + [brick], uav(xy[0], xy[1], z, c.heading), (gt, c.heading)))
     return out
 
@@ -339,7 +339,7 @@ def main():
     # place spot along the channel: the mission uses only complete spots (their left neighbour in
     # view); a complete spot more than half a RED brick off would put the brick on a wrong slot
     pe, nspot, ncomp, ntot, wrong = [], 0, 0, 0, 0
-    split = {'_0_': [], '_2_': []}
+    split = {'_0R_': [], '_2R_': [], '_3R_': [], '_3G_': []}
     for (label, r), p in places.items():
         ntot += 1
         gt, heading = info[label][8]
@@ -368,7 +368,8 @@ def main():
                 label, len(ps), sum(p[1] > 0.5 for p in ps), len(ce), '%.3f m' % ce[len(ce) // 2] if ce else '-'))
     rows.append(('place: spot found / complete', '%d / %d of %d frames' % (nspot, ncomp, ntot), ''))
     rows.append(('place: median complete spot error along', '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.05 m'))
-    for name, key in (('empty channel', '_0_'), ('2 bricks in layer 1', '_2_')):
+    for name, key in (('empty channel', '_0R_'), ('2 bricks in layer 1', '_2R_'),
+                      ('3 bricks in layer 1', '_3R_'), ('3 bricks, GREEN carried', '_3G_')):
         e = split[key]
         rows.append(('place: median complete spot error, %s' % name, '%.3f m (%d frames)' % (
             statistics.median(e) if e else float('nan'), len(e)), '<= 0.05 m'))

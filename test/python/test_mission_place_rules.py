@@ -13,12 +13,16 @@ class FakePort:
     """odometry() in the GPS frame = truth + gps_off, optflow_position() = truth + of_off."""
 
     def __init__(self):
+        self.now_t = 0.0
         self.truth = [10.0, 20.0, 3.0]
         self.gps_off = [0.5, -0.3]
         self.of_off = [-2.0, 1.0]
         self.t = 0.0
         self.frame = GPS
         self.optflow = True
+
+    def now(self):
+        return self.t
 
     def odometry(self):
         p = (self.truth[0] + self.gps_off[0], self.truth[1] + self.gps_off[1], self.truth[2])
@@ -114,3 +118,17 @@ def test_the_robust_spot_ignores_a_stray_spot_and_needs_agreement():
     m, steady = robust_spot([(1.0, 0.0), (1.5, 0.0), (2.0, 0.0)], 0.1, 3)
     assert not steady
     assert robust_spot([], 0.1, 3) == (None, False)
+
+
+def test_the_frame_watch_low_passes_the_gps_estimates_noise():
+    port = FakePort()
+    fw = FrameWatch(port, smoothing=1.0)
+    fw.start()
+    port.gps_off[0] += 0.1                             # a step of the GPS frame
+    out = []
+    for i in range(30):
+        port.t += 0.1
+        out.append(fw.motion()[0])
+    assert out[0] == pytest.approx(0.01)              # 0.1 s of a 1 s time constant
+    assert all(a < b for a, b in zip(out, out[1:]))
+    assert out[-1] == pytest.approx(0.1, abs=0.01)

@@ -96,7 +96,10 @@ def test_the_uav_faces_the_channels_end_so_the_camera_sees_the_free_wall(arena):
     ctx = with_plan(make_context(port))
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
-    assert placing_machine(ctx).execute() == 'placed'
+    # released over the channel (whether it stays is the bounce model's draw on the release error,
+    # bench_placing.py, not what this test is about)
+    assert placing_machine(ctx).execute() in ('placed', 'bad_place')
+    assert 'S12_PLACING/RELEASE' in visited(ctx)
     assert not any('turning to heading' in t for _, _, t in port.log)
     assert math.cos(ctx.place['heading'] - ctx.item.place_heading) > 0.99
 

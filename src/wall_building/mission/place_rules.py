@@ -18,9 +18,9 @@ class FrameWatch:
     a stale one, another estimator active) the last motion measured is held: the placing works in
     the drifting GPS frame (docs/mission.md "The placing frame")."""
 
-    def __init__(self, port, max_age=0.5):
-        self.port, self.max_age = port, max_age
-        self.ref, self.last, self.samples = None, (0.0, 0.0), 0
+    def __init__(self, port, max_age=0.5, smoothing=0.0):
+        self.port, self.max_age, self.smoothing = port, max_age, smoothing
+        self.ref, self.last, self.samples, self.t = None, (0.0, 0.0), 0, None
 
     def _offset(self):
         od, of = self.port.odometry(), self.port.optflow_position()
@@ -29,18 +29,26 @@ class FrameWatch:
         return (od.position[0] - of[0][0], od.position[1] - of[0][1])
 
     def start(self):
-        self.ref, self.last = self._offset(), (0.0, 0.0)
+        self.ref, self.last, self.t = self._offset(), (0.0, 0.0), self.port.now()
         return self.ref is not None
 
     def motion(self):
-        """(dx, dy) [m]: the GPS frame's motion since start (held when not measurable)."""
+        """(dx, dy) [m]: the GPS frame's motion since start (held when not measurable), low-passed
+        with the time constant ``smoothing`` [s]: the GPS estimate's own noise (white fixes through
+        the fusion filter) moves it by a few cm within tenths of a second, faster than the UAV can
+        follow; a goal jumping with it only restarts the tracker."""
         e = self._offset()
         if e is None:
             return self.last
         if self.ref is None:
             self.ref = e
         self.samples += 1
-        self.last = (e[0] - self.ref[0], e[1] - self.ref[1])
+        m = (e[0] - self.ref[0], e[1] - self.ref[1])
+        now = self.port.now()
+        k = 1.0 if self.smoothing <= 0.0 or self.t is None else \
+            min(1.0, max(0.0, now - self.t) / self.smoothing)
+        self.t = now
+        self.last = (self.last[0] + k * (m[0] - self.last[0]), self.last[1] + k * (m[1] - self.last[1]))
         return self.last
 
     def to_placing(self, p):

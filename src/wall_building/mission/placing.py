@@ -158,7 +158,7 @@ class AboveChannel(_PlaceState):
         if r:
             return r
         # from here on the placing's points are kept in the GPS frame of now (FrameWatch)
-        fw = ctx.place['frame'] = FrameWatch(port)
+        fw = ctx.place['frame'] = FrameWatch(port, smoothing=ctx.p.place.frame_smoothing)
         if not fw.start():
             ctx.warn('S12: no optic-flow estimate beside the GPS: the placing flies in the '
                      'drifting GPS frame')
