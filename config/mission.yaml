@@ -194,9 +194,12 @@ place:                       # S12, Fig. 19, Sec. 7.2
   release_settle_radius: 0.15  # [m] DESCEND's release_settle_timeout runs only within this of the
                              # spot horizontally (the descent from the view point is mostly a flight
                              # along the channel); chosen
-  release_speed: 0.1         # [m/s] DESCEND releases (and runs release_settle_timeout) only below this
-                             # horizontal speed: the brick leaves with the UAV's velocity and falls
-                             # ~0.4 s from release_gap (0.1 m/s: 0.04 m, release_tolerance); chosen
+  release_speed: 0.05        # [m/s] DESCEND releases (and runs release_settle_timeout) only below this
+                             # horizontal speed: the brick leaves with the UAV's velocity (ROS trial seed
+                             # 31, session 6: bricks landed 0.08-0.14 m past their spots after the flight
+                             # from the view point).  bench_placing.py --seeds 20, seeds 11-30 / 31-50:
+                             # 0.1 m/s along error median +0.019 / +0.035 m, stayed 17 / 17; 0.05 m/s
+                             # -0.007 / -0.019 m, stayed 19 / 15; chosen
   frame_smoothing: 0.0       # [s] time constant of a low-pass on the GPS frame's measured motion
                              # (place_rules.FrameWatch; 0 = off): the GPS estimate's noise moves it
                              # 0.02-0.05 m within 0.1-0.2 s, and the goal follows (plant seed 15: the UAV

@@ -62,16 +62,20 @@ def run(seed, ov, occlusion=0.0):
     ctx = with_plan(make_context(port, overrides=ov))
     airborne(port)
     if grasping_machine(ctx).execute() != 'grasped':
-        return 'not grasped', None, None
+        return 'not grasped', None, None, None
     bid = port.env.gripper_state(port.name).brick_id
     verdict = placing_machine(ctx).execute()
     truth = port.env.brick(bid).state == 'ON_WALL'
-    lat = None
+    lat = al = None
     for e in port.world.events:
         if e.other == bid and e.kind in ('BRICK_BOUNCED', 'BRICK_ON_WALL'):
             m = re.search(r'lat (-?[\d.]+)', e.text)
             lat = abs(float(m.group(1))) if m else None
-    return verdict, truth, lat
+        if e.other == bid and e.kind == 'BRICK_ON_WALL':
+            m = re.search(r'along (-?[\d.]+)', e.text)
+            # the first slot's centre: the spot gap after the channel's start + half the brick
+            al = float(m.group(1)) - (0.05 + 0.5 * ctx.item.length) if m else None
+    return verdict, truth, lat, al
 
 
 def main():
@@ -90,11 +94,12 @@ def main():
     rows = [run(s, ov, args.occlusion) for s in range(args.first, args.first + args.seeds)]
     released = [r for r in rows if r[1] is not None]
     counts = {}
-    for v, t, _ in released:
+    for v, t, _, _ in released:
         k = '%s / %s' % (v, 'on the wall' if t else 'off the wall')
         counts[k] = counts.get(k, 0) + 1
     stayed = sum(1 for r in released if r[1])
-    right = sum(1 for v, t, _ in released if (v == 'placed') == t)
+    right = sum(1 for v, t, _, _ in released if (v == 'placed') == t)
+    als = [r[3] for r in released if r[3] is not None]
     lats = [r[2] for r in released if r[2] is not None]
     n = max(1, len(released))
     print('check verdict / truth: %s' % ', '.join('%s: %d' % kv for kv in sorted(counts.items())))
@@ -104,6 +109,9 @@ def main():
     if lats:
         print('%-44s %-22s %s' % ('|lateral error| at the wall, median / max', '%.3f / %.3f m' % (
             statistics.median(lats), max(lats)), 'sim bounce model calibrated at N(0, 0.08 m)'))
+    if als:
+        print('%-44s %-22s %s' % ('along error on the wall, median / max |.|', '%+.3f / %.3f m' % (
+            statistics.median(als), max(abs(a) for a in als)), 'scoring.SLOT_TOL 0.15 m'))
     record('placing_stayed', stayed / n, '', '%d seeds, plant; %s' % (args.seeds, PAPER))
     record('placing_check_correct', right / n, '', 'release check verdict against the truth')
     if lats:

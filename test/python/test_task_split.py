@@ -156,15 +156,18 @@ def test_failed_grasp_next_brick_and_ban(team):
     g = st.grasp_target(first, 0.0)
     assert first.id == 'c0_l1_s0' and (g.x, g.y) == u1.candidates[first.colour][0]
     st.report_grasp(first.id, False, 0.0, g.index)
+    # the same brick again, from another candidate: a row is filled in order (the place detector
+    # puts any brick into the leftmost free slot, so the next brick would take this one's slot)
     nxt = st.next_item(1.0)
-    assert nxt.id == 'c0_l1_s1'                      # the next brick of the plan
+    assert nxt.id == first.id
     g2 = st.grasp_target(nxt, 1.0)
-    assert nxt.colour == first.colour and g2.index != g.index and not g2.banned
+    assert g2.index != g.index and not g2.banned
     st.report_grasp(nxt.id, True, 1.0, g2.index)
     st.report_place(nxt.id, True)
-    assert st.next_item(2.0).id == first.id          # back to the failed one
-    assert st.grasp_target(first, 2.0).index not in (g.index, g2.index)
-    assert st.grasp_target(first, 10.5).index == g.index      # the ban is over
+    second = st.next_item(2.0)
+    assert second.id == 'c0_l1_s1'                   # then the next brick of the plan
+    assert second.colour == first.colour and st.grasp_target(second, 2.0).index not in (g.index, g2.index)
+    assert st.grasp_target(second, 10.5).index == g.index     # the ban is over
 
 
 def test_dropped_brick_same_again(team):
@@ -203,7 +206,9 @@ def test_persistence_resume(team, tmp_path):
     st.report_grasp(bad.id, False, 5.0, st.grasp_target(bad, 5.0).index)
     again = PlanState.resume(u1, path)
     assert again.progress() == st.progress()
-    assert again.next_item(6.0).id == st.next_item(6.0).id == u1.items[6].id
+    # the failed brick again (its row is filled in order), in both
+    assert again.next_item(6.0).id == st.next_item(6.0).id == u1.items[5].id == bad.id
+    assert again.deferred == st.deferred == {bad.id}
     assert again.bans == st.bans and again.used == st.used and not again.warnings
     # a new map (the UAV restarted and the map was shared again, slightly different)
     m = MissionMap.from_dict(yaml.safe_load(yaml.safe_dump(map_from_arena(load_arena(DEFAULT)).to_dict())))

@@ -302,6 +302,16 @@ class Land(MissionState):
         port.set_magnet(False)
         port.set_detector(DET_OFF)
         port.set_estimator('GPS')
+        st = port.uav_status()
+        if st.state != 'LANDED' and st.flying_normally and ctx.home is not None:
+            # home on the transit layer by the team rules first (a UAV done with its plan crossed
+            # a working peer's layer on its way down: mission plant, seed 41, 0.65 m apart), then
+            # down; a refused or blocked flight goes straight to land_home
+            od = port.odometry()
+            heading = od.heading if od is not None else 0.0
+            r = self.transfer((ctx.home[0], ctx.home[1], ctx.transit_altitude()), heading)
+            if r in (PREEMPTED,):
+                return r
         if port.uav_status().state != 'LANDED':
             ok, msg = port.land_home()
             if not ok:

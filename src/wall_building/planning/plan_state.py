@@ -87,6 +87,11 @@ class PlanState:
         """True when item may be started (layer rule, ORANGE prerequisites)."""
         if self.status[item.id] != PENDING:
             return False
+        # a row is filled in order from the channel's start: the place detector puts any brick
+        # into the leftmost free slot, so a later brick of the row would take this one's slot
+        if any(self.status[o.id] == PENDING for o in self.plan.items
+               if o.channel == item.channel and o.layer == item.layer and o.slot < item.slot):
+            return False
         if item.layer > 1 and any(self.status[o.id] == PENDING for o in self.plan.items
                                   if o.channel == item.channel and o.layer < item.layer):
             return False
