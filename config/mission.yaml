@@ -145,9 +145,13 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # longer lets the GPS frame carry the UAV off: bench_placing.py --seeds 20
                              # (occlusion 0.2), seeds 11-30 / 31-50: 0.5 s 16/20, 13/20 stayed; 1.0 s
                              # -, 14/20; 1.5 s 17/20, 16/20 (lateral max 0.082 / 0.066 m); chosen
-  lateral_gate: 0.1          # [m] DESCEND: a place spot (complete or not) this close to the spot across the
-                             # channel corrects the lateral goal (the channel's axis is in every detection;
-                             # ROS place frames jitter +-0.05 m across); chosen: < half the 0.24 m floor
+  lateral_gate: 0.1          # [m] DESCEND: a complete place spot this close to the spot across the channel
+                             # corrects the lateral goal (ROS place frames jitter +-0.05 m across); chosen:
+                             # < half the 0.24 m floor
+  lateral_from_incomplete: false  # true: incomplete spots correct it too (session 5).  Measured in the
+                             # full ROS trial seed 31 (session 6, all three UAVs, ALIGN + DESCEND, spots
+                             # against the truth): complete spots' lateral median -0.026 / -0.009 / +0.004 m,
+                             # incomplete -0.073 / -0.062 / -0.012 m; 8 of the 10 bounces were to that side
   max_realigns: 1            # [-] more than 2 x release_lateral_tolerance across the channel at the
                              # settle timeout (the brick would bounce off): climb back and align again
                              # this many times per placing, then release anyway; chosen

@@ -253,20 +253,26 @@ def test_the_check_verdict_leaves_the_middle_unconfirmed():
     assert check_verdict([0.32], 0.0, 0.08, 3) == 'placed'
 
 
-def test_the_descent_corrects_across_the_channel_from_every_spot():
-    # Each place detection lies on the channel's axis, complete or not: across the channel every
-    # one within lateral_gate corrects the goal; along it only a complete one does.
+def test_the_descent_corrects_across_the_channel_from_complete_spots():
+    # Across the channel a complete spot within lateral_gate corrects the goal, an incomplete one
+    # only with lateral_any (the ROS trial's incomplete spots lay 0.06-0.07 m to one side); along it
+    # only a complete one does.
     from wall_building.mission.placing import filter_spot
     h = 0.5
     c, s = math.cos(h), math.sin(h)
     across = (-0.05 * s, 0.05 * c)                 # 0.05 m across the channel
     ahead = (0.1 * c, 0.1 * s)                     # 0.1 m along it
-    m = filter_spot([0.0, 0.0], (across[0] + ahead[0], across[1] + ahead[1]), False, h, 0.1)
+    p = (across[0] + ahead[0], across[1] + ahead[1])
+    assert filter_spot([0.0, 0.0], p, False, h, 0.1) == pytest.approx([0.0, 0.0])
+    m = filter_spot([0.0, 0.0], p, False, h, 0.1, lateral_any=True)
     assert m[0] * c + m[1] * s == pytest.approx(0.0, abs=1e-9)          # not along
     assert -m[0] * s + m[1] * c == pytest.approx(0.3 * 0.05)            # across
-    m = filter_spot([0.0, 0.0], (across[0] + ahead[0], across[1] + ahead[1]), True, h, 0.1)
+    m = filter_spot([0.0, 0.0], p, True, h, 0.1)
     assert m[0] * c + m[1] * s == pytest.approx(0.3 * 0.1)
-    m = filter_spot([0.0, 0.0], (3 * across[0], 3 * across[1]), False, h, 0.1)   # 0.15 m: ignored
+    assert -m[0] * s + m[1] * c == pytest.approx(0.3 * 0.05)
+    m = filter_spot([0.0, 0.0], p, True, h, 0.1, along_ok=False)        # across only
+    assert m[0] * c + m[1] * s == pytest.approx(0.0, abs=1e-9)
+    m = filter_spot([0.0, 0.0], (3 * across[0], 3 * across[1]), True, h, 0.1)   # 0.15 m: ignored
     assert m == pytest.approx([0.0, 0.0])
 
 

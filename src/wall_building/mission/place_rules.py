@@ -105,14 +105,18 @@ def along(heading, point, origin):
     return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
 
 
-def filter_spot(mean, position, complete, heading, lateral_gate, gain=0.3):
+def filter_spot(mean, position, complete, heading, lateral_gate, gain=0.3, lateral_any=False,
+                along_ok=None):
     """The place spot's low-pass [m] (the spot is noisy frame to frame): across the channel
-    (``heading``) from every detection within ``lateral_gate`` (each lies on the channel's axis),
-    along it only from a complete one."""
+    (``heading``) from a complete detection within ``lateral_gate`` (any detection with
+    ``lateral_any``: each lies on the channel's axis, but the ROS trial's incomplete ones lay
+    0.06-0.07 m to one side, session 6), along it from a complete one (``along_ok``, default
+    ``complete``: e.g. only one near the current mean)."""
+    along_ok = complete if along_ok is None else along_ok
     d_al = along(heading, position, mean)
     d_lat = along(heading + 0.5 * math.pi, position, mean)
-    k_al = gain if complete else 0.0
-    k_lat = gain if abs(d_lat) < lateral_gate else 0.0
+    k_al = gain if along_ok else 0.0
+    k_lat = gain if (complete or lateral_any) and abs(d_lat) < lateral_gate else 0.0
     c, s = math.cos(heading), math.sin(heading)
     return [mean[0] + k_al * d_al * c - k_lat * d_lat * s, mean[1] + k_al * d_al * s + k_lat * d_lat * c]
 

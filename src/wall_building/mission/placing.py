@@ -302,8 +302,9 @@ class DescendPlace(_PlaceState):
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 p = fw.to_placing(s.position[:2])
-                mean = filter_spot(mean, p, s.complete and dist2(p, mean) < pp.align_spread,
-                                   it.place_heading, pp.lateral_gate)
+                mean = filter_spot(mean, p, s.complete, it.place_heading, pp.lateral_gate,
+                                   lateral_any=pp.lateral_from_incomplete,
+                                   along_ok=s.complete and dist2(p, mean) < pp.align_spread)
                 ctx.place['spot'] = (mean[0], mean[1])
             g = fw.to_gps((mean[0] - sh[0], mean[1] - sh[1], z))
             if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance:
