@@ -132,3 +132,18 @@ def test_the_frame_watch_low_passes_the_gps_estimates_noise():
     assert out[0] == pytest.approx(0.01)              # 0.1 s of a 1 s time constant
     assert all(a < b for a, b in zip(out, out[1:]))
     assert out[-1] == pytest.approx(0.1, abs=0.01)
+
+
+def test_align_does_not_move_toward_a_peer_near_its_level():
+    from wall_building.mission.place_rules import nearer_peer
+    from wall_building.mission.port import Peer
+    here, goal = (0.0, 0.0, 3.2), (0.8, 0.0, 3.2)
+    peers = {'uav1': Peer('uav1', True, position=(2.5, 0.3, 3.0))}
+    assert nearer_peer(here, goal, peers, 3.0, 1.0) == 'uav1'          # along toward it
+    assert nearer_peer(here, (-0.8, 0.0, 3.2), peers, 3.0, 1.0) is None  # away from it
+    assert nearer_peer(here, goal, {'uav1': Peer('uav1', True, position=(2.5, 0.3, 4.5))},
+                       3.0, 1.0) is None                                  # 1.3 m above
+    assert nearer_peer(here, goal, {'uav1': Peer('uav1', False, position=(2.5, 0.3, 3.0))},
+                       3.0, 1.0) is None                                  # gone
+    assert nearer_peer(here, goal, {'uav1': Peer('uav1', True, position=(6.0, 0.0, 3.0))},
+                       3.0, 1.0) is None                                  # farther than R

@@ -77,6 +77,24 @@ def brick_shift(offset, heading):
     return (c * offset[0] - s * offset[1], s * offset[0] + c * offset[1])
 
 
+def nearer_peer(here, goal, peers, radius, clearance):
+    """The name of a live, flying peer within ``radius`` [m] horizontally of ``goal`` (x, y, z) and
+    within ``clearance`` [m] vertically that the move from ``here`` would bring closer, or None.
+    ALIGN's moves along the channel (the view point, the search) are no transfers, and a peer's leg
+    near the channel can "lead away" from where this UAV was (ROS trial seed 31, session 6: the
+    search along channel 1 met uav1's leg at the W joint: collision)."""
+    for name, p in (peers or {}).items():
+        if not p.alive or p.landed or p.position is None:
+            continue
+        q = p.position
+        if abs(q[2] - goal[2]) >= clearance:
+            continue
+        dg = math.hypot(goal[0] - q[0], goal[1] - q[1])
+        if dg < radius and dg < math.hypot(here[0] - q[0], here[1] - q[1]) - 0.05:
+            return name
+    return None
+
+
 def view_point(spot, length, heading, channel_heading, pp):
     """(x, y) [m] from which the depth camera sees the place ``spot`` (x, y) of a brick of
     ``length`` [m] complete, facing ``heading``: the spot's left neighbour's end (or the channel's

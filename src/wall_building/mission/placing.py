@@ -35,7 +35,8 @@ from ..arena import constants as K
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
-                          brick_shift, check_viewpoint, filter_spot, robust_spot, view_point)
+                          brick_shift, check_viewpoint, filter_spot, nearer_peer, robust_spot,
+                          view_point)
 from .smach_compat import smach
 
 
@@ -184,7 +185,7 @@ class AlignPlace(_PlaceState):
         fw = ctx.place['frame']
         t0 = t_complete = t_any = port.now()
         last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
-        steps, t_step, first = 0, t0, 1.0
+        steps, t_step, first, blocked = 0, t0, 1.0, None
         recent = []                                 # [(stamp, (x, y))] complete spots
 
         def view(spot):
@@ -259,8 +260,17 @@ class AlignPlace(_PlaceState):
                 t_complete = t_step = now
                 steps, last = 0, None
             if goal is not None and (last is None or dist2(goal, last) > 0.03):
-                if ctx.goto(goal, h)[0]:
-                    last = goal
+                who = nearer_peer(od.position, goal, port.team(), ctx.p.team.lock_radius,
+                                  ctx.p.team.vertical_clearance)
+                if who is not None:
+                    if blocked != who:
+                        ctx.info('S12: not moving along the channel toward %s' % who)
+                        blocked = who
+                    if last is not None:
+                        ctx.goto(od.position, h)      # hold here
+                        last = None
+                elif ctx.goto(goal, h)[0]:
+                    last, blocked = goal, None
             if now - t0 > pp.align_timeout:
                 ctx.warn('S12: alignment with the channel not reached in %.0f s (%d complete spots '
                          'in the last %.0f s)' % (pp.align_timeout, len(recent), pp.align_window))
