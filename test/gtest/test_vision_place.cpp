@@ -50,6 +50,13 @@ rd::Body placed(const Eigen::Vector2d& start, double h, double along)
   return brick(rd::BodyType::BRICK_RED, { c.x(), c.y(), 1.8 }, h);
 }
 
+/// The channel with two RED bricks in layer 1, 0.166-0.466 m and 0.521-0.821 m along it (the ROS
+/// trial's wall, seed 31, t = 219 s).
+std::vector<rd::Body> twoBrickWall(const Eigen::Vector2d& start, double h)
+{
+  return { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+}
+
 double wrap(double a)
 {
   return std::remainder(a, 2.0 * M_PI);
@@ -190,7 +197,7 @@ TEST(PlacePipeline, CompleteSpotsOnlyAfterTheBricksDuringTheDescent)
 {
   const double h = 0.0, surface = 1.7, slot = 0.821 + 0.05 + 0.15;
   const Eigen::Vector2d start(0.0, 0.0), body_xy(0.36, 0.0), cam(0.23, -0.23);
-  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+  const std::vector<rd::Body> wall = twoBrickWall(start, h);
   rd::DepthNoiseParams np;
   np.noise = false;
   int complete = 0, views = 0;
@@ -244,7 +251,7 @@ TEST(PlacePipeline, StretchHiddenUnderTheLegTakenFromEarlierFrames)
 {
   const double h = 0.0, zb = 1.7 + 1.5, slot = 0.821 + 0.05 + 0.15;
   const Eigen::Vector2d start(0.0, 0.0), cam(0.23, -0.23);
-  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+  const std::vector<rd::Body> wall = twoBrickWall(start, h);
   rd::DepthNoiseParams np;
   np.noise = false;
   const auto flight = [&](const std::vector<double>& bodies_at) {
@@ -552,7 +559,7 @@ TEST(PlacePipeline, LongBrickSpotOpenEndedBeyondTheView)
 {
   const double h = 0.0, zb = 1.7 + 1.5, slot = 0.821 + 0.05 + 0.3;
   const Eigen::Vector2d start(0.0, 0.0), cam(0.23, -0.23);
-  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.316), placed(start, h, 0.671) };
+  const std::vector<rd::Body> wall = twoBrickWall(start, h);
   rd::DepthNoiseParams np;
   np.noise = false;
   for (double open_end : { 0.25, 0.0 })
