@@ -13,7 +13,6 @@ class FakePort:
     """odometry() in the GPS frame = truth + gps_off, optflow_position() = truth + of_off."""
 
     def __init__(self):
-        self.now_t = 0.0
         self.truth = [10.0, 20.0, 3.0]
         self.gps_off = [0.5, -0.3]
         self.of_off = [-2.0, 1.0]

@@ -20,7 +20,7 @@ class FrameWatch:
 
     def __init__(self, port, max_age=0.5, smoothing=0.0):
         self.port, self.max_age, self.smoothing = port, max_age, smoothing
-        self.ref, self.last, self.samples, self.t = None, (0.0, 0.0), 0, None
+        self.ref, self.last, self.t = None, (0.0, 0.0), None
 
     def _offset(self):
         od, of = self.port.odometry(), self.port.optflow_position()
@@ -42,7 +42,6 @@ class FrameWatch:
             return self.last
         if self.ref is None:
             self.ref = e
-        self.samples += 1
         m = (e[0] - self.ref[0], e[1] - self.ref[1])
         now = self.port.now()
         k = 1.0 if self.smoothing <= 0.0 or self.t is None else \
