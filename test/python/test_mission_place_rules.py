@@ -146,3 +146,15 @@ def test_align_does_not_move_toward_a_peer_near_its_level():
                        3.0, 1.0) is None                                  # gone
     assert nearer_peer(here, goal, {'uav1': Peer('uav1', True, position=(6.0, 0.0, 3.0))},
                        3.0, 1.0) is None                                  # farther than R
+
+
+def test_a_non_finite_optic_flow_estimate_is_held_not_used():
+    port = FakePort()
+    fw = FrameWatch(port)
+    fw.start()
+    port.gps_off[0] += 0.2
+    assert fw.motion() == pytest.approx((0.2, 0.0))
+    port.of_off[0] = float('nan')
+    port.gps_off[0] += 0.3
+    assert fw.motion() == pytest.approx((0.2, 0.0))
+    assert all(math.isfinite(v) for v in fw.to_gps((1.0, 2.0, 3.0)))

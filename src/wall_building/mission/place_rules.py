@@ -24,9 +24,10 @@ class FrameWatch:
 
     def _offset(self):
         od, of = self.port.odometry(), self.port.optflow_position()
-        if od is None or of is None or od.frame != GPS or abs(od.stamp - of[1]) > self.max_age:
+        if od is None or of is None or od.frame != GPS or not abs(od.stamp - of[1]) <= self.max_age:
             return None
-        return (od.position[0] - of[0][0], od.position[1] - of[0][1])
+        e = (od.position[0] - of[0][0], od.position[1] - of[0][1])
+        return e if all(math.isfinite(v) for v in e) else None      # a NaN estimate: held
 
     def start(self):
         self.ref, self.last, self.t = self._offset(), (0.0, 0.0), self.port.now()
