@@ -86,10 +86,11 @@ place:
   open_end: 0.25             # [m] a free stretch after the row's end that runs to the image border (the wall
                              #     continues beyond the view) and is at least this long gives the spot, the rest
                              #     beyond the view taken as free: the channel is filled from its start end.  The
-                             #     D435's view along the channel (its 58 deg axis, uav_frames.yaml) reaches
-                             #     0.81 m ahead of the body at the alignment height and the carried brick's
-                             #     shadow hides ~0.2 m: a GREEN (0.65 m with the gap) or BLUE spot never fits
-                             #     (full trial seed 31: rows stopped at their first GREEN slot).  Chosen: a
+                             #     D435's view along the channel (until session 7 its 58 deg axis, uav_frames.yaml)
+                             #     reached 0.81 m ahead of the body at the alignment height and the carried
+                             #     brick's shadow hides ~0.2 m: a GREEN (0.65 m with the gap) or BLUE spot never
+                             #     fit (full trial seed 31: rows stopped at their first GREEN slot); with the
+                             #     87 deg axis along the channel the view reaches 1.29 m ahead.  Chosen: a
                              #     RED brick's near part; 0 = off
   memory: 4.0                # [s] a stretch of the channel unseen now (the leg's and the carried brick's
                              #     shadow lie right under the UAV, over the spot) takes the state an earlier

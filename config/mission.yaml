@@ -172,9 +172,11 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # spots with the row's end 0.2-0.36 m ahead of the body, none right above
                              # the spot (6 ALIGN timeouts); bench_detect.py --only place --list-fp
                              # (session 6, rendered, level): complete RED / GREEN spots with it 0.4-0.55
-                             # m ahead, none at 0.25-0.35 m with two or three bricks; the D435 view
-                             # reaches 0.81 m ahead at align_above_layer (0.23 + check_view_tan_forward
-                             # x 1.42 m); chosen between them (ALIGN searches around it)
+                             # m ahead, none at 0.25-0.35 m with two or three bricks (session 7, the
+                             # D435's wide axis along the channel: complete with the body 0.45-0.9 m
+                             # behind a RED spot, 0.6-0.9 m behind a GREEN one); the view reaches 1.29 m
+                             # ahead at align_above_layer (0.23 + check_view_tan_forward x 1.42 m);
+                             # chosen (ALIGN searches around it)
   incomplete_behind: 0.3     # [m] ALIGN flies to an incomplete spot (the free wall's left end not in view)
                              # only when it lies this far behind the body: it is then the leftmost visible
                              # wall point (Sec. 7.1: move left).  Nearer ones are the unseen bins under
@@ -185,9 +187,9 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # search_step along the channel, alternately on and back (first back when
                              # incomplete spots came: the free wall's left end is not in view; else on:
                              # no free wall in view, the row ends beyond the view).  The mapped place is
-                             # in the scan's GPS frame, which moves up to ~1 m; the view reaches 0.81 m
+                             # in the scan's GPS frame, which moves up to ~1 m; the view reaches 1.29 m
                              # ahead of the body; chosen
-  search_step: 0.4           # [m] half the view's reach ahead of the body; chosen
+  search_step: 0.4           # [m] the complete spots span ~0.45 m of view points (bench_detect, above); chosen
   search_steps: 4            # [-] +-0.8 m; then, at spot_timeout (8 s) without a complete spot, back to
                              # the mapped place (spot_retries); chosen
   align_window: 2.0          # [s] ALIGN's spot is the median of the complete spots of this long
@@ -242,10 +244,11 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # end / the channel's start with a 0.1 m clearance; chosen
   check_view_ahead: 0.35     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick
   check_view_behind: 0.10    # [m] the neighbour's end before the slot: 0.05 gap + 0.05
-  check_view_tan_forward: 0.406   # [-] the D435 depth view along its image y axis (58 deg, paper Sec. 2),
+  check_view_tan_forward: 0.744   # [-] the D435 depth view along its image x axis (87 deg, paper Sec. 2),
                              # which the mount (uav_frames.yaml rgbd) puts along body x, tilted 7.1 deg
-                             # back toward the body: tan(29 - 7.1 deg) forward of the camera ...
-  check_view_tan_backward: 0.734  # [-] ... and tan(29 + 7.1 deg) backward (computed from the mount's rpy)
+                             # back toward the body: x / -z of the image edge's ray forward of the camera ...
+  check_view_tan_backward: 1.226  # [-] ... and backward (computed from the mount's rpy and cameras.yaml
+                             # depth FOV: test_mission_placing checks)
   check_camera_offset: 0.23  # [m] the depth camera forward of the body origin (uav_frames.yaml rgbd)
   check_camera_below: 0.08   # [m] ... and below it (uav_frames.yaml rgbd)
   spot_gap: 0.05             # [m] the place spot's gap after its left neighbour: must equal

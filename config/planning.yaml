@@ -15,6 +15,11 @@ scan:                          # scanning path of UAV1 (paper Sec. 5.1, Fig. 21)
   dt: 0.2                      # [s] sampling of the trajectory for control_manager/trajectory_reference
   ds: 0.05                     # [m] internal path sampling (speed profile, coverage check)
   sweep_heading_deg: null      # [deg] lane direction; null = best edge direction of the border
+  body_yaw_deg: 90.0           # [deg] the UAV's heading from the lane direction: the D435's wide image
+                               #     axis (image x) lies along body x (uav_frames.yaml rgbd: the place
+                               #     detection wants the channel along it, Sec. 7.1) and must lie across
+                               #     the lanes (fov_across): the lanes are flown sideways (test_scan_planner
+                               #     checks it against the mount)
 split:                         # task split (paper Sec. 4, 4.2, Fig. 7a)
   uav_names: [uav1, uav2, uav3]   # UAV1..UAV3: channels 0..2, stack parts low / middle / high end
   altitudes: [3.0, 4.0, 5.0]   # [m] flight altitude between stack and channel per UAV (Sec. 4.2)

@@ -10,7 +10,14 @@
 frames:
   rgbd:                      # Intel RealSense D435 depth optical frame, under the front-right motor
     xyz: [0.23, -0.23, -0.08]
-    rpy: [3.0175508, 0.1230985, -1.5784504]   # down-facing, tilted 10 deg toward the centre
+    rpy: [-3.0175508, 0.1230985, 0.0076542]   # down-facing, tilted 10 deg toward the centre; image x
+                             # (the 87 deg axis) along body x, image y (58 deg) to the body's right.
+                             # Sec. 7.1: the place detection "assumes the wall segment is already
+                             # aligned with the wider axis of the camera image", and the brick is held
+                             # along body x over the channel.  (Sessions 1-6 had image x across body x:
+                             # the view along the channel reached 0.81 m ahead of the body; GREEN and
+                             # BLUE spots rarely fit.  bench_detect.py --only place: complete spots
+                             # 423 -> 657 of 1008 frames, median error 0.034 -> 0.023 m.)
   bluefox:                   # mvBlueFOX-200w + Sunex DSL215 fish-eye, left side, looking down
     xyz: [0.05, 0.17, -0.10]
     rpy: [3.14159265, 0.0, -1.57079633]       # image top = body forward

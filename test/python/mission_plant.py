@@ -13,8 +13,9 @@ paper's measured spread (Sec. 8.2: 0.029 / 0.077 m, 0.077 rad) is of the same or
   pose in its frame (eq. 6-7, z above the brick centre) fed to the BRICK estimator at 20 Hz.
 * PLACE mode: the free wall of the channel layer begins after its ON_WALL bricks (or at the
   channel's start end).  When that border and the spot are in the depth camera's view along the
-  channel (from 0.23 m forward of the body, 0.406 x its height above the wall forward and 0.734 x
-  backward: the 58 deg axis tilted 7.1 deg toward the body, uav_frames.yaml) the spot is the
+  channel (from 0.23 m forward of the body, 0.744 x its height above the wall forward and 1.226 x
+  backward: the 87 deg axis tilted 7.1 deg toward the body, uav_frames.yaml; mission.yaml
+  check_view_tan_*) the spot is the
   carried brick's centre next to it; when the free wall extends beyond the view's left edge, the leftmost visible point
   (incomplete: move left); nothing when no free wall is in view.
 ``optflow`` (default true): the optic-flow estimator's position is offered (MissionPort.
@@ -43,6 +44,7 @@ import numpy as np
 from wall_building.arena import constants as K
 from wall_building.mission.port import (DET_GRASP, DET_OFF, DET_PLACE, BrickSeen, Gripper,
                                         Health, MissionPort, Odom, PlaceSpot, UavStatus)
+from wall_building.mission.params import load_mission_params
 from wall_building.planning.task_split import map_from_arena
 from wall_building.sim.world import World
 
@@ -51,6 +53,9 @@ SIGMA_POS = 0.025       # [m] per axis (see the module docstring)
 SIGMA_HEADING = 0.04    # [rad]
 DETECT_PERIOD = 0.05    # [s] 20 Hz (the fish-eye rate, config/cameras.yaml)
 SPOT_GAP = 0.05         # [m] the spot after its left neighbour (detection.yaml place.end_gap)
+_PP = load_mission_params().place
+VIEW_FORWARD = _PP.check_view_tan_forward     # [-] the depth view along body x (mission.yaml)
+VIEW_BACKWARD = _PP.check_view_tan_backward
 HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
                         # wall from the depth camera (gtest: wrong spots from 1.1 m down)
 HIDDEN_AHEAD = 0.2      # [m] ``occlusion``: the carried brick's and the front leg's shadows hide the
@@ -274,13 +279,13 @@ class SimPort(MissionPort):
         up = tr.position
         a_uav = ch.local(up[0], up[1])[0] + ch.half          # [m] from the channel's start end
         # the depth camera's view along the channel (uav_frames.yaml rgbd): 0.23 m forward of the
-        # body, 0.08 m below it, its 58 deg axis along body x tilted 7.1 deg back toward the body
+        # body, 0.08 m below it, its 87 deg axis along body x tilted 7.1 deg back toward the body
         R = tr.rotation
         fwd = math.cos(math.atan2(R[1, 0], R[0, 0]) - ch.heading) >= 0.0
         hc = max(0.0, up[2] - 0.08 - ch.floor_z)
         cam = a_uav + (0.23 if fwd else -0.23)
-        view_lo, view_hi = (cam - 0.734 * hc, cam + 0.406 * hc) if fwd else \
-            (cam - 0.406 * hc, cam + 0.734 * hc)
+        view_lo, view_hi = (cam - VIEW_BACKWARD * hc, cam + VIEW_FORWARD * hc) if fwd else \
+            (cam - VIEW_FORWARD * hc, cam + VIEW_BACKWARD * hc)
         free = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
         length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
         if self.occlusion and self.env.gripper_state(self.name).brick_id:

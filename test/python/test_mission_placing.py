@@ -2,6 +2,7 @@
 import math
 import os
 
+import numpy as np
 import pytest
 
 from mission_plant import SimPort, airborne, make_context, visited, with_plan
@@ -21,6 +22,29 @@ def arena():
 
 def held_brick(port):
     return port.env.gripper_state(port.name).brick_id
+
+
+def released_at(port, ctx, bid):
+    """(along from the channel's start, lateral) [m] of where the brick bid was let go."""
+    rel = [e for e in port.world.events if e.kind == 'BRICK_RELEASED' and e.other == bid]
+    assert len(rel) == 1
+    x, y = (float(v) for v in rel[0].text.split('(')[1].split(',')[:2])
+    ch = port.env.channels[ctx.item.channel]
+    along, lat = ch.local(x, y)
+    return along + ch.half, lat
+
+
+def assert_placed_or_rightly_judged(port, ctx, bid, outcome):
+    """The placing let the brick go; whether it stays is the bounce model's draw on the release
+    error (sim/bricks: p_bounce), so: 'placed' with the brick on the wall, or 'bad_place' with it
+    bounced off (the release check right either way)."""
+    b = port.env.brick(bid)
+    bounced = any(e.kind == 'BRICK_BOUNCED' and e.other == bid for e in port.world.events)
+    if outcome == 'placed':
+        assert (b.state, b.channel, b.layer) == ('ON_WALL', ctx.item.channel, ctx.item.layer)
+    else:
+        assert outcome == 'bad_place' and bounced, outcome
+    return b
 
 
 def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
@@ -59,11 +83,12 @@ def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
     bid = held_brick(port)
-    assert placing_machine(ctx).execute() == 'placed'
-    b = port.env.brick(bid)
-    assert (b.state, b.channel, b.layer) == ('ON_WALL', ctx.item.channel, 1)
-    # at the start end (the plant's spot: 0.01 m after the free wall's border), not the far end
-    assert b.along == pytest.approx(0.5 * ctx.item.length + 0.01, abs=0.08)
+    out = placing_machine(ctx).execute()
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    # let go at the start end (the plant's spot: 0.05 m after the free wall's border), not the far end
+    along, lat = released_at(port, ctx, bid)
+    assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.08)
+    assert abs(lat) < 0.1
 
 
 def test_the_uav_turns_when_the_detector_measures_from_the_channels_end(arena):
@@ -228,6 +253,35 @@ def test_the_release_check_looks_from_behind_high_enough_to_see_both_ends():
     assert check_height(surface, K.BRICK_TYPES['RED'].length, h, h, pp) <= 3.5
 
 
+def _mount_view_tangents(rpy, half_tan):
+    """(forward, backward) x / -z [m/m] of the depth camera's image x edge rays in the body frame."""
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    rot = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]]) @ \
+        np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    ends = sorted(b[0] / -b[2] for b in (rot @ np.array([s * half_tan, 0.0, 1.0]) for s in (1.0, -1.0)))
+    return ends[1], -ends[0]
+
+
+def test_the_checks_view_along_the_channel_is_the_mounts():
+    """mission.yaml check_view_tan_* are the D435's 87 deg axis (datasheet) as mounted along body x
+    (uav_frames.yaml rgbd); the simulated camera (cameras.yaml intrinsics) sees at least that."""
+    import yaml
+    from wall_building.mission.params import load_mission_params
+    root = os.path.join(os.path.dirname(__file__), '..', '..', 'config')
+    with open(os.path.join(root, 'uav_frames.yaml')) as f:
+        mount = yaml.safe_load(f)['frames']['rgbd']
+    with open(os.path.join(root, 'cameras.yaml')) as f:
+        depth = yaml.safe_load(f)['depth']
+    pp = load_mission_params().place
+    fwd, back = _mount_view_tangents(mount['rpy'], math.tan(math.radians(43.5)))
+    assert (pp.check_view_tan_forward, pp.check_view_tan_backward) == pytest.approx((fwd, back), abs=0.005)
+    sim = _mount_view_tangents(mount['rpy'], min(depth['cx'], depth['width'] - depth['cx']) / depth['fx'])
+    assert sim[0] >= pp.check_view_tan_forward and sim[1] >= pp.check_view_tan_backward
+    assert pp.check_camera_offset == pytest.approx(mount['xyz'][0])
+    assert pp.check_camera_below == pytest.approx(-mount['xyz'][2])
+
+
 def test_the_spot_gap_of_the_check_is_the_detectors():
     import yaml
     from wall_building.mission.params import load_mission_params
@@ -290,11 +344,14 @@ def test_the_uav_aligns_behind_the_spot_when_the_wall_under_it_is_hidden(arena, 
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
     bid = held_brick(port)
-    assert placing_machine(ctx).execute() == 'placed'
+    out = placing_machine(ctx).execute()
     path = visited(ctx)
     assert 'S12_PLACING/DISCARD' not in path
-    b = port.env.brick(bid)
+    b = assert_placed_or_rightly_judged(port, ctx, bid, out)
     it = ctx.item
-    assert (b.state, b.channel, b.layer) == ('ON_WALL', it.channel, it.layer)
+    along, lat = released_at(port, ctx, bid)
+    assert along == pytest.approx(0.5 * it.length + 0.05, abs=0.1) and abs(lat) < 0.1
+    if out == 'bad_place':
+        return
     # at its pattern slot (scoring.SLOT_TOL: within half a RED brick of the slot's centre)
     assert b.along == pytest.approx(0.5 * it.length, abs=0.15)

@@ -104,7 +104,7 @@ def test_speed_profile(plan):
     assert np.allclose(np.diff(tt)[:-1], p.dt)
     v = np.hypot(*np.diff(xyz[:, :2], axis=0).T) / np.diff(tt)
     assert v.max() <= p.v_scan + 1e-6
-    assert np.all(xyz[:, 2] == p.altitude) and np.all(hh == plan.heading)
+    assert np.all(xyz[:, 2] == p.altitude) and np.all(hh == plan.body_heading)
     assert np.hypot(*(xyz[-1, :2] - plan.points[-1])) < 1e-9
 
 
@@ -149,6 +149,28 @@ def test_shrink_convex():
     s = shrink_convex(sq, 2.0)
     assert sorted(map(tuple, np.round(s, 9))) == [(2, 2), (2, 8), (8, 2), (8, 8)]
     assert len(shrink_convex(sq, 6.0)) == 0
+
+
+def _rpy(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return (np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+            @ np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]))
+
+
+def test_the_depth_cameras_wide_axis_lies_across_the_lanes(plan):
+    """The scanning UAV's heading (body_yaw from the lanes) puts the D435's image x axis (its
+    87 deg one, cameras.yaml) across the lanes whatever the mount (uav_frames.yaml)."""
+    import yaml
+    with open(os.path.join(ROOT, 'config', 'uav_frames.yaml')) as f:
+        mount = yaml.safe_load(f)['frames']['rgbd']['rpy']
+    x_body = _rpy(*mount)[:, 0]
+    yaw = plan.body_heading + math.atan2(x_body[1], x_body[0])       # image x in the world
+    lane = plan.heading
+    assert abs(math.cos(yaw - lane)) < math.sin(math.radians(5.0))
+    assert abs(math.degrees(plan.params.body_yaw)) == pytest.approx(90.0)
+    _, _, hh = plan.sample()
+    assert np.allclose(hh, plan.body_heading)
+    assert abs(math.cos(plan.body_heading - plan.heading)) < 1e-9     # sideways along the lanes
 
 
 def test_parameter_validation():

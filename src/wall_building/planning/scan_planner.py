@@ -7,8 +7,10 @@ LSL/RSR path); both turn circles' centres are kept inside the arena shrunk by
 ``safety_margin + rho``, so the whole path stays inside the arena shrunk by ``safety_margin``
 (convexity).  Lanes are spaced by at most the swath width: the RealSense footprint across the
 lanes at the top of the 1.7 m wall, seen from the 4.5 m scanning altitude with the 87 deg
-horizontal FOV, minus the overlap.  The UAV keeps a constant heading along the lanes during the
-whole scan, so the footprint (87 deg across x 58 deg along the lanes) keeps its orientation.
+horizontal FOV, minus the overlap.  The UAV keeps a constant heading during the whole scan
+(``body_yaw`` from the lane direction: the D435's wide image axis lies along body x, so the UAV
+flies the lanes sideways), so the footprint (87 deg across x 58 deg along the lanes) keeps its
+orientation.
 
 Speed profile: 3 m/s on the legs, v_t on the turns (lateral acceleration v^2/rho = a_max), and
 accelerations/decelerations of at most a_max before and after the turns, from and to rest at the
@@ -27,7 +29,7 @@ import numpy as np
 from ..arena.geometry import ccw, inside_depth, polygon_area
 
 _DEG_KEYS = {'fov_across_deg': 'fov_across', 'fov_along_deg': 'fov_along',
-             'sweep_heading_deg': 'sweep_heading'}
+             'sweep_heading_deg': 'sweep_heading', 'body_yaw_deg': 'body_yaw'}
 
 
 @dataclass(frozen=True)
@@ -42,7 +44,9 @@ class ScanParams:
     need not be seen at coverage_height (structures are >= 1 m inside the net); v_turn [m/s],
     a_max [m/s^2], v_scan [m/s] (paper 1.5, 2, 3); dt [s] trajectory sampling period (0.2);
     ds [m] internal path sampling step; sweep_heading [rad] lane direction, None = the best of
-    the border's edge directions (shortest duration)."""
+    the border's edge directions (shortest duration); body_yaw [rad] the UAV's heading relative
+    to the lanes, held during the whole scan: the depth camera's wide axis (fov_across) must lie
+    across the lanes (config/planning.yaml derives it from the mount, uav_frames.yaml)."""
     altitude: float = 4.5
     fov_across: float = math.radians(87.0)
     fov_along: float = math.radians(58.0)
@@ -56,6 +60,7 @@ class ScanParams:
     dt: float = 0.2
     ds: float = 0.05
     sweep_heading: Optional[float] = None
+    body_yaw: float = 0.0
 
     def __post_init__(self):
         def check(name, ok, what):
@@ -336,14 +341,20 @@ class ScanPlan:
         xyz = np.stack([np.interp(ss, self.s, self.points[:, 0]),
                         np.interp(ss, self.s, self.points[:, 1]),
                         np.full(len(tt), self.params.altitude)], axis=1)
-        return tt, xyz, np.full(len(tt), self.heading)
+        return tt, xyz, np.full(len(tt), self.body_heading)
+
+    @property
+    def body_heading(self):
+        """The UAV's heading [rad] during the scan: the lane direction plus params.body_yaw."""
+        return math.remainder(self.heading + self.params.body_yaw, 2.0 * math.pi)
 
     def summary(self):
         """Plain dict of the figures reported by plan_scan."""
         p = self.params
         along, across = p.footprint()
         return {'lanes': self.lanes, 'lane_spacing_m': self.lane_spacing,
-                'sweep_heading_deg': math.degrees(self.heading), 'turn_radius_m': p.turn_radius,
+                'sweep_heading_deg': math.degrees(self.heading),
+                'body_heading_deg': math.degrees(self.body_heading), 'turn_radius_m': p.turn_radius,
                 'footprint_at_coverage_height_m': [along, across], 'swath_m': p.swath,
                 'length_m': self.length, 'duration_s': self.duration,
                 'lower_bound_length_m': self.lower_bound_length,
