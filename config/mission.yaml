@@ -152,6 +152,13 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # full ROS trial seed 31 (session 6, all three UAVs, ALIGN + DESCEND, spots
                              # against the truth): complete spots' lateral median -0.026 / -0.009 / +0.004 m,
                              # incomplete -0.073 / -0.062 / -0.012 m; 8 of the 10 bounces were to that side
+  descend_along: false       # true: DESCEND also corrects the spot along the channel (from complete spots
+                             # within align_spread of the mean; sessions 5-6).  ROS full trial seed 31
+                             # (session 6, uav3, the empty channel 2): ALIGN's median 0.13-0.16 m (slot
+                             # centre 0.20), DESCEND's complete spots from lower, with the row's start
+                             # under the carried brick, 0.18-0.60 m: the mean crept to 0.32 and the brick
+                             # landed 0.12 m past its slot, the next ones 0.09 m past theirs (3 of the 5
+                             # mistakes: off the pattern positions).  false: ALIGN's median is kept
   max_realigns: 1            # [-] more than 2 x release_lateral_tolerance across the channel at the
                              # settle timeout (the brick would bounce off): climb back and align again
                              # this many times per placing, then release anyway; chosen

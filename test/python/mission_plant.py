@@ -34,6 +34,9 @@ it), ``occlusion`` (the place detector as the ROS trials showed it while a brick
 wall under the body up to HIDDEN_AHEAD ahead of it is unseen, and unseen is taken for free
 (place.strict_unseen false): complete spots only while the row's end is in view ahead of the body,
 else spots short of the row's end, incomplete; the free wall beyond the view is taken for free),
+``low_spot_creep`` ((lo, hi) [m] or None: complete place spots seen with a brick carried below
+the alignment height lie uniform(lo, hi) beyond the right one along the channel: the ROS full trial
+seed 31, session 6, uav3 on the empty channel 2, DESCEND: 0.18-0.60 m for a 0.20 m slot centre),
 ``spot_outliers`` (share of complete place spots 0.2-0.7 m beyond the right one along the channel:
 the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40).
 """
@@ -58,6 +61,8 @@ VIEW_FORWARD = _PP.check_view_tan_forward     # [-] the depth view along body x 
 VIEW_BACKWARD = _PP.check_view_tan_backward
 HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
                         # wall from the depth camera (gtest: wrong spots from 1.1 m down)
+LOW_SPOTS_BELOW = 1.3   # [m] ``low_spot_creep``: body above the layer surface below which (the
+                        # alignment height is 1.5 m, mission.yaml) the spots are the low ones
 HIDDEN_AHEAD = 0.2      # [m] ``occlusion``: the carried brick's and the front leg's shadows hide the
                         # wall from behind the view to this far ahead of the body (ROS trial seed 31,
                         # uav3 600-608 s: complete spots with the row's end 0.2-0.25 m ahead of the
@@ -99,6 +104,8 @@ class SimPort(MissionPort):
         self.occlusion = False
         self.optflow = True
         self.spot_outliers = 0.0
+        self.low_spot_creep = None
+        self.released_centres = {}
         self.published = []
         self.commands = []
         self.magnet_calls = 0
@@ -191,6 +198,10 @@ class SimPort(MissionPort):
         return self._cmd('eland', self.uav.eland())
 
     def set_magnet(self, on):
+        bid = self.env.gripper_state(self.name).brick_id
+        if not on and bid:
+            # where the held brick's centre was let go (ground truth, for the tests)
+            self.released_centres[bid] = tuple(float(v) for v in self.env.brick(bid).box.center)
         if on:
             self.magnet_calls += 1
             if self.magnet_calls <= self.magnet_failures:
@@ -288,6 +299,16 @@ class SimPort(MissionPort):
             (cam - VIEW_FORWARD * hc, cam + VIEW_BACKWARD * hc)
         free = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
         length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
+        surface = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
+        if self.low_spot_creep and self.env.gripper_state(self.name).brick_id and \
+                HIDDEN_BELOW < up[2] - surface < LOW_SPOTS_BELOW and free + length <= ch.length:
+            # the ROS detector seen from below the alignment height with the row's start under the
+            # carried brick: complete spots too far along the channel
+            a = free + 0.5 * length + SPOT_GAP + self.rng.uniform(*self.low_spot_creep)
+            off, _ = self._gps_offset()
+            x, y = ch.point(a - ch.half, self.rng.normal(0.0, 0.5 * SIGMA_POS))
+            self._spot = PlaceSpot((x + off[0], y + off[1], surface), ch.heading, True, self.world.t)
+            return
         if self.occlusion and self.env.gripper_state(self.name).brick_id:
             self._detect_place_occluded(ch, layer, free, length, a_uav, fwd, view_lo, view_hi)
             return

@@ -25,10 +25,8 @@ def held_brick(port):
 
 
 def released_at(port, ctx, bid):
-    """(along from the channel's start, lateral) [m] of where the brick bid was let go."""
-    rel = [e for e in port.world.events if e.kind == 'BRICK_RELEASED' and e.other == bid]
-    assert len(rel) == 1
-    x, y = (float(v) for v in rel[0].text.split('(')[1].split(',')[:2])
+    """(along from the channel's start, lateral) [m] of the brick bid's centre where it was let go."""
+    x, y = port.released_centres[bid][:2]
     ch = port.env.channels[ctx.item.channel]
     along, lat = ch.local(x, y)
     return along + ch.half, lat
@@ -355,3 +353,21 @@ def test_the_uav_aligns_behind_the_spot_when_the_wall_under_it_is_hidden(arena, 
         return
     # at its pattern slot (scoring.SLOT_TOL: within half a RED brick of the slot's centre)
     assert b.along == pytest.approx(0.5 * it.length, abs=0.15)
+
+
+@pytest.mark.parametrize('seed', [11, 12, 13, 14])
+def test_spots_seen_during_the_descent_do_not_move_the_brick_along_the_channel(arena, seed):
+    """ROS full trial seed 31 (session 6): below the alignment height, with the row's start under
+    the carried brick, complete spots lay 0.0-0.4 m too far (here 0.05-0.15 m: all pass the gate); DESCEND's along corrections from those
+    near the mean crept it 0.12 m past the slot, and every later brick of the row followed.  The
+    brick is let go at ALIGN's spot (place.descend_along false)."""
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    port.occlusion, port.low_spot_creep = True, (0.05, 0.15)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    out = placing_machine(ctx).execute()
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    along, _ = released_at(port, ctx, bid)
+    assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.08)

@@ -17,7 +17,7 @@
   (DISCARD): a brick is never released over the channel without a confirmed spot.
 * DESCEND: along onto the spot and down to the release height (brick bottom ``release_gap`` above
   the layer surface), aiming the carried brick's centre (where the magnet took it) at the spot
-  (low-passed detections) until within ``release_tolerance`` along and
+  (ALIGN's along the channel, low-passed complete detections across it: ``descend_along``) until within ``release_tolerance`` along and
   ``release_lateral_tolerance`` across the channel, slower than ``release_speed``.
 * RELEASE: magnet off; CHECK: place detection confirms that the free wall now begins after the
   brick (it stayed), else it bounced: 'bad_place' (CheckPlace); then up to the place height.
@@ -314,7 +314,8 @@ class DescendPlace(_PlaceState):
                 p = fw.to_placing(s.position[:2])
                 mean = filter_spot(mean, p, s.complete, it.place_heading, pp.lateral_gate,
                                    lateral_any=pp.lateral_from_incomplete,
-                                   along_ok=s.complete and dist2(p, mean) < pp.align_spread)
+                                   along_ok=pp.descend_along and s.complete and
+                                   dist2(p, mean) < pp.align_spread)
                 ctx.place['spot'] = (mean[0], mean[1])
             g = fw.to_gps((mean[0] - sh[0], mean[1] - sh[1], z))
             if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance:
