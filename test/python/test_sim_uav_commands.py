@@ -115,6 +115,31 @@ def test_land_home(params, frames):
     assert np.allclose(u.truth.position, (1.0, 1.0, 0.42), atol=0.05)
 
 
+def test_land_home_after_a_visual_servoing_detour_lands_at_the_take_off_position(params, frames):
+    """ROS trial seed 31 (session 6): the home re-expressed through a BRICK frame whose relation to
+    the GPS frame changed while it was active (its heading error) moved metres, and land_home was
+    refused.  The home stays in the GPS frame."""
+    f = Flight(params, frames, start=(1.0, 1.0, 0.0)).airborne()
+    u = f.u
+    assert u.goto((6.0, -2.0, 2.0), 0.0)[0]
+    f.run(8.0)
+    # the UAV 'over a brick' at (6, -2): measurements of its pose in the brick frame, the brick
+    # seen 0.3 rad off, then (after the switch) the detector's heading estimate settles on 0.0
+    for k in range(5):
+        assert u.feed_brick_measurement(f.t, (0.0, 0.0, 1.8), 0.3)[0]
+        f.run(0.05)
+    assert u.change_estimator('BRICK')[0]
+    for k in range(40):
+        assert u.feed_brick_measurement(f.t, (0.0, 0.0, 1.8), 0.3 * (1.0 - k / 39.0))[0]
+        f.run(0.05)
+    assert u.change_estimator('GPS')[0]
+    f.run(2.0)
+    ok, msg = u.land_home()
+    assert ok, msg
+    f.until('LANDED', limit=90.0)
+    assert np.allclose(u.truth.position[:2], (1.0, 1.0), atol=0.1)
+
+
 def test_hover_stops_a_moving_uav(params, frames):
     f = Flight(params, frames).airborne()
     u = f.u

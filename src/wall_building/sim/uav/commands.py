@@ -116,7 +116,7 @@ class UavCommands:
         hi = self.safety['max_height_brick' if self.active == BRICK else 'max_height']
         if z_goal > hi:
             return False, f'{self.name}: takeoff: take-off height {z_goal:.2f} m above the maximum {hi:.2f} m'
-        self.home = tuple(p)
+        self.home = tuple(self._to_gps(p))
         self.landing_home = False
         self.ctrl.reset()
         self.af.reset_rate_integral()
@@ -147,7 +147,8 @@ class UavCommands:
         z = self.trk.p[2]
         lo = self.safety['min_height_brick' if self.active == BRICK else 'min_height']
         z = max(z, lo)
-        goal = (self.home[0], self.home[1], z)
+        home = self._from_gps(self.home)
+        goal = (home[0], home[1], z)
         why = self._check_point('land_home', goal)
         if why:
             return False, f'{self.name}: {why}'

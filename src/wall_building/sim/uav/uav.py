@@ -106,7 +106,7 @@ class UavSim(UavCommands):
         self.state = LANDED
         self.crash_reason = ''
         self.warnings = []                  # [(t, text)], most recent last (at most 50)
-        self.home = None                    # take-off position in the active frame (x, y, z)
+        self.home = None                    # take-off position in the GPS frame (x, y, z)
         self.landing_home = False
         self._ctrl_period = 1.0 / float(sim['control_rate'])
         self._t = 0.0
@@ -208,7 +208,7 @@ class UavSim(UavCommands):
         else:
             trk.update(t, dtc, p[2])
             if state == FLYING and self.landing_home and not trk.has_goal(t) and \
-                    math.hypot(p[0] - self.home[0], p[1] - self.home[1]) < self.landoff['home_tolerance']:
+                    self._near_home(p):
                 self.landing_home = False
                 self._begin_landing(LANDING)
             elif state in (LANDING, ELAND):
@@ -247,15 +247,15 @@ class UavSim(UavCommands):
         self._cut_t = self._still_t = 0.0
 
     def _switch_estimator(self, name):
-        """Make ``name`` active without a lurch: reference, tracker state, trajectory, home and
-        the world integral are re-expressed in the new frame (the true setpoint is unchanged)."""
+        """Make ``name`` active without a lurch: reference, tracker state, trajectory and the world
+        integral are re-expressed in the new frame (the true setpoint is unchanged).  The home stays
+        in the GPS frame: re-expressed through a BRICK frame (its heading error rotates everything
+        about the brick) it moved metres, and land_home was refused (ROS trial seed 31, session 6)."""
         po, _, ho = self.est.pose(self.active)
         pn, _, hn = self.est.pose(name)
         dyaw = wrap(hn - ho)
         self.trk.transform(dyaw, po[0], po[1], po[2], pn[0], pn[1], pn[2])
         self.ctrl.rotate_integrals(dyaw)
-        if self.home is not None:
-            self.home = self._map(self.home, dyaw, po, pn)
         self.active = name
         # refresh the cached estimate so estimate() is in the new frame right away
         p, v, h = self.est.pose(name)
@@ -267,6 +267,19 @@ class UavSim(UavCommands):
         c, s = math.cos(dyaw), math.sin(dyaw)
         dx, dy = x[0] - po[0], x[1] - po[1]
         return (c * dx - s * dy + pn[0], s * dx + c * dy + pn[1], x[2] - po[2] + pn[2])
+
+    def _near_home(self, p):
+        """Whether p (active frame) is within landoff.home_tolerance of the home horizontally."""
+        g = self._to_gps(p)
+        return math.hypot(g[0] - self.home[0], g[1] - self.home[1]) < self.landoff['home_tolerance']
+
+    def _from_gps(self, x):
+        """A point [m] of the GPS frame expressed in the active frame."""
+        if self.active == 'GPS':
+            return tuple(x)
+        po, _, ho = self.est.pose(self.active)
+        pg, _, hg = self.est.pose('GPS')
+        return self._map(x, wrap(ho - hg), pg, po)
 
     def _to_gps(self, x):
         """A point [m] of the active frame expressed in the GPS frame (for the safety area)."""
