@@ -184,6 +184,13 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # behind a RED spot, 0.6-0.9 m behind a GREEN one); the view reaches 1.29 m
                              # ahead at align_above_layer (0.23 + check_view_tan_forward x 1.42 m);
                              # chosen (ALIGN searches around it)
+  axis_gain: 0.3             # [-] ALIGN: low-pass gain of the channel axis's offset across the channel,
+                             # from every place detection (complete or not: place_rules.AxisWatch); the
+                             # search's view points lie on it.  The D435's 58 deg axis across the channel
+                             # sees +-0.7 m at the alignment height and the map's GPS frame has moved up to
+                             # ~1 m since the scan: on the mapped line the wall lay at the image's edge and
+                             # no spot was complete (ROS trial seed 31, session 7, 0.4 m off); chosen
+  axis_step: 0.05            # [m] ... the search view point follows it when it moves this much; chosen
   incomplete_behind: 0.3     # [m] ALIGN flies to an incomplete spot (the free wall's left end not in view)
                              # only when it lies this far behind the body: it is then the leftmost visible
                              # wall point (Sec. 7.1: move left).  Nearer ones are the unseen bins under

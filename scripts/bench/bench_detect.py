@@ -338,7 +338,7 @@ def main():
     rows.append(('walls 4.5 m: max heading error', '%.3f rad' % (max(hw) if hw else float('nan')), '<= 0.05 rad'))
     # place spot along the channel: the mission uses only complete spots (their left neighbour in
     # view); a complete spot more than half a RED brick off would put the brick on a wrong slot
-    pe, nspot, ncomp, ntot, wrong = [], 0, 0, 0, 0
+    pe, le, nspot, ncomp, ntot, wrong = [], [], 0, 0, 0, 0
     split = {'_0R_': [], '_2R_': [], '_3R_': [], '_3G_': []}
     for (label, r), p in places.items():
         ntot += 1
@@ -351,6 +351,7 @@ def main():
         ncomp += 1
         u = np.array([math.cos(heading), math.sin(heading)])
         pe.append(abs(float(np.dot(np.array([p[3], p[4]]) - gt, u))))
+        le.append(float(np.dot(np.array([p[3], p[4]]) - gt, np.array([-u[1], u[0]]))))
         wrong += pe[-1] > 0.15
         for key, e in split.items():
             if key in label:
@@ -374,6 +375,8 @@ def main():
         rows.append(('place: median complete spot error, %s' % name, '%.3f m (%d frames)' % (
             statistics.median(e) if e else float('nan'), len(e)), '<= 0.05 m'))
     rows.append(('place: complete spots > 0.15 m off (wrong slot)', '%d' % wrong, '0'))
+    rows.append(('place: complete spot lateral error (left +), median / max |.|', '%s m' % (
+        '%+.3f / %.3f' % (statistics.median(le), max(map(abs, le))) if le else 'nan'), '|median| <= 0.02 m'))
     # heading: along the mapped channel direction (the request's), never reversed
     he = [abs(math.remainder(p[8] - info[label][8][1], 2 * math.pi)) for (label, r), p in places.items() if p[0] > 0.5]
     rows.append(('place: max heading error (from the start end)', '%.3f rad (%d frames)' % (max(he) if he else float('nan'), len(he)), 'never reversed'))

@@ -37,6 +37,8 @@ else spots short of the row's end, incomplete; the free wall beyond the view is 
 ``low_spot_creep`` ((lo, hi) [m] or None: complete place spots seen with a brick carried below
 the alignment height lie uniform(lo, hi) beyond the right one along the channel: the ROS full trial
 seed 31, session 6, uav3 on the empty channel 2, DESCEND: 0.18-0.60 m for a 0.20 m slot centre),
+``edge_view`` (the wall is at the image's edge when the body is more than EDGE_VIEW x the camera's
+height above it across the channel: incomplete spots on the wall's axis only),
 ``spot_outliers`` (share of complete place spots 0.2-0.7 m beyond the right one along the channel:
 the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40).
 """
@@ -63,6 +65,10 @@ HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried
                         # wall from the depth camera (gtest: wrong spots from 1.1 m down)
 LOW_SPOTS_BELOW = 1.3   # [m] ``low_spot_creep``: body above the layer surface below which (the
                         # alignment height is 1.5 m, mission.yaml) the spots are the low ones
+EDGE_VIEW = 0.2         # [m/m] ``edge_view``: the body this far across the channel per metre of the
+                        # camera's height above the wall puts the wall at the image's edge (ROS trial
+                        # seed 31, session 7: 0.4 m off at 1.3 m, only incomplete spots; complete at
+                        # <= 0.15 m; the 58 deg axis across the channel, the camera 0.23 m to the right)
 HIDDEN_AHEAD = 0.2      # [m] ``occlusion``: the carried brick's and the front leg's shadows hide the
                         # wall from behind the view to this far ahead of the body (ROS trial seed 31,
                         # uav3 600-608 s: complete spots with the row's end 0.2-0.25 m ahead of the
@@ -105,6 +111,7 @@ class SimPort(MissionPort):
         self.optflow = True
         self.spot_outliers = 0.0
         self.low_spot_creep = None
+        self.edge_view = False
         self.released_centres = {}
         self.published = []
         self.commands = []
@@ -308,6 +315,14 @@ class SimPort(MissionPort):
             off, _ = self._gps_offset()
             x, y = ch.point(a - ch.half, self.rng.normal(0.0, 0.5 * SIGMA_POS))
             self._spot = PlaceSpot((x + off[0], y + off[1], surface), ch.heading, True, self.world.t)
+            return
+        lat_uav = ch.local(up[0], up[1])[1]
+        if self.edge_view and abs(lat_uav) > EDGE_VIEW * hc and free + length <= ch.length:
+            # the wall at the image's edge across the channel (its 58 deg axis): the strip's
+            # cross-section is cut, the spot incomplete (ROS trial seed 31, session 7)
+            off, _ = self._gps_offset()
+            x, y = ch.point(max(0.5 * length, free) - ch.half, self.rng.normal(0.0, SIGMA_POS))
+            self._spot = PlaceSpot((x + off[0], y + off[1], surface), ch.heading, False, self.world.t)
             return
         if self.occlusion and self.env.gripper_state(self.name).brick_id:
             self._detect_place_occluded(ch, layer, free, length, a_uav, fwd, view_lo, view_hi)

@@ -158,3 +158,29 @@ def test_a_non_finite_optic_flow_estimate_is_held_not_used():
     port.gps_off[0] += 0.3
     assert fw.motion() == pytest.approx((0.2, 0.0))
     assert all(math.isfinite(v) for v in fw.to_gps((1.0, 2.0, 3.0)))
+
+
+def test_on_axis_moves_a_point_across_the_line_only():
+    from wall_building.mission.place_rules import on_axis
+    h = 0.5
+    p = on_axis((3.0, 1.0), (1.0, 2.0), h, 0.2)
+    u, n = (math.cos(h), math.sin(h)), (-math.sin(h), math.cos(h))
+    d = (p[0] - 1.0, p[1] - 2.0)
+    assert d[0] * n[0] + d[1] * n[1] == pytest.approx(0.2)
+    assert d[0] * u[0] + d[1] * u[1] == pytest.approx((3.0 - 1.0) * u[0] + (1.0 - 2.0) * u[1])
+
+
+def test_axis_watch_follows_the_detected_axis_across_the_channel():
+    from wall_building.mission.place_rules import AxisWatch
+    h = -1.0
+    n = (-math.sin(h), math.cos(h))
+    w = AxisWatch((5.0, 5.0), h, 0.3)
+    assert w.place((6.0, 4.0)) == pytest.approx(
+        (5.0 + math.cos(h) * ((6 - 5) * math.cos(h) + (4 - 5) * math.sin(h)),
+         5.0 + math.sin(h) * ((6 - 5) * math.cos(h) + (4 - 5) * math.sin(h))))   # nothing seen: on the line
+    for k in range(30):   # detections 0.4 m to the left, anywhere along the channel
+        a = 0.1 * k
+        w.add((5.0 + a * math.cos(h) + 0.4 * n[0], 5.0 + a * math.sin(h) + 0.4 * n[1]))
+    assert w.lateral == pytest.approx(0.4, abs=1e-6)
+    q = w.place((5.0, 5.0))
+    assert q == pytest.approx((5.0 + 0.4 * n[0], 5.0 + 0.4 * n[1]))

@@ -59,8 +59,8 @@ def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
     it = ctx.item
     assert (b.state, b.channel, b.layer) == ('ON_WALL', it.channel, it.layer)
     ch = arena.channels[it.channel]
-    # pattern slot 0 starts at the channel's start end: its centre half a brick from it
-    assert b.along == pytest.approx(0.5 * it.length, abs=0.08)
+    # at pattern slot 0 (arena.model.slot_layout: equal gaps at the start and between bricks)
+    assert b.along == pytest.approx(ch.slots(1)[0].along, abs=0.08)
     assert math.hypot(b.box.cx - it.place[0], b.box.cy - it.place[1]) < 0.1
     assert ctx.plan_state.status[it.id] == PLACED and not ctx.plan_state.holding
     assert ctx.status.counters['placed'] == 1 and ctx.status.counters['bounced'] == 0
@@ -371,3 +371,27 @@ def test_spots_seen_during_the_descent_do_not_move_the_brick_along_the_channel(a
     assert_placed_or_rightly_judged(port, ctx, bid, out)
     along, _ = released_at(port, ctx, bid)
     assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.08)
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_align_centres_over_the_detected_wall_when_the_map_is_off_across_it(arena, seed):
+    """ROS trial seed 31 (session 7): the map in the scan's GPS frame 0.4 m across the channel from
+    where the wall now is; the D435's 58 deg axis across the channel put the wall at the image's
+    edge, where no spot was complete, and ALIGN searched along the mapped line until it timed out.
+    The detections (incomplete ones too) show the wall's axis: ALIGN moves onto it."""
+    import dataclasses
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    port.edge_view = True
+    ctx = with_plan(make_context(port))
+    it = ctx.item
+    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
+    ctx.item = dataclasses.replace(it, place=(it.place[0] + 0.45 * n[0], it.place[1] + 0.45 * n[1],
+                                              it.place[2]))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    out = placing_machine(ctx).execute()
+    assert 'S12_PLACING/DISCARD' not in visited(ctx)
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    along, lat = released_at(port, ctx, bid)
+    assert abs(lat) < 0.06

@@ -52,7 +52,7 @@ SCHEMA = {
               'spot_gap': NONNEG, 'align_above_layer': POS, 'spot_min_height': POS,
               'view_row_end': NONNEG, 'align_window': POS, 'align_min_spots': COUNT,
               'align_spread': POS, 'incomplete_behind': NONNEG, 'release_settle_radius': POS,
-              'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'frame_smoothing': NONNEG, 'search_dwell': POS,
+              'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'axis_gain': FRAC, 'axis_step': POS, 'frame_smoothing': NONNEG, 'search_dwell': POS,
               'search_step': POS, 'search_steps': COUNT0},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
              'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS,

@@ -106,6 +106,37 @@ def view_point(spot, length, heading, channel_heading, pp):
     return (c[0] - pp.view_row_end * math.cos(heading), c[1] - pp.view_row_end * math.sin(heading))
 
 
+def on_axis(point, origin, heading, lateral):
+    """(x, y) [m]: ``point`` moved across the line through ``origin`` along ``heading`` to
+    ``lateral`` [m] left of it (its position along the line kept)."""
+    n = (-math.sin(heading), math.cos(heading))
+    d = lateral - along(heading + 0.5 * math.pi, point, origin)
+    return (point[0] + d * n[0], point[1] + d * n[1])
+
+
+class AxisWatch:
+    """ALIGN's estimate of the channel's axis across it, from every place detection (complete or
+    not: each lies on the wall strip the detector found): the offset [m] of the detected axis from
+    the mapped channel line, low-passed with ``gain``.  The map is in the scan's GPS frame (up to
+    ~1 m away since); the D435's 58 deg axis across the channel sees +-0.7 m at the alignment
+    height, so a view point on the mapped line can leave the wall at the image's edge, where no
+    spot is complete (ROS trial seed 31, session 7: 0.4 m off, only incomplete spots)."""
+
+    def __init__(self, origin, heading, gain):
+        self.origin, self.heading, self.gain = origin, heading, gain
+        self.lateral, self.n = 0.0, 0
+
+    def add(self, point):
+        d = along(self.heading + 0.5 * math.pi, point, self.origin)
+        self.lateral = d if self.n == 0 else self.lateral + self.gain * (d - self.lateral)
+        self.n += 1
+        return self.lateral
+
+    def place(self, point):
+        """point (x, y) moved onto the estimated axis."""
+        return on_axis(point, self.origin, self.heading, self.lateral)
+
+
 def robust_spot(spots, spread, min_spots):
     """The median (x, y) [m] of ``spots`` [(x, y)] and whether at least ``min_spots`` lie within
     ``spread`` of it (a stray spot, the free stretch's start misread, does not move it)."""

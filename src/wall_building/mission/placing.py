@@ -35,8 +35,8 @@ from ..arena import constants as K
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
-                          brick_shift, check_viewpoint, filter_spot, nearer_peer, robust_spot,
-                          view_point)
+                          AxisWatch, brick_shift, check_viewpoint, filter_spot, nearer_peer,
+                          robust_spot, view_point)
 from .smach_compat import smach
 
 
@@ -187,11 +187,19 @@ class AlignPlace(_PlaceState):
         last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
         steps, t_step, first, blocked = 0, t0, 1.0, None
         recent = []                                 # [(stamp, (x, y))] complete spots
+        # the channel's axis across it from every detection: the search's view points lie on it
+        axis = AxisWatch(it.place[:2], it.place_heading, pp.axis_gain)
+        base, base_lat = view_point(it.place, it.length, h, it.place_heading, pp), 0.0
 
         def view(spot):
             """The view point of a spot of the placing frame, in the GPS frame of now."""
             v = view_point(spot, it.length, h, it.place_heading, pp)
             return fw.to_gps((v[0], v[1], z))
+
+        def search(v):
+            """A search view point v (placing frame) on the detected axis, in the GPS frame of now."""
+            w = axis.place(v)
+            return fw.to_gps((w[0], w[1], z))
         while True:
             r = self.stopped()
             if r:
@@ -200,6 +208,7 @@ class AlignPlace(_PlaceState):
             new = s is not None and now - s.stamp < 1.0 and s.stamp > t_seen
             if new:
                 t_seen = t_any = s.stamp
+                axis.add(fw.to_placing(s.position[:2]))
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
             turning = abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2
             goal = None
@@ -230,7 +239,8 @@ class AlignPlace(_PlaceState):
                 # is farther back (Sec. 7.1 "move left").  Incomplete spots near the body are not
                 # flown to: with unseen bins taken as free they lie wherever the carried brick's
                 # shadow ends (ROS trial seed 31, session 6)
-                goal, t_step = view(fw.to_placing(s.position[:2])), now
+                base = view_point(fw.to_placing(s.position[:2]), it.length, h, it.place_heading, pp)
+                goal, t_step, base_lat = search(base), now, axis.lateral
             elif spot is None and now - max(t_complete, t_step) > pp.search_dwell and \
                     steps < pp.search_steps:
                 # no complete spot in view: look along the channel, alternately farther on and
@@ -242,7 +252,8 @@ class AlignPlace(_PlaceState):
                 steps, t_step = steps + 1, now
                 d = first * (1.0 if steps % 2 else -1.0) * ((steps + 1) // 2) * pp.search_step
                 v = view_point(it.place, it.length, h, it.place_heading, pp)
-                goal = fw.to_gps((v[0] + d * math.cos(h), v[1] + d * math.sin(h), z))
+                base = (v[0] + d * math.cos(h), v[1] + d * math.sin(h))
+                goal, base_lat = search(base), axis.lateral
                 ctx.info('S12: no complete place spot for %.0f s: looking %+.1f m along the '
                          'channel from the planned place' % (pp.search_dwell, d))
             elif spot is None and now - t_complete > pp.spot_timeout:
@@ -256,9 +267,13 @@ class AlignPlace(_PlaceState):
                 ctx.warn('S12: no place spot for %.0f s (%s): back over the mapped place, '
                          'aligning again (%d/%d)' % (pp.spot_timeout, self.rejections(), retries,
                                                      pp.spot_retries))
-                goal = view(it.place)
+                base = view_point(it.place, it.length, h, it.place_heading, pp)
+                goal, base_lat = search(base), axis.lateral
                 t_complete = t_step = now
                 steps, last = 0, None
+            elif not steady and abs(axis.lateral - base_lat) > pp.axis_step:
+                # the detected axis has moved across the channel: the search view point follows
+                goal, base_lat = search(base), axis.lateral
             if goal is not None and (last is None or dist2(goal, last) > 0.03):
                 who = nearer_peer(od.position, goal, port.team(), ctx.p.team.lock_radius,
                                   ctx.p.team.vertical_clearance)
