@@ -152,13 +152,11 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # full ROS trial seed 31 (session 6, all three UAVs, ALIGN + DESCEND, spots
                              # against the truth): complete spots' lateral median -0.026 / -0.009 / +0.004 m,
                              # incomplete -0.073 / -0.062 / -0.012 m; 8 of the 10 bounces were to that side
-  descend_along: false       # true: DESCEND also corrects the spot along the channel (from complete spots
-                             # within align_spread of the mean; sessions 5-6).  ROS full trial seed 31
-                             # (session 6, uav3, the empty channel 2): ALIGN's median 0.13-0.16 m (slot
-                             # centre 0.20), DESCEND's complete spots from lower, with the row's start
-                             # under the carried brick, 0.18-0.60 m: the mean crept to 0.32 and the brick
-                             # landed 0.12 m past its slot, the next ones 0.09 m past theirs (3 of the 5
-                             # mistakes: off the pattern positions).  false: ALIGN's median is kept
+  descend_along: true        # DESCEND also corrects the spot along the channel, from complete spots within
+                             # align_spread of the mean (seen above spot_min_height): the placing frame's
+                             # own drift (the optic flow's velocity bias, control.yaml: 0.01-0.02 m/s in the
+                             # ROS trials) moves the spot 0.03-0.07 m between ALIGN and the release (plant
+                             # seed 11: 0.214 -> 0.268 m in 2.4 s)
   max_realigns: 1            # [-] more than 2 x release_lateral_tolerance across the channel at the
                              # settle timeout (the brick would bounce off): climb back and align again
                              # this many times per placing, then release anyway; chosen
@@ -230,10 +228,15 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # magnet takes the brick where the UAV met the plate (the BRICK estimate
                              # then: up to 0.07 m off the centre in the plant, 0.006-0.062 m in the ROS
                              # trial seed 31), and the body-aimed brick landed that far across
-  spot_min_height: 1.2       # [m] body above the layer surface below which place detections are not
+  spot_min_height: 1.35      # [m] body above the layer surface below which place detections are not
                              # used (DESCEND holds its goal, CHECK climbs to it): the carried brick
-                             # hides the wall's cross-section from the camera lower down (same gtest:
-                             # spots 0.2-0.6 m off at 0.9 m)
+                             # hides the wall from the camera lower down (gtest PlacePipeline.
+                             # SpotsDuringTheDescentDownToTheMinimumHeight: spots 0.2-0.6 m off at 0.9 m).
+                             # ROS trials seed 31: at 1.16-1.24 m complete spots lay 0.0-0.4 m too far
+                             # along (session 6: the mean crept, the brick 0.12 m past its slot) and
+                             # 0.04-0.09 m to the camera's side across (session 7, one UAV: the body
+                             # dragged 0.09 m off while settling, bounced); with 1.2: RED rows at +0.10,
+                             # +0.15 m; ALIGN is at 1.5 (align_above_layer), the release at 1.25
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 5            # [-] complete place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of

@@ -63,7 +63,7 @@ VIEW_FORWARD = _PP.check_view_tan_forward     # [-] the depth view along body x 
 VIEW_BACKWARD = _PP.check_view_tan_backward
 HIDDEN_BELOW = 1.1      # [m] body above the layer surface below which a carried brick hides the
                         # wall from the depth camera (gtest: wrong spots from 1.1 m down)
-LOW_SPOTS_BELOW = 1.3   # [m] ``low_spot_creep``: body above the layer surface below which (the
+LOW_SPOTS_BELOW = 1.3   # [m] ``low_spot_creep`` (below mission.yaml place.spot_min_height): body above the layer surface below which (the
                         # alignment height is 1.5 m, mission.yaml) the spots are the low ones
 EDGE_VIEW = 0.2         # [m/m] ``edge_view``: the body this far across the channel per metre of the
                         # camera's height above the wall puts the wall at the image's edge (ROS trial

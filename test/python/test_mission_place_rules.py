@@ -184,3 +184,16 @@ def test_axis_watch_follows_the_detected_axis_across_the_channel():
     assert w.lateral == pytest.approx(0.4, abs=1e-6)
     q = w.place((5.0, 5.0))
     assert q == pytest.approx((5.0 + 0.4 * n[0], 5.0 + 0.4 * n[1]))
+
+
+def test_speed_watch_measures_the_speed_over_its_window():
+    from wall_building.mission.place_rules import SpeedWatch
+    w = SpeedWatch(window=0.3)
+    assert w.speed() is None
+    for k in range(20):                      # 0.1 m/s along x, 0.05 m/s along y, at 100 Hz
+        w.add(0.01 * k, (0.001 * k, 0.0005 * k))
+    assert w.speed() == pytest.approx(math.hypot(0.1, 0.05))
+    for k in range(20, 80):                  # then still
+        w.add(0.01 * k, (0.019, 0.0095))
+    assert w.speed() == pytest.approx(0.0)
+    assert w.points[-1][0] - w.points[0][0] <= 0.3 + 0.011

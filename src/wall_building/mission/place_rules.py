@@ -51,6 +51,10 @@ class FrameWatch:
         self.last = (self.last[0] + k * (m[0] - self.last[0]), self.last[1] + k * (m[1] - self.last[1]))
         return self.last
 
+    def measured(self):
+        """Whether the motion is measured now (a fresh optic-flow estimate beside the GPS one)."""
+        return self._offset() is not None
+
     def to_placing(self, p):
         m = self.motion()
         return (p[0] - m[0], p[1] - m[1]) + tuple(p[2:])
@@ -58,6 +62,29 @@ class FrameWatch:
     def to_gps(self, p):
         m = self.motion()
         return (p[0] + m[0], p[1] + m[1]) + tuple(p[2:])
+
+
+class SpeedWatch:
+    """Horizontal speed [m/s] of a point series (the body in the placing frame: its optic-flow
+    position, i.e. the true motion up to the optic flow's small bias) over ``window`` [s]: the
+    brick leaves with the UAV's true velocity, which the GPS estimate's velocity misstates while the
+    GPS frame moves (~0.1 m/s, ROS trial seed 31, session 7: let go at 'rest' moving 0.1 m/s
+    across the channel, 0.11 m off, bounced)."""
+
+    def __init__(self, window=0.3):
+        self.window, self.points = window, []
+
+    def add(self, t, xy):
+        self.points.append((t, xy[0], xy[1]))
+        while len(self.points) > 2 and t - self.points[1][0] >= self.window:
+            self.points.pop(0)
+
+    def speed(self):
+        """The speed over the window, or None before it has filled."""
+        if len(self.points) < 2 or self.points[-1][0] - self.points[0][0] < 0.5 * self.window:
+            return None
+        (t0, x0, y0), (t1, x1, y1) = self.points[0], self.points[-1]
+        return math.hypot(x1 - x0, y1 - y0) / (t1 - t0)
 
 
 def held_offset(position, heading):

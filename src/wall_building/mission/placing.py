@@ -35,8 +35,8 @@ from ..arena import constants as K
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
-                          AxisWatch, brick_shift, check_viewpoint, filter_spot, nearer_peer,
-                          robust_spot, view_point)
+                          AxisWatch, SpeedWatch, brick_shift, check_viewpoint, filter_spot,
+                          nearer_peer, robust_spot, view_point)
 from .smach_compat import smach
 
 
@@ -312,6 +312,7 @@ class DescendPlace(_PlaceState):
         ctx.goto(goal, h)
         t0 = port.now()
         mean, t_last, t_low, blind = list(spot), port.now(), None, False
+        speed = SpeedWatch()
         while True:
             r = self.stopped()
             if r:
@@ -336,13 +337,23 @@ class DescendPlace(_PlaceState):
             if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance:
                 goal = g
                 ctx.goto(goal, h)
-            # the brick leaves with the UAV's velocity (0.3 m/s over the ~0.7 s fall: 0.2 m)
-            slow = math.hypot(od.velocity[0], od.velocity[1]) < pp.release_speed
+            # the brick leaves with the UAV's velocity (0.3 m/s over the ~0.7 s fall: 0.2 m): its
+            # true one, so measured in the placing frame (the optic flow) when it is measured
+            here = fw.to_placing(od.position) if fw.measured() else None
+            if here is not None:
+                speed.add(now, here)
+            v = speed.speed() if here is not None else None
+            slow = math.hypot(od.velocity[0], od.velocity[1]) < pp.release_speed and \
+                (v is None or v < pp.release_speed)
+            if here is not None:
+                target = (mean[0] - sh[0], mean[1] - sh[1])
+            else:
+                here, target = od.position, goal
             if abs(od.position[2] - z) < 0.05 and slow and \
-                    dist2(od.position, goal) < pp.release_settle_radius:
+                    dist2(here, target) < pp.release_settle_radius:
                 t_low = now if t_low is None else t_low
-                e_along = along(it.place_heading, od.position, goal)
-                e_lat = along(it.place_heading + 0.5 * math.pi, od.position, goal)
+                e_along = along(it.place_heading, here, target)
+                e_lat = along(it.place_heading + 0.5 * math.pi, here, target)
                 if abs(e_along) < pp.release_tolerance and abs(e_lat) < pp.release_lateral_tolerance:
                     return 'reached'
                 if now - t_low > pp.release_settle_timeout:
@@ -355,7 +366,7 @@ class DescendPlace(_PlaceState):
                         port.set_constraints(ctx.p.grasp.grasp_constraints)
                         return 'realign'
                     ctx.warn('S12: %.2f m off the spot after %.1f s: releasing anyway'
-                             % (dist2(od.position, goal), pp.release_settle_timeout))
+                             % (dist2(here, target), pp.release_settle_timeout))
                     return 'reached'
             if now - t0 > ctx.flight_timeout(goal) + 10.0:
                 return 'failed'
