@@ -224,6 +224,20 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # never settled within 0.04 m).  bench_placing.py --seeds 20, seeds 11-30 +
                              # 31-50 stayed: 0 s 17 + 17, 0.3 s 13 + 18, 1.0 s 16 + 17 of 40 (session 6):
                              # no gain beyond the noise, so off
+  blind_estimator: GPS       # DESCEND below spot_min_height (no spots: flown on the last one) and the
+                             # release in this estimator: GPS, or OPTFLOW (paper Sec. 3.2's backup
+                             # estimator, the placing frame shifted by the offset FrameWatch measured: the
+                             # GPS estimate's wander, 0.1-0.2 m within 3 s, no longer moves the UAV; back to
+                             # GPS after the release).  ROS trials (session 7, one UAV, 400 s, hold_margin
+                             # 0.05) seeds 31 / 32 / 33: GPS 5 / 4 / 5 correct, 2 / 1 / 0 bounced; OPTFLOW
+                             # 3 / 3 / 3 correct, 2 / 3 / 2 bounced (bench_placing.py --seeds 40: OPTFLOW
+                             # 34 stayed, GPS 32-33): GPS
+  hold_margin: 0.05          # [m] DESCEND first flies along the channel onto the spot this far above
+                             # spot_min_height (the spots still seen), then straight down to the release
+                             # height (blind_estimator): descending while flying along, half the flight was
+                             # blind, ~3 s on the optic flow's drift (0.02-0.025 m/s: 0.09 m) and the brick
+                             # landed 0.18 m past its spot (ROS trial seed 31, session 7, one UAV); chosen
+  over_radius: 0.06          # [m] ... onto the spot: within this of it horizontally; chosen
   aim_brick: true            # DESCEND aims the carried brick's centre at the spot, not the body: the
                              # magnet takes the brick where the UAV met the plate (the BRICK estimate
                              # then: up to 0.07 m off the centre in the plant, 0.006-0.062 m in the ROS

@@ -52,7 +52,7 @@ SCHEMA = {
               'spot_gap': NONNEG, 'align_above_layer': POS, 'spot_min_height': POS,
               'view_row_end': NONNEG, 'align_window': POS, 'align_min_spots': COUNT,
               'align_spread': POS, 'incomplete_behind': NONNEG, 'release_settle_radius': POS,
-              'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'axis_gain': FRAC, 'axis_step': POS, 'frame_smoothing': NONNEG, 'search_dwell': POS,
+              'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'blind_estimator': STR, 'hold_margin': NONNEG, 'over_radius': POS, 'axis_gain': FRAC, 'axis_step': POS, 'frame_smoothing': NONNEG, 'search_dwell': POS,
               'search_step': POS, 'search_steps': COUNT0},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
              'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS,
@@ -126,6 +126,9 @@ def validate(d, source='mission parameters'):
     if g.touch_height - g.descend_overshoot < 0.0:
         raise ValueError('%s: grasp.touch_height - grasp.descend_overshoot < 0 (BRICK frame '
                          'references must stay >= 0)' % source)
+    if out['place'].blind_estimator not in ('GPS', 'OPTFLOW'):
+        raise ValueError('%s: place.blind_estimator %r must be GPS or OPTFLOW'
+                         % (source, out['place'].blind_estimator))
     t = out['team']
     if t.layer_margin >= 0.5 * t.vertical_clearance:
         raise ValueError('%s: team.layer_margin %.2f must be < half team.vertical_clearance %.2f '

@@ -4,7 +4,7 @@ verdict, and FrameWatch (the GPS frame's motion during a placing, measured with 
 estimator)."""
 import math
 
-from .port import GPS
+from .port import GPS, OPTFLOW
 
 
 class FrameWatch:
@@ -21,6 +21,7 @@ class FrameWatch:
     def __init__(self, port, max_age=0.5, smoothing=0.0):
         self.port, self.max_age, self.smoothing = port, max_age, smoothing
         self.ref, self.last, self.t = None, (0.0, 0.0), None
+        self.active = GPS           # the frame the controller flies in (``use``)
 
     def _offset(self):
         od, of = self.port.odometry(), self.port.optflow_position()
@@ -62,6 +63,25 @@ class FrameWatch:
     def to_gps(self, p):
         m = self.motion()
         return (p[0] + m[0], p[1] + m[1]) + tuple(p[2:])
+
+    def use(self, frame):
+        """The controller now flies in ``frame`` (GPS, or OPTFLOW after ``start()`` measured the
+        offset: the optic-flow frame is the placing frame shifted by that offset)."""
+        if frame == OPTFLOW and self.ref is None:
+            raise ValueError('FrameWatch: no optic-flow offset measured')
+        self.active = frame
+
+    def to_active(self, p):
+        """p of the placing frame in the frame the controller flies in now."""
+        if self.active == OPTFLOW:
+            return (p[0] - self.ref[0], p[1] - self.ref[1]) + tuple(p[2:])
+        return self.to_gps(p)
+
+    def from_active(self, p):
+        """p of the frame the controller flies in now, in the placing frame."""
+        if self.active == OPTFLOW:
+            return (p[0] + self.ref[0], p[1] + self.ref[1]) + tuple(p[2:])
+        return self.to_placing(p)
 
 
 class SpeedWatch:

@@ -33,7 +33,7 @@ from .coordination import clear_point
 from .common_states import AreaLock
 from ..arena import constants as K
 from .grasping import BRICK_TYPE
-from .port import DET_OFF, DET_PLACE
+from .port import DET_OFF, DET_PLACE, GPS, OPTFLOW
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
                           AxisWatch, SpeedWatch, brick_shift, check_viewpoint, filter_spot,
                           nearer_peer, robust_spot, view_point)
@@ -308,11 +308,30 @@ class DescendPlace(_PlaceState):
         # the body aims so that the brick's centre (where the magnet took it) meets the spot
         off = (getattr(ctx, 'grasp', None) or {}).get('held_offset') if pp.aim_brick else None
         sh = ctx.place['brick_shift'] = brick_shift(off, h)
-        goal = fw.to_gps((spot[0] - sh[0], spot[1] - sh[1], z))
+        # first along the channel onto the spot above spot_min_height (the spots still seen), then
+        # straight down to the release height: the last, blind part is short
+        z_hold = max(z, surface + pp.spot_min_height + pp.hold_margin)
+        goal = fw.to_gps((spot[0] - sh[0], spot[1] - sh[1], z_hold))
         ctx.goto(goal, h)
         t0 = port.now()
         mean, t_last, t_low, blind = list(spot), port.now(), None, False
         speed = SpeedWatch()
+        r = self._descend(fw, spot, sh, surface, (z_hold, z), h, goal, t0, mean, t_last, t_low,
+                          blind, speed)
+        if r != 'reached':
+            self.leave_optflow(fw)
+        return r
+
+    def leave_optflow(self, fw):
+        if fw.active == OPTFLOW:
+            self.ctx.port.set_estimator(GPS)
+            fw.use(GPS)
+
+    def _descend(self, fw, spot, sh, surface, zs, h, goal, t0, mean, t_last, t_low, blind, speed):
+        ctx = self.ctx
+        port, pp, it = ctx.port, ctx.p.place, ctx.item
+        z_hold, z = zs
+        over = z_hold <= z
         while True:
             r = self.stopped()
             if r:
@@ -324,7 +343,15 @@ class DescendPlace(_PlaceState):
                     # the rest is flown on the last spot: quickly, the GPS frame moves ~0.06 m/s
                     blind = True
                     port.set_constraints(ctx.p.grasp.transfer_constraints)
+                    if pp.blind_estimator == OPTFLOW and fw.measured() and \
+                            port.set_estimator(OPTFLOW)[0]:
+                        # the GPS estimate's wander (~0.1 m within seconds) moves the UAV and the
+                        # tracker lags the goal that follows it: the last metres in the optic flow
+                        fw.use(OPTFLOW)
+                        od = port.odometry()
+                    goal = fw.to_active((mean[0] - sh[0], mean[1] - sh[1], z))
                     ctx.goto(goal, h)
+                    over = True
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 p = fw.to_placing(s.position[:2])
@@ -333,13 +360,17 @@ class DescendPlace(_PlaceState):
                                    along_ok=pp.descend_along and s.complete and
                                    dist2(p, mean) < pp.align_spread)
                 ctx.place['spot'] = (mean[0], mean[1])
-            g = fw.to_gps((mean[0] - sh[0], mean[1] - sh[1], z))
-            if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance:
+            if not over:
+                p_here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() \
+                    else fw.to_placing(od.position)
+                over = dist2(p_here, (mean[0] - sh[0], mean[1] - sh[1])) < pp.over_radius
+            g = fw.to_active((mean[0] - sh[0], mean[1] - sh[1], z if over else z_hold))
+            if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance or abs(g[2] - goal[2]) > 0.01:
                 goal = g
                 ctx.goto(goal, h)
             # the brick leaves with the UAV's velocity (0.3 m/s over the ~0.7 s fall: 0.2 m): its
             # true one, so measured in the placing frame (the optic flow) when it is measured
-            here = fw.to_placing(od.position) if fw.measured() else None
+            here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None
             if here is not None:
                 speed.add(now, here)
             v = speed.speed() if here is not None else None
@@ -384,9 +415,12 @@ class Release(_PlaceState):
         ctx.place['release_t'] = t0
         od = port.odometry()
         sh = ctx.place.get('brick_shift', (0.0, 0.0))        # the brick's centre, let go
-        ctx.place['release_xy'] = ctx.place['frame'].to_placing((od.position[0] + sh[0],
-                                                                 od.position[1] + sh[1]))
+        fw = ctx.place['frame']
+        ctx.place['release_xy'] = fw.from_active((od.position[0] + sh[0], od.position[1] + sh[1]))
         r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
+        if fw.active == OPTFLOW:                  # back to the GPS frame for the check
+            port.set_estimator(GPS)
+            fw.use(GPS)
         return r or 'released'
 
 
