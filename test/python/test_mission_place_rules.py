@@ -197,3 +197,23 @@ def test_speed_watch_measures_the_speed_over_its_window():
         w.add(0.01 * k, (0.019, 0.0095))
     assert w.speed() == pytest.approx(0.0)
     assert w.points[-1][0] - w.points[0][0] <= 0.3 + 0.011
+
+
+def test_the_frame_watch_maps_the_placing_frame_into_the_optic_flow_frame():
+    from wall_building.mission.port import OPTFLOW
+    port = FakePort()
+    fw = FrameWatch(port)
+    with pytest.raises(ValueError):
+        FrameWatch(port).use(OPTFLOW)                  # not started: no offset measured
+    assert fw.start()
+    w = (13.0, 17.0)                                   # a world point
+    p = fw.to_placing((w[0] + port.gps_off[0], w[1] + port.gps_off[1]))
+    port.gps_off[0] += 0.3                             # the GPS frame moves on
+    port.t += 2.0
+    assert fw.to_active(p) == pytest.approx((w[0] + port.gps_off[0], w[1] + port.gps_off[1]))
+    fw.use(OPTFLOW)                                    # the controller now flies in the optic flow
+    port.frame = OPTFLOW
+    assert fw.to_active(p) == pytest.approx((w[0] + port.of_off[0], w[1] + port.of_off[1]))
+    assert fw.from_active((w[0] + port.of_off[0], w[1] + port.of_off[1], 2.0)) == pytest.approx(p + (2.0,))
+    fw.use(GPS)
+    assert fw.to_active(p) == pytest.approx(fw.to_gps(p))
