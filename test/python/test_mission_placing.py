@@ -32,6 +32,19 @@ def released_at(port, ctx, bid):
     return along + ch.half, lat
 
 
+def place_once(arena, seed, **plant):
+    """(port, ctx, brick id, placing outcome): one grasp and one placing on the plant with the
+    given SimPort options."""
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    for k, v in plant.items():
+        setattr(port, k, v)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    return port, ctx, bid, placing_machine(ctx).execute()
+
+
 def assert_placed_or_rightly_judged(port, ctx, bid, outcome):
     """The placing let the brick go; whether it stays is the bounce model's draw on the release
     error (sim/bricks: p_bounce), so: 'placed' with the brick on the wall, or 'bad_place' with it
@@ -75,13 +88,7 @@ def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
 
 
 def test_place_detections_measured_from_the_wrong_end_are_ignored(arena):
-    port = SimPort(arena, 'uav1', seed=13, time_limit=250.0)
-    port.flip_left = 0.5
-    ctx = with_plan(make_context(port))
-    airborne(port)
-    assert grasping_machine(ctx).execute() == 'grasped'
-    bid = held_brick(port)
-    out = placing_machine(ctx).execute()
+    port, ctx, bid, out = place_once(arena, 13, flip_left=0.5)
     assert_placed_or_rightly_judged(port, ctx, bid, out)
     # let go at the start end (the plant's spot: 0.05 m after the free wall's border), not the far end
     along, lat = released_at(port, ctx, bid)
@@ -336,13 +343,7 @@ def test_the_uav_aligns_behind_the_spot_when_the_wall_under_it_is_hidden(arena, 
     end, incomplete, and one complete spot in five was 0.2-0.7 m too far.  The UAV chased both and
     never aligned (6 ALIGN timeouts in the full trial, each a discarded brick).  It must align with
     the spot seen ahead (place.view_row_end), from the median of the complete spots, and place."""
-    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
-    port.occlusion, port.spot_outliers = True, 0.2
-    ctx = with_plan(make_context(port))
-    airborne(port)
-    assert grasping_machine(ctx).execute() == 'grasped'
-    bid = held_brick(port)
-    out = placing_machine(ctx).execute()
+    port, ctx, bid, out = place_once(arena, seed, occlusion=True, spot_outliers=0.2)
     path = visited(ctx)
     assert 'S12_PLACING/DISCARD' not in path
     b = assert_placed_or_rightly_judged(port, ctx, bid, out)
@@ -359,15 +360,9 @@ def test_the_uav_aligns_behind_the_spot_when_the_wall_under_it_is_hidden(arena, 
 def test_spots_seen_during_the_descent_do_not_move_the_brick_along_the_channel(arena, seed):
     """ROS full trial seed 31 (session 6): below the alignment height, with the row's start under
     the carried brick, complete spots lay 0.0-0.4 m too far (here 0.05-0.15 m: all pass the gate); DESCEND's along corrections from those
-    near the mean crept it 0.12 m past the slot, and every later brick of the row followed.  The
-    brick is let go at ALIGN's spot (place.descend_along false)."""
-    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
-    port.occlusion, port.low_spot_creep = True, (0.05, 0.15)
-    ctx = with_plan(make_context(port))
-    airborne(port)
-    assert grasping_machine(ctx).execute() == 'grasped'
-    bid = held_brick(port)
-    out = placing_machine(ctx).execute()
+    near the mean crept it 0.12 m past the slot, and every later brick of the row followed.  No
+    spot is used below place.spot_min_height."""
+    port, ctx, bid, out = place_once(arena, seed, occlusion=True, low_spot_creep=(0.05, 0.15))
     assert_placed_or_rightly_judged(port, ctx, bid, out)
     along, _ = released_at(port, ctx, bid)
     assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.1)   # creep: +0.1-0.15

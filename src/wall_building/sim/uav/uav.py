@@ -275,19 +275,19 @@ class UavSim(UavCommands):
 
     def _from_gps(self, x):
         """A point [m] of the GPS frame expressed in the active frame."""
-        if self.active == 'GPS':
-            return tuple(x)
-        po, _, ho = self.est.pose(self.active)
-        pg, _, hg = self.est.pose('GPS')
-        return self._map(x, wrap(ho - hg), pg, po)
+        return self._between(x, 'GPS', self.active)
 
     def _to_gps(self, x):
         """A point [m] of the active frame expressed in the GPS frame (for the safety area)."""
-        if self.active == 'GPS':
+        return self._between(x, self.active, 'GPS')
+
+    def _between(self, x, src, dst):
+        """A point [m] of estimator frame src expressed in estimator frame dst."""
+        if src == dst:
             return tuple(x)
-        po, _, ho = self.est.pose(self.active)
-        pg, _, hg = self.est.pose('GPS')
-        return self._map(x, wrap(hg - ho), po, pg)
+        ps, _, hs = self.est.pose(src)
+        pd, _, hd = self.est.pose(dst)
+        return self._map(x, wrap(hd - hs), ps, pd)
 
     def _warn(self, t, text):
         self.warnings.append((t, f'{self.name}: {text}'))
