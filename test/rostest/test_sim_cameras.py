@@ -97,9 +97,13 @@ class TestSimCameras(unittest.TestCase):
             self.assertLessEqual(len(late), max(1, len(stamps) // 10), (topic, late))
             for t, f in zip(stamps, fracs):
                 self.assertLess(f, 3 * 0.0051 * rate + 1e-6, (topic, t))
-            # ... at the configured rate (a remote subscriber as slow as this one may miss a few).
-            period = (stamps[-1] - stamps[0]) / (len(stamps) - 1)
-            self.assertAlmostEqual(period, 1.0 / rate, delta=0.2 / rate, msg=(topic, stamps))
+            # ... at the configured rate.  A remote subscriber as slow as this one misses a few
+            # under load (CI, session 7: gaps of 0.4 and 1.55 s among 20 Hz frames, their mean
+            # period 0.19 s), so the rate is the median interval and most intervals are one period.
+            gaps = sorted(b - a for a, b in zip(stamps, stamps[1:]))
+            self.assertAlmostEqual(gaps[len(gaps) // 2], 1.0 / rate, delta=0.2 / rate, msg=(topic, stamps))
+            one = sum(1 for g in gaps if abs(g - 1.0 / rate) <= 0.2 / rate)
+            self.assertGreaterEqual(one, 0.7 * len(gaps), (topic, stamps))
         for topic, frame in INFOS.items():
             info = c.msgs[topic][-1]
             self.assertEqual(info.header.frame_id, frame)

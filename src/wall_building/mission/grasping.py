@@ -351,7 +351,9 @@ class DescendMagnet(_GraspState):
                 if t_hall is None and od is not None and od.frame == BRICK:
                     # where on the brick the magnet took it: the placing aims the brick, not the
                     # body, at the spot (place_rules.held_offset)
-                    ctx.grasp['held_offset'] = held_offset(od.position, od.heading)
+                    off = ctx.grasp['held_offset'] = held_offset(od.position, od.heading)
+                    ctx.info('S10: %s held with its centre at (%+.3f, %+.3f) m from the body (body '
+                             'frame, BRICK estimate; the placing aims it)' % (ctx.item.id, off[0], off[1]))
                 t_hall = now if t_hall is None else t_hall
                 if now - t_hall >= g.hall_confirm_time:
                     return 'gripped'
