@@ -45,9 +45,18 @@ def overrides(pairs):
         sec, _, key = k.partition('.')
         if not (sec and key and v):
             raise SystemExit('--set expects section.key=value, got %r' % a)
-        out.setdefault(sec, {})[key] = {'true': True, 'false': False}.get(v.lower(), None) \
-            if v.lower() in ('true', 'false') else float(v)
+        out.setdefault(sec, {})[key] = _value(v)
     return out or None
+
+
+def _value(v):
+    """A --set value: true / false, a number, else the string (e.g. an estimator name)."""
+    if v.lower() in ('true', 'false'):
+        return v.lower() == 'true'
+    try:
+        return float(v)
+    except ValueError:
+        return v
 
 
 def run(seed, ov, occlusion=0.0):

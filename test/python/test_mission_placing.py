@@ -420,3 +420,26 @@ def test_descend_flies_onto_the_spot_before_going_down_to_the_release_height(are
     # the first low goal is sent with the body over the spot
     assert math.hypot(here[0] - (spot[0] - sh[0]), here[1] - (spot[1] - sh[1])) < pp.over_radius + 0.01
     assert high[0][0][2] == pytest.approx(surface + pp.spot_min_height + pp.hold_margin)
+
+
+def test_the_blind_part_can_fly_on_the_optic_flow_and_the_check_is_back_in_gps(arena):
+    """place.blind_estimator OPTFLOW: the last part of DESCEND and the release fly in the optic-flow
+    frame (the placing frame shifted by FrameWatch's offset), the check in the GPS frame again."""
+    port = SimPort(arena, 'uav1', seed=12, time_limit=300.0)
+    ctx = with_plan(make_context(port, overrides={'place': {'blind_estimator': 'OPTFLOW'}}))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    used = []
+    orig = port.set_estimator
+
+    def set_estimator(name):
+        used.append((ctx.status.path.split('/')[-1], name))
+        return orig(name)
+    port.set_estimator = set_estimator
+    out = placing_machine(ctx).execute()
+    assert ('DESCEND', 'OPTFLOW') in used and ('RELEASE', 'GPS') in used
+    assert port.uav_status().active_estimator == 'GPS' and ctx.place['frame'].active == 'GPS'
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    along, lat = released_at(port, ctx, bid)
+    assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.1) and abs(lat) < 0.12

@@ -83,6 +83,13 @@ class _PlaceState(MissionState):
             return None
         return s
 
+    def leave_optflow(self):
+        """Back to the GPS estimator if DESCEND flew its blind part on the optic flow."""
+        fw = self.ctx.place.get('frame')
+        if fw is not None and fw.active == OPTFLOW:
+            self.ctx.port.set_estimator(GPS)
+            fw.use(GPS)
+
     def rejections(self):
         r = self.ctx.place.get('rejected', {})
         return '%d place detections with the wrong heading, %d too far from the plan' % (
@@ -313,25 +320,17 @@ class DescendPlace(_PlaceState):
         z_hold = max(z, surface + pp.spot_min_height + pp.hold_margin)
         goal = fw.to_gps((spot[0] - sh[0], spot[1] - sh[1], z_hold))
         ctx.goto(goal, h)
-        t0 = port.now()
-        mean, t_last, t_low, blind = list(spot), port.now(), None, False
-        speed = SpeedWatch()
-        r = self._descend(fw, spot, sh, surface, (z_hold, z), h, goal, t0, mean, t_last, t_low,
-                          blind, speed)
+        r = self._descend(fw, sh, surface, z_hold, z, h, goal)
         if r != 'reached':
-            self.leave_optflow(fw)
+            self.leave_optflow()
         return r
 
-    def leave_optflow(self, fw):
-        if fw.active == OPTFLOW:
-            self.ctx.port.set_estimator(GPS)
-            fw.use(GPS)
-
-    def _descend(self, fw, spot, sh, surface, zs, h, goal, t0, mean, t_last, t_low, blind, speed):
+    def _descend(self, fw, sh, surface, z_hold, z, h, goal):
         ctx = self.ctx
         port, pp, it = ctx.port, ctx.p.place, ctx.item
-        z_hold, z = zs
-        over = z_hold <= z
+        t0 = t_last = port.now()
+        mean, t_low, blind, over = list(ctx.place['spot']), None, False, z_hold <= z
+        speed = SpeedWatch()
         while True:
             r = self.stopped()
             if r:
@@ -360,17 +359,17 @@ class DescendPlace(_PlaceState):
                                    along_ok=pp.descend_along and s.complete and
                                    dist2(p, mean) < pp.align_spread)
                 ctx.place['spot'] = (mean[0], mean[1])
+            # the body in the placing frame (None: not measurable, the GPS frame is all there is)
+            here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None
             if not over:
-                p_here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() \
-                    else fw.to_placing(od.position)
-                over = dist2(p_here, (mean[0] - sh[0], mean[1] - sh[1])) < pp.over_radius
+                over = dist2(here or fw.to_placing(od.position),
+                             (mean[0] - sh[0], mean[1] - sh[1])) < pp.over_radius
             g = fw.to_active((mean[0] - sh[0], mean[1] - sh[1], z if over else z_hold))
             if dist2(g, goal) > 0.5 * pp.release_lateral_tolerance or abs(g[2] - goal[2]) > 0.01:
                 goal = g
                 ctx.goto(goal, h)
             # the brick leaves with the UAV's velocity (0.3 m/s over the ~0.7 s fall: 0.2 m): its
             # true one, so measured in the placing frame (the optic flow) when it is measured
-            here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None
             if here is not None:
                 speed.add(now, here)
             v = speed.speed() if here is not None else None
@@ -418,9 +417,7 @@ class Release(_PlaceState):
         fw = ctx.place['frame']
         ctx.place['release_xy'] = fw.from_active((od.position[0] + sh[0], od.position[1] + sh[1]))
         r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
-        if fw.active == OPTFLOW:                  # back to the GPS frame for the check
-            port.set_estimator(GPS)
-            fw.use(GPS)
+        self.leave_optflow()                      # back to the GPS frame for the check
         return r or 'released'
 
 
