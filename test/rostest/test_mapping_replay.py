@@ -30,7 +30,7 @@ from std_srvs.srv import Trigger
 
 from wall_building.arena import load_arena
 from wall_building.ros.junit_skips import run_with_skips
-from wall_building.msg import DetectionArray
+from wall_building.msg import Detection, DetectionArray
 from wall_building.ros.lockstep_client import LockstepClient
 from wall_building.srv import SetString, SetStringRequest
 from wall_building.trial.flight import UavClient
@@ -70,14 +70,19 @@ def unmatched(a, b, tol):
     return [p for p in a if not any(q[0] == p[0] and math.hypot(p[1] - q[1], p[2] - q[2]) < tol for q in b)]
 
 
-def by_stamp(msgs):
-    """{stamp: detections sorted by (type, x, y)}: the depth (30 Hz) and colour (20 Hz) frames share
-    a stamp every 0.1 s and each gives its own DetectionArray, in whichever order they finish."""
+def by_frame(msgs):
+    """{(stamp, camera): detections sorted by (type, x, y)}.  The depth (30 Hz) and colour (20 Hz)
+    frames share a stamp every 0.1 s and each gives its own DetectionArray; a replay may drop one of
+    the two (the detector is not lockstepped), so the frames are told apart by the camera and a frame
+    missing from one side counts as not replayed, not as a different answer.  The depth camera's
+    arrays hold walls (and only it reports walls); they are published only when not empty; the colour camera's are
+    published for every frame, empty ones included, so for it "nothing found" is compared too."""
     out = {}
     for m in msgs:
-        out.setdefault(round(m.header.stamp.to_sec(), 4), []).extend(m.detections)
-    return {s: sorted(d, key=lambda d: (d.type, round(d.position.x, 1), round(d.position.y, 1)))
-            for s, d in out.items() if d}
+        cam = 'depth' if any(d.type == Detection.WALL for d in m.detections) else 'colour'
+        out.setdefault((round(m.header.stamp.to_sec(), 4), cam), []).extend(m.detections)
+    return {k: sorted(d, key=lambda d: (d.type, round(d.position.x, 1), round(d.position.y, 1)))
+            for k, d in out.items()}
 
 
 class TestMappingReplay(unittest.TestCase):
@@ -174,11 +179,11 @@ class TestMappingReplay(unittest.TestCase):
         live_dmap = self.fly_and_record(bag)
         self.assertIsNotNone(live_dmap)
         with rosbag.Bag(bag) as b:
-            live = by_stamp([m for _, m, _ in b.read_messages(topics=['/uav1/detections'])])
+            live = by_frame([m for _, m, _ in b.read_messages(topics=['/uav1/detections'])])
             t_end = b.get_end_time()
         self.replay(bag, out)
         with rosbag.Bag(out) as b:
-            again = by_stamp([m for _, m, _ in b.read_messages(topics=['/uav1/detections'])])
+            again = by_frame([m for _, m, _ in b.read_messages(topics=['/uav1/detections'])])
             maps = [m for _, m, _ in b.read_messages(topics=['/uav1/detection_map'])]
         type(self).recorded = (live_dmap, maps, t_end)
         # --- the detector on the replayed images: the live detections ---
@@ -194,7 +199,7 @@ class TestMappingReplay(unittest.TestCase):
         self.assertGreaterEqual(len(common), 0.9 * len(live), (len(common), len(live), len(again)))
         for s in common:
             x, y = live[s], again[s]
-            self.assertEqual([d.type for d in x], [d.type for d in y], s)
+            self.assertEqual([d.type for d in x], [d.type for d in y], (s, x, y))
             for d, e in zip(x, y):
                 self.assertLess(math.hypot(d.position.x - e.position.x, d.position.y - e.position.y), TOL, s)
 
