@@ -55,6 +55,15 @@ fusion:
 track_gate: 0.5              # [m] the tracked brick may move this much between frames
 roi_margin: 0.25             # [m] GRASP: colour searched this far beyond the tracked brick (project choice;
                              #     5x the 0.05 m a 1 m/s approach moves in one 20 Hz frame)
+plate_ground_from_depth: true  # GRASP: the colour camera's plate plane on the depth camera's ground (Sec. 5.2:
+                             #     "The LiDAR height measurement was not used during the grasping or placing
+                             #     of a brick. Instead, we used a ground plane distance estimated from the
+                             #     RealSense"); false: on ground_z in the altitude estimate's frame
+depth_ground_tolerance: 0.12 # [m] a depth ground further than this from ground_z is not used (the altitude
+                             #     estimate drifts ~0.05 m, control.yaml; brick tops are 0.2 m up)
+depth_ground_max_height: 1.2 # [m] only with the depth camera this close to the ground: the D435's noise grows
+                             #     with range squared (bench_detect --grasp-alts: the refined ground is ~4 cm
+                             #     off at 2 m, < 3 mm below 0.8 m)
 place:
   close_px: 5                # [px] Sec. 7.1: closing against the tiled top
   erode_px: 3                # [px] Sec. 7.1: erosion removes the acrylic wings

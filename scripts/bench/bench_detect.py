@@ -67,7 +67,7 @@ def uav(x, y, z, yaw):
     return body_line('UAV', 'uav1', (x, y, z), yaw, (0.65, 0.65, 0.45))
 
 
-def views(arena, quick):
+def views(arena, quick, grasp_alts=(2.0, 0.8), grasp_offset=0.15):
     """[(label, mode, colour, layer, carried, repeats, [extra body lines], uav line, extra gt)]"""
     rep = 2 if quick else 6
     out = []
@@ -89,9 +89,9 @@ def views(arena, quick):
     bricks = arena.uav_bricks()
     chosen = [b for b in bricks if b.colour == 'RED'][3:6] + [b for b in bricks if b.colour == 'GREEN'][2:4] + \
         [b for b in bricks if b.colour == 'BLUE'][2:4] + [b for b in bricks if b.colour == 'ORANGE'][1:2]
-    for alt in (2.0, 0.8):
+    for alt in grasp_alts:
         for i, b in enumerate(chosen):
-            dx, dy = (0.15 * math.cos(i), 0.15 * math.sin(i))   # not exactly centred
+            dx, dy = (grasp_offset * math.cos(i), grasp_offset * math.sin(i))   # not exactly centred
             out.append(('grasp%.1f_%d' % (alt, i), 'grasp', TYPE[b.colour], 1, 0, 2 * rep + 1, [],
                         uav(b.center[0] + dx, b.center[1] + dy, alt, b.heading + 0.05 * (i - 3)), None))
     # Placing as the mission flies it (docs/mission.md, mission.yaml place.align_above_layer): the
@@ -207,6 +207,10 @@ def main():
     ap.add_argument('--quick', action='store_true', help='fewer frames (not for the recorded figures)')
     ap.add_argument('--only', default='', help='views whose label starts with this (not recorded)')
     ap.add_argument('--list-fp', action='store_true', help='print scanning false positives and misses')
+    ap.add_argument('--grasp-alts', default='2.0,0.8',
+                    help='body altitudes [m] of the grasp views, comma separated (other than 2.0,0.8: not recorded)')
+    ap.add_argument('--grasp-offset', type=float, default=0.15,
+                    help='[m] horizontal offset of the body from the brick in the grasp views (other than 0.15: not recorded)')
     ap.add_argument('--arena-seed', type=int, default=None, help='a generated arena instead of the default (not recorded)')
     args = ap.parse_args()
     if not os.path.exists(EXE):
@@ -217,7 +221,8 @@ def main():
     else:
         arena = parse_arena(generate_arena(args.arena_seed))[0]
     static = static_lines(arena)
-    vs = [v for v in views(arena, args.quick) if v[0].startswith(args.only)]
+    alts = [float(a) for a in args.grasp_alts.split(',')]
+    vs = [v for v in views(arena, args.quick, alts, args.grasp_offset) if v[0].startswith(args.only)]
     out_text = []
     for label, mode, colour, layer, carried, rep, extra, uav_line, gt in vs:
         # PLACE: the mapped channel direction, as the mission sends it (SetDetectorMode.heading)
@@ -293,8 +298,9 @@ def main():
     rows.append(('scan 4.5 m: false positives / frame', '%.1f %% (%d in %d frames)' % (100 * fp / max(1, nfr), fp, nfr), '<= 2 %'))
     rows.append(('scan 4.5 m: median position error', '%.3f m' % (statistics.median(perr) if perr else float('nan')), '<= 0.10 m'))
     # grasp approach
-    for alt in ('2.0', '0.8'):
+    for alt in ['%.1f' % a for a in alts]:
         pe, he, found, total = [], [], 0, 0
+        body_err = []      # detection - truth in the body frame (x forward, y left) [m]
         for fr in frames:
             if not fr[0].startswith('grasp%s_' % alt):
                 continue
@@ -309,8 +315,16 @@ def main():
             found += 1
             pe.append(math.hypot(d[1] - g[2], d[2] - g[3]))
             he.append(hdiff(d[4], g[5]))
+            qz, qw = map(float, info[fr[0]][7].split()[8:10])
+            yaw = 2.0 * math.atan2(qz, qw)
+            ex, ey = d[1] - g[2], d[2] - g[3]
+            body_err.append((math.cos(yaw) * ex + math.sin(yaw) * ey, -math.sin(yaw) * ex + math.cos(yaw) * ey))
         rows.append(('grasp %s m: detected' % alt, '%d/%d frames' % (found, total), ''))
         rows.append(('grasp %s m: median position error' % alt, '%.3f m' % (statistics.median(pe) if pe else float('nan')), '<= 0.03 m'))
+        if body_err:
+            bx, by = zip(*body_err)
+            rows.append(('grasp %s m: median error body x / y' % alt, '%+.3f / %+.3f m' % (
+                statistics.median(bx), statistics.median(by)), ''))
         rows.append(('grasp %s m: median heading error' % alt, '%.3f rad' % (statistics.median(he) if he else float('nan')), '<= 0.05 rad'))
     # walls at 4.5 m: every fully visible block found
     wfound = wtotal = 0
@@ -384,8 +398,9 @@ def main():
     for r in rows:
         print('%-48s %-28s %s' % r)
     print()
-    if args.only or args.arena_seed is not None:
-        print('latency (not recorded: --only / --arena-seed): scan %.3f ms (%d), brick %.3f ms (%d), place %.3f ms (%d)' % (
+    custom = args.grasp_alts != '2.0,0.8' or args.grasp_offset != 0.15
+    if args.only or args.arena_seed is not None or custom:
+        print('latency (not recorded: --only / --arena-seed / --grasp-*): scan %.3f ms (%d), brick %.3f ms (%d), place %.3f ms (%d)' % (
             scan_ms, n_scan, brick_ms, n_brick, place_ms, n_place))
         return 0
     record('detect_scan_ms', scan_ms, 'ms/frame (depth walls + colour all bricks, median of %d)' % n_scan,

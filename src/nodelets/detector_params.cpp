@@ -65,6 +65,9 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.fusion.match_distance = params::range(f, "match_distance", 0, 5);
   p.track_gate = params::range(pnh, "track_gate", 0.01, 10);
   p.roi_margin = params::range(pnh, "roi_margin", 0.05, 10);
+  p.plate_ground_from_depth = params::get<bool>(pnh, "plate_ground_from_depth", true);
+  p.depth_ground_tolerance = params::range(pnh, "depth_ground_tolerance", 0, 1);
+  p.depth_ground_max_height = params::range(pnh, "depth_ground_max_height", 0, 10);
   p.place.close_px = int(params::range(pc, "close_px", 1, 31));
   p.place.erode_px = int(params::range(pc, "erode_px", 1, 31));
   p.place.wall_height = params::range(pc, "wall_height", 0, 10);

@@ -155,5 +155,51 @@ GroundEstimate estimateGround(const cv::Mat& z_world, double cam_z, const Ground
   return g;
 }
 
+double fineGroundZ(const cv::Mat& depth, const DepthIntrinsics& k, const Eigen::Isometry3d& T, double ground_z0,
+                   double window, int iterations, int stride, int min_samples)
+{
+  if (!std::isfinite(ground_z0) || !(window > 0) || stride < 1 || depth.cols != k.width || depth.rows != k.height ||
+      (depth.type() != CV_16UC1 && depth.type() != CV_32FC1))
+    return NAN;
+  const Eigen::Vector3d rz = T.linear().row(2).transpose();
+  const double tz = T.translation().z(), scale = depth.type() == CV_16UC1 ? 1e-3 : 1.0;
+  // The pixels near the first estimate (twice the kernel: the shift may move that far).
+  std::vector<float> zs;
+  zs.reserve(size_t(depth.rows / stride + 1) * size_t(depth.cols / stride + 1));
+  for (int v = stride / 2; v < depth.rows; v += stride)
+  {
+    const double b = rz.y() * (v - k.cy) / k.fy + rz.z();
+    for (int u = stride / 2; u < depth.cols; u += stride)
+    {
+      const double d = scale * (depth.type() == CV_16UC1 ? double(depth.at<uint16_t>(v, u)) : double(depth.at<float>(v, u)));
+      if (!(d > 0) || !std::isfinite(d))
+        continue;
+      const double z = d * (rz.x() * (u - k.cx) / k.fx + b) + tz;
+      if (std::abs(z - ground_z0) <= 2 * window)
+        zs.push_back(float(z));
+    }
+  }
+  double m = ground_z0;
+  for (int it = 0; it < iterations; ++it)
+  {
+    double sum = 0;
+    int n = 0;
+    for (const float z : zs)
+      if (std::abs(z - m) <= window)
+      {
+        sum += z;
+        ++n;
+      }
+    if (n < min_samples)
+      return NAN;
+    const double next = sum / n;
+    const bool done = std::abs(next - m) < 1e-4;
+    m = next;
+    if (done)
+      break;
+  }
+  return m;
+}
+
 }  // namespace vision
 }  // namespace wall_building

@@ -40,6 +40,7 @@ void Pipeline::setMode(const ModeRequest& m)
   {
     tracker_.reset();
     last_depth_bricks_.clear();
+    last_ground_t_ = -1e9;
   }
 }
 
@@ -63,6 +64,12 @@ DepthResult Pipeline::processDepth(const cv::Mat& depth, const Eigen::Isometry3d
   r.ground_estimate = frame_.ground;
   if (!r.ground)
     return r;
+  if (mode_.mode == Mode::GRASP && p_.plate_ground_from_depth &&
+      frame_.ground.camera_height <= p_.depth_ground_max_height)
+  {
+    last_ground_z_ = fineGroundZ(depth, depth_k_, T, frame_.ground.ground_z);
+    last_ground_t_ = std::isfinite(last_ground_z_) ? t : -1e9;
+  }
   cv::Mat bin;
   cv::Mat* bin_out = debug ? &bin : nullptr;
   switch (mode_.mode)
@@ -111,7 +118,14 @@ ColourResult Pipeline::processColour(const cv::Mat& bgr, const Eigen::Isometry3d
   const bool use_roi = mode_.mode == Mode::GRASP && tracker_.tracking() &&
                        plates_.regionOf(T, tracker_.brick() + Eigen::Vector3d(0, 0, 0.5 * BRICK_HEIGHT + p_.plate.plate_height - BRICK_HEIGHT),
                                         0.5 * brickLength(wanted) + p_.roi_margin, roi);
-  plates_.detect(bgr, T, p_.ground_z, wanted, colour, nullptr, use_roi ? &roi : nullptr);
+  r.plate_ground_z = p_.ground_z;
+  if (mode_.mode == Mode::GRASP && p_.plate_ground_from_depth && std::abs(t - last_ground_t_) <= p_.depth_max_age &&
+      std::abs(last_ground_z_ - p_.ground_z) <= p_.depth_ground_tolerance)
+  {
+    r.plate_ground_z = last_ground_z_;
+    r.ground_from_depth = true;
+  }
+  plates_.detect(bgr, T, r.plate_ground_z, wanted, colour, nullptr, use_roi ? &roi : nullptr);
   if (debug)
     *debug = plates_.mask();
   if (mode_.mode == Mode::SCAN)

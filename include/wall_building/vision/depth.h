@@ -99,6 +99,15 @@ struct GroundEstimate
   int valid_pixels = 0;
 };
 
+/// Refinement of the ground below the histogram's bin and without the reduced image's bias (the
+/// minimum of each 8 x 8 block lies ~1 noise sigma too near the camera: ~1 cm at 0.6 m, 8 cm at
+/// 2 m): the mean shift (flat kernel of half width `window` [m]) of the world z of every `stride`-th
+/// full-resolution pixel, from `ground_z0` (estimateGround's) to the nearest mode.  Bricks stand
+/// 0.2 m above the ground and are not in the kernel.  NaN when fewer than `min_samples` pixels lie
+/// within the window.  Depth as reduceMinValid's; T = world_T_camera (optical frame).
+double fineGroundZ(const cv::Mat& depth, const DepthIntrinsics& k, const Eigen::Isometry3d& T, double ground_z0,
+                   double window = 0.06, int iterations = 5, int stride = 4, int min_samples = 200);
+
 /// UAV (camera) altitude from the histogram of `cam_z - z_world`: the value for which more than
 /// min_pixels pixels measure larger or equal; above altimeter_above combined with
 /// `altimeter_height` [m] (NaN: none).

@@ -8,6 +8,7 @@
  */
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -52,7 +53,16 @@ struct PipelineParams
   double ground_z = 0.0;        ///< [m] world z of the arena ground for the colour camera
   double track_gate = 0.5;      ///< [m] the tracked brick may move this much between frames
   double roi_margin = 0.25;     ///< [m] GRASP colour search beyond the tracked brick's half length
-  double depth_max_age = 0.2;   ///< [s] depth bricks older than this are not fused
+  double depth_max_age = 0.2;   ///< [s] depth bricks (and the depth ground) older than this are not used
+  /// GRASP: the colour camera's plate plane from the depth camera's ground (paper Sec. 5.2: "The
+  /// LiDAR height measurement was not used during the grasping or placing of a brick. Instead, we
+  /// used a ground plane distance estimated from the RealSense"), not from `ground_z` in the frame
+  /// of the UAV's altitude estimate (whose drift, ~5 cm, moves a plate seen from 0.5 m by 1-3 cm).
+  bool plate_ground_from_depth = true;
+  double depth_ground_tolerance = 0.12;  ///< [m] a depth ground further than this from ground_z is not used
+  /// [m] only while the depth camera is this close to the ground (its noise grows with the square
+  /// of the range: the refined ground is ~4 cm off at 2 m, < 3 mm below 0.8 m)
+  double depth_ground_max_height = 1.2;
 };
 
 struct DepthResult
@@ -69,6 +79,8 @@ struct ColourResult
   std::vector<Detection> bricks;  ///< fused with the latest depth bricks in GRASP
   int tracked = -1;               ///< GRASP: index in `bricks` of the tracked brick
   double tracked_heading = 0;     ///< eq. (6) heading of the tracked brick [rad]
+  double plate_ground_z = NAN;    ///< [m] world z of the ground the plates were placed on
+  bool ground_from_depth = false; ///< that ground is the depth camera's (else `ground_z`)
 };
 
 class Pipeline
@@ -111,6 +123,8 @@ private:
   DepthFrame frame_;
   std::vector<Detection> last_depth_bricks_;
   double last_depth_t_ = -1e9;
+  double last_ground_z_ = NAN;      ///< world z of the ground in the latest depth frame
+  double last_ground_t_ = -1e9;
 };
 
 }  // namespace vision

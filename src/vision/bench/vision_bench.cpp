@@ -3,7 +3,9 @@
  * @brief Latency and accuracy of the detectors on rendered images with ground truth
  *        (scripts/bench/bench_detect.py writes the scene file, runs this, evaluates and records).
  *
- * Usage: vision_bench SCENE_FILE   (VB_DUMP=DIR/ writes the first colour image and depth mask of each view)
+ * Usage: vision_bench SCENE_FILE   (VB_DUMP=DIR/ writes the first colour image and depth mask of each view;
+ *        VB_Z_ERROR=m gives the detectors camera poses m higher than rendered: an altitude estimate error;
+ *        VB_NO_DEPTH_GROUND=1: GRASP's plate plane on ground_z, not on the depth camera's ground)
  * Scene file: the records of render_bench (depth, noise, ocam, mount, leg, body) plus
  *   view label uav_name mode colour layer carried repeats [heading]   (mode: scan | grasp | place;
  *                                         heading [rad]: PLACE, the mapped channel direction)
@@ -15,6 +17,7 @@
  *                                                 colour image and unoccluded) and wall blocks
  *                                                 (visible: the top fully in the depth image)
  */
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -230,9 +233,18 @@ int main(int argc, char** argv)
   }
   DepthCameraSim depth(k, np, wing_prob, 1);
   FisheyeRenderer fish(OcamModel(op), FisheyeParams(), 1);
-  vision::Pipeline pipe(vision::depthIntrinsicsOf(k), OcamModel(op), vision::PipelineParams());
+  vision::PipelineParams pp;
+  pp.plate_ground_from_depth = !getenv("VB_NO_DEPTH_GROUND");  // the plate plane on ground_z (the altitude estimate)
+  vision::Pipeline pipe(vision::depthIntrinsicsOf(k), OcamModel(op), pp);
   cv::Mat mm(k.height, k.width, CV_16UC1), bgr(op.height, op.width, CV_8UC3);
   std::cout.precision(5);
+  // VB_Z_ERROR [m]: the detectors get the camera poses this much higher than rendered (the UAV's
+  // altitude estimate error; the truth and the detections stay in the true world frame otherwise).
+  const double z_error = getenv("VB_Z_ERROR") ? std::atof(getenv("VB_Z_ERROR")) : 0.0;
+  const auto est = [z_error](Eigen::Isometry3d T) {
+    T.translation().z() += z_error;
+    return T;
+  };
   for (const View& v : views)
   {
     // The view's UAV: the body of that name.
@@ -281,15 +293,18 @@ int main(int argc, char** argv)
       const double t0 = cpuMs();
       cv::Mat dbg;
       const bool dump = rep == 0 && getenv("VB_DUMP");
-      const vision::DepthResult dr = pipe.processDepth(mm, Td, t, Td.translation().z(), dump ? &dbg : nullptr);
+      const vision::DepthResult dr = pipe.processDepth(mm, est(Td), t, Td.translation().z(), dump ? &dbg : nullptr);
       if (dump && !dbg.empty())
         cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + "_depth.png", dbg);
       const double t1 = cpuMs();
       vision::ColourResult cr;
       if (req.mode != vision::Mode::PLACE)
-        cr = pipe.processColour(bgr, Tc, t);
+        cr = pipe.processColour(bgr, est(Tc), t);
       const double t2 = cpuMs();
       std::cout << "frame " << v.label << " " << rep << " " << t1 - t0 << " " << t2 - t1 << "\n";
+      if (getenv("VB_GROUND"))
+        std::cerr << "ground " << v.label << " " << rep << " true_cam_z " << Td.translation().z() << " est_ground_z "
+                  << dr.ground_estimate.ground_z - z_error << " plate_ground_z " << cr.plate_ground_z - z_error << "\n";
       for (const std::vector<vision::Detection>* list :
            std::initializer_list<const std::vector<vision::Detection>*>{ &dr.walls, &dr.bricks, &cr.bricks })
         for (const vision::Detection& d : *list)
