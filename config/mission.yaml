@@ -259,11 +259,14 @@ place:                       # S12, Fig. 19, Sec. 7.2
   check_min_bounced: 3       # [-] votes a 'bounced' verdict needs (fewer: unconfirmed, taken as placed): ROS
                              # trial seed 31 (session 6, one UAV): one vote of -0.32 m judged a brick that
                              # stayed bounced, and the same slot's next brick found no spot; chosen
-  check_dead_zone: 0.08      # [m] a median vote within this of stay_margin is "unconfirmed" (taken as
-                             # placed): the GPS frame moves between the release and the check's frames
-                             # ~4 s later (control.yaml drift: 0.13 m std per axis in 4 s, measured with
-                             # the EstimatorBank); ROS trial seed 31 (one UAV): a brick that stayed was
-                             # judged bounced at -0.05 m, the GPS frame had moved 0.2 m
+  check_dead_zone: 0.02      # [m] a median vote within this of stay_margin is "unconfirmed" (taken as
+                             # placed).  Both wrong verdicts shift the rest of the row by one slot (a
+                             # bounce taken as placed: the next brick fills the gap; a stay taken as
+                             # bounced: the same colour again after it), so the nearer side wins.
+                             # Was 0.08 while the votes were in the drifting GPS frame (session 6: a
+                             # stay judged bounced at -0.05 m); they are in the placing frame since
+                             # session 7.  Full trial seed 31 (session 8): a bounced RED at a median
+                             # -0.07 m was taken as placed and 4 bricks of its row went one slot off
   # The release check's viewpoint and height (placing.check_viewpoint / check_height,
   # docs/mission.md "The release check"): check_back behind the brick's near end along the
   # channel, at the alignment height or, for a longer brick, high enough that the depth camera's

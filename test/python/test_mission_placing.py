@@ -312,6 +312,20 @@ def test_the_check_verdict_leaves_the_middle_unconfirmed():
     assert check_verdict([0.32], 0.0, 0.08, 3) == 'placed'
 
 
+def test_the_configured_check_takes_the_nearer_side():
+    # Full trial seed 31 (session 8): a RED brick fell off the wall; the check's votes said -0.06 ..
+    # -0.09 m (a bounce is -L/2 = -0.15, a stay +0.15); with the old 0.08 m dead zone it was taken as
+    # placed and the next four bricks of its row went one slot off.  Both wrong verdicts shift the
+    # row, so the configured check decides by the nearer side.
+    from wall_building.mission.params import load_mission_params
+    from wall_building.mission.placing import check_verdict
+    pp = load_mission_params().place
+    args = (pp.stay_margin, pp.check_dead_zone, pp.check_min_bounced)
+    assert check_verdict([-0.07, -0.06, -0.09, -0.07, -0.07], *args) == 'bounced'
+    assert check_verdict([0.10, 0.11, 0.10, 0.10, 0.10], *args) == 'placed'
+    assert check_verdict([0.05, 0.06, 0.04, 0.07, 0.05], *args) == 'placed'
+
+
 def test_the_descent_corrects_across_the_channel_from_complete_spots():
     # Across the channel a complete spot within lateral_gate corrects the goal, an incomplete one
     # only with lateral_any (the ROS trial's incomplete spots lay 0.06-0.07 m to one side); along it

@@ -269,9 +269,3 @@ def check_verdict(votes, margin, dead_zone, min_bounced=1):
     if m < margin - dead_zone and len(votes) >= min_bounced:
         return 'bounced'
     return 'unconfirmed'
-    m = sorted(votes)[len(votes) // 2]
-    if m > margin + dead_zone:
-        return 'placed'
-    if m < margin - dead_zone:
-        return 'bounced'
-    return 'unconfirmed'
