@@ -457,3 +457,27 @@ def test_the_blind_part_can_fly_on_the_optic_flow_and_the_check_is_back_in_gps(a
     assert_placed_or_rightly_judged(port, ctx, bid, out)
     along, lat = released_at(port, ctx, bid)
     assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.1) and abs(lat) < 0.12
+
+
+def test_after_an_abandoned_slot_the_brick_goes_to_its_own_slot(arena):
+    # Full trial seed 31 (session 8): slot 0 of a row was abandoned (its BLUE brick could not be
+    # placed) and the next brick was let go at the row's leftmost free spot, slot 0's place.
+    port = SimPort(arena, 'uav1', seed=12, time_limit=300.0)
+    ctx = with_plan(make_context(port))
+    st = ctx.plan_state
+    first = ctx.item
+    st.status[first.id] = 'abandoned'
+    ctx.item = st.next_item(port.now())
+    assert (ctx.item.channel, ctx.item.layer, ctx.item.slot) == (first.channel, first.layer, first.slot + 1)
+    assert st.skipped_before(ctx.item) > first.length
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    outcome = placing_machine(ctx).execute()
+    ch = port.env.channels[ctx.item.channel]
+    own = ch.local(*ctx.item.place[:2])[0] + ch.half
+    gap = ch.local(*first.place[:2])[0] + ch.half
+    along, lat = released_at(port, ctx, bid)
+    assert abs(along - own) < 0.1, (along, own, gap)
+    assert outcome == 'placed'            # the check cannot see past the gap: taken as placed
+    assert any('abandoned slots before' in text for _, _, text in port.log)

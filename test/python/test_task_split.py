@@ -249,3 +249,26 @@ def test_no_grasp_target_next_to_where_a_uav_came_down(team):
     assert g is not None and math.hypot(g.x - down[0][0], g.y - down[0][1]) >= 1.0
     assert st.grasp_target(first, 0.0, down, 1e3) is None
     assert (st.grasp_target(first, 0.0).x, st.grasp_target(first, 0.0).y) == cands[0]
+
+
+def test_abandoned_slots_leave_their_length_before_the_next_brick(team):
+    # Full trial seed 31 (session 8): a BLUE brick (slot 0 of a layer) was abandoned and the next
+    # RED brick was let go at the row's leftmost free spot, 0.38 m before its own slot.
+    st = PlanState(team.uavs['uav1'], max_attempts=1)
+    row = sorted((it for it in st.plan.items if it.layer == 1), key=lambda it: it.slot)
+    u = (math.cos(row[0].place_heading), math.sin(row[0].place_heading))
+
+    def start(it):
+        return it.place[0] * u[0] + it.place[1] * u[1] - 0.5 * it.length
+    assert st.skipped_before(row[0]) == 0.0                   # nothing before the row's start
+    st.report_place(row[0].id, True)
+    assert st.skipped_before(row[1]) == 0.0                   # the slot before is placed
+    st.report_grasp(row[1].id, False, 0.0, 0)                 # abandoned (max_attempts 1)
+    assert st.status[row[1].id] == 'abandoned'
+    assert st.next_item(1.0).id == row[2].id
+    assert st.skipped_before(row[2]) == pytest.approx(start(row[2]) - start(row[1]))
+    st.report_place(row[2].id, False)                         # two abandoned in a row
+    assert st.skipped_before(row[3]) == pytest.approx(start(row[3]) - start(row[1]))
+    assert st.skipped_before(row[3]) > row[1].length + row[2].length   # the gaps between them too
+    st.report_place(row[3].id, True)
+    assert st.skipped_before(row[4]) == 0.0                   # a placed brick ends the run

@@ -33,7 +33,7 @@ from .coordination import clear_point
 from .common_states import AreaLock
 from ..arena import constants as K
 from .grasping import BRICK_TYPE
-from .port import DET_OFF, DET_PLACE, GPS, OPTFLOW
+from .port import DET_OFF, DET_PLACE, GPS, OPTFLOW, PlaceSpot
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
                           AxisWatch, SpeedWatch, brick_shift, check_viewpoint, filter_spot,
                           nearer_peer, robust_spot, view_point)
@@ -72,6 +72,12 @@ class _PlaceState(MissionState):
         if s is None:
             return None
         it, pp = ctx.item, ctx.p.place
+        skip = self.skipped()
+        if skip > 0.0 and s.complete:
+            # the row's leftmost free spot is the gap of abandoned slots before this brick's own
+            s = PlaceSpot((s.position[0] + skip * math.cos(it.place_heading),
+                           s.position[1] + skip * math.sin(it.place_heading), s.position[2]),
+                          s.heading, s.complete, s.stamp)
         rejected = ctx.place.setdefault('rejected', {'heading': set(), 'distance': set()})
         if math.cos(s.heading - it.place_heading) < 0.5:
             rejected['heading'].add(s.stamp)
@@ -82,6 +88,12 @@ class _PlaceState(MissionState):
             rejected['distance'].add(s.stamp)
             return None
         return s
+
+    def skipped(self):
+        """[m] the abandoned slots' length right before this brick in its row
+        (PlanState.skipped_before), 0 without a plan state."""
+        ps = getattr(self.ctx, 'plan_state', None)
+        return ps.skipped_before(self.ctx.item) if ps is not None else 0.0
 
     def leave_optflow(self):
         """Back to the GPS estimator if DESCEND flew its blind part on the optic flow."""
@@ -477,9 +489,16 @@ class CheckPlace(_PlaceState):
                     votes.append(along(h, fw.to_placing(s.position[:2]), rel) - pp.spot_gap -
                                  0.5 * check_len)
             return len(votes) >= pp.check_frames
-        r = self.wait(enough, pp.check_timeout, 'timeout')
-        if r in (PREEMPTED, HARD):
-            return r
+        gap = self.skipped()
+        if gap > 0.0:
+            # the leftmost free spot is the abandoned slots' gap before this brick whether it
+            # stayed or not: no vote (taken as placed, unconfirmed)
+            ctx.info('S12: %.2f m of abandoned slots before %s: the release check cannot tell '
+                     'whether it stayed' % (gap, it.id))
+        else:
+            r = self.wait(enough, pp.check_timeout, 'timeout')
+            if r in (PREEMPTED, HARD):
+                return r
         verdict = check_verdict(votes, pp.stay_margin, pp.check_dead_zone, pp.check_min_bounced)
         stayed = verdict != 'bounced'
         ctx.place['check'] = votes

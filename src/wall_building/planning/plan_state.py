@@ -98,6 +98,27 @@ class PlanState:
         finished = set(finished_channels) | self.channels_done()
         return set(item.after_channels) <= finished
 
+    def skipped_before(self, item):
+        """[m] along the channel from the start of the abandoned slots right before ``item`` in its
+        row (same channel and layer, back to a slot that is not abandoned or the row's start) to
+        item's start; 0.0 when the slot before it is not abandoned.  The place detector finds the
+        row's leftmost free spot, which is then that many metres before item's slot (the gap an
+        abandoned brick leaves)."""
+        row = sorted((o for o in self.plan.items if o.channel == item.channel and o.layer == item.layer),
+                     key=lambda o: o.slot)
+        first = None
+        for o in reversed([o for o in row if o.slot < item.slot]):
+            if self.status[o.id] != ABANDONED:
+                break
+            first = o
+        if first is None:
+            return 0.0
+        u = (math.cos(item.place_heading), math.sin(item.place_heading))
+
+        def start(o):
+            return o.place[0] * u[0] + o.place[1] * u[1] - 0.5 * o.length
+        return max(0.0, start(item) - start(first))
+
     def next_item(self, now=None, finished_channels=()):
         """The PlanItem to work on, or None (plan done, or only blocked bricks left: see
         ``blocked``).  finished_channels: channels other UAVs finished (or gave up)."""
