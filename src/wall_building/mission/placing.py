@@ -397,6 +397,9 @@ class DescendPlace(_PlaceState):
                 e_along = along(it.place_heading, here, target)
                 e_lat = along(it.place_heading + 0.5 * math.pi, here, target)
                 if abs(e_along) < pp.release_tolerance and abs(e_lat) < pp.release_lateral_tolerance:
+                    ctx.info('S12: releasing %s %+.3f m along / %+.3f m across the channel from '
+                             'its spot (placing frame, %s; brick shift %+.3f, %+.3f m)'
+                             % (it.id, e_along, e_lat, fw.active, sh[0], sh[1]))
                     return 'reached'
                 if now - t_low > pp.release_settle_timeout:
                     n = ctx.place.get('realigns', 0)
