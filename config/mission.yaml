@@ -287,6 +287,13 @@ place:                       # S12, Fig. 19, Sec. 7.2
   check_camera_below: 0.08   # [m] ... and below it (uav_frames.yaml rgbd)
   spot_gap: 0.05             # [m] the place spot's gap after its left neighbour: must equal
                              # detection.yaml place.end_gap (test_mission_placing checks)
+  aim_gap: 0.02              # [m] the gap after the left neighbour that ALIGN and DESCEND aim the brick at
+                             # (the spot moved back by spot_gap - aim_gap; the release check keeps spot_gap).
+                             # Each brick's place is measured from its neighbour, so errors add up along a
+                             # row: full trial seed 31 (session 8), 14 bricks let go +0.02 m (mean; -0.08 ..
+                             # +0.13) from their neighbour's end + spot_gap, rows crept 0.2 m and the last
+                             # slots had no room (6 discards).  The sim lands a brick that overlaps its
+                             # neighbour against it (sim/bricks.py)
 
 team:                        # sharing the arena (mission/coordination.py, docs/mission.md "Sharing the arena")
   lock_radius: 3.0           # [m] R: horizontal radius of a UAV's claimed column and of the area

@@ -481,3 +481,27 @@ def test_after_an_abandoned_slot_the_brick_goes_to_its_own_slot(arena):
     assert abs(along - own) < 0.1, (along, own, gap)
     assert outcome == 'placed'            # the check cannot see past the gap: taken as placed
     assert any('abandoned slots before' in text for _, _, text in port.log)
+
+
+def test_the_brick_is_aimed_aim_gap_after_its_neighbour_and_checked_on_the_detectors_gap(arena):
+    # Full trial seed 31 (session 8): placed from its neighbour's end + spot_gap, each brick landed
+    # +0.02 m further on average and the rows crept 0.2 m: the aim is aim_gap after the neighbour.
+    from wall_building.mission.placing import DescendPlace
+    from wall_building.mission.port import PlaceSpot
+    port = SimPort(arena, 'uav1', seed=3, time_limit=30.0)
+    ctx = with_plan(make_context(port))
+    ctx.place = {}
+    it, pp = ctx.item, ctx.p.place
+    assert pp.aim_gap < pp.spot_gap
+    u = (math.cos(it.place_heading), math.sin(it.place_heading))
+    seen = PlaceSpot((it.place[0], it.place[1], it.place[2]), it.place_heading, True, port.now())
+    port.place_spot = lambda: seen
+    st = DescendPlace(ctx)
+    aimed, raw = st.spot(), st.spot(aim=False)
+    assert raw.position == seen.position
+    d = (aimed.position[0] - raw.position[0], aimed.position[1] - raw.position[1])
+    assert d[0] * u[0] + d[1] * u[1] == pytest.approx(pp.aim_gap - pp.spot_gap)
+    assert abs(d[1] * u[0] - d[0] * u[1]) < 1e-12             # along the channel only
+    # an incomplete spot (the leftmost visible wall point) is where it was seen
+    seen = PlaceSpot(seen.position, seen.heading, False, port.now())
+    assert st.spot().position == seen.position

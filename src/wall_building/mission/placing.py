@@ -58,8 +58,11 @@ class _PlaceState(MissionState):
         ctx.plan_state.report_place(ctx.item.id, False)
         return 'dropped'
 
-    def spot(self):
+    def spot(self, aim=True):
         """The latest place detection if it can belong to this brick's channel, else None.
+        aim: a complete spot is moved to where the brick is aimed (``aim_gap`` after the left
+        neighbour instead of the detector's ``spot_gap``, and past abandoned slots); False: as
+        detected (the release check).
 
         The detector measures the free wall from the image's left (``PlaceSpot.heading`` points
         to the image's right); the spot is used only when that direction runs along the mapped
@@ -72,9 +75,10 @@ class _PlaceState(MissionState):
         if s is None:
             return None
         it, pp = ctx.item, ctx.p.place
-        skip = self.skipped()
-        if skip > 0.0 and s.complete:
-            # the row's leftmost free spot is the gap of abandoned slots before this brick's own
+        skip = self.skipped() + pp.aim_gap - pp.spot_gap if aim else 0.0
+        if skip != 0.0 and s.complete:
+            # aim_gap, and the row's leftmost free spot is the gap of abandoned slots before this
+            # brick's own
             s = PlaceSpot((s.position[0] + skip * math.cos(it.place_heading),
                            s.position[1] + skip * math.sin(it.place_heading), s.position[2]),
                           s.heading, s.complete, s.stamp)
@@ -485,7 +489,7 @@ class CheckPlace(_PlaceState):
 
         def enough():
             nonlocal t_last
-            s = self.spot()
+            s = self.spot(aim=False)
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 if s.complete:
