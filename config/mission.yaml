@@ -302,6 +302,11 @@ team:                        # sharing the arena (mission/coordination.py, docs/
                              # (0.7 m Gauss-Markov per axis each, control.yaml)
   lock_timeout: 60.0         # [s] waiting longer (area lock, a held transfer) fails the grasp /
                              # placing attempt softly; chosen
+  place_lock_timeout: 180.0  # [s] the area lock of a placing: failing it lets the held brick go beside the
+                             # wall (DISCARD), which costs the brick and often the slot (its colour's
+                             # candidates run out: full trial seed 31, session 8, uav1 discarded its BLUE
+                             # brick after 60 s while uav2 and uav3 held for each other's climbs, and its
+                             # slot was abandoned); as hold_timeout
   layer_margin: 0.25         # [m] m: a UAV more than this off its transit altitude is off its layer
                              # (climbing, descending, working); chosen: > the ~0.1 m hover error,
                              # < the 0.5 m between place_height (3.5) and the 3 / 4 m layers

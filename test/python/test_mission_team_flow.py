@@ -95,3 +95,30 @@ def test_the_lock_goes_to_the_lower_index_only_when_it_waits_for_it_too(arena):
     assert ctx.p.team.lock_confirm <= dt < ctx.p.team.lock_confirm + 0.5
     dt, ctx = lock_run(arena, 'S10_GRASPING/AREA_LOCK')
     assert dt >= 20.0                                       # the tie: uav1 first
+
+
+@pytest.mark.parametrize('path', ['S10_GRASPING/AREA_LOCK', 'S12_PLACING/AREA_LOCK'])
+def test_a_placing_waits_longer_for_its_area_than_a_grasp(arena, path):
+    # Full trial seed 31 (session 8): uav1 let its BLUE brick go beside the wall after 60 s in the
+    # placing's area lock (two peers held for each other); a placing waits place_lock_timeout.
+    port = SimPort(arena, 'uav2', seed=7, time_limit=400.0)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    od = port.odometry()
+    ctx.target = (od.position[0], od.position[1], 0.0)
+    other = (od.position[0] + 1.0, od.position[1], 0.0)
+    t0 = port.now()
+
+    def peer(p):
+        p.peers = {'uav1': Peer('uav1', True, (other[0] + 8.0, other[1], 3.0), target=other,
+                                state='S12_PLACING/DESCEND')}
+        return p.now() - t0 > ctx.p.team.place_lock_timeout + 10.0
+    port.stop = peer
+    lock = AreaLock(ctx)
+    lock.path = path
+    tp = ctx.p.team
+    assert tp.place_lock_timeout > tp.lock_timeout
+    assert lock.execute(None) == 'failed'
+    want = tp.place_lock_timeout if path.startswith('S12_') else tp.lock_timeout
+    assert port.now() - t0 > want
+    assert any('area lock not obtained within %.0f s' % want in t for _, _, t in port.log)

@@ -9,8 +9,8 @@ class AreaLock(MissionState):
     rule 6) nor the level leg there (rule 5: the lock is not held hovering on the way) for
     ``team.lock_confirm`` when a peer has a target within R (that peer has seen this UAV waiting
     before either takes the lock: the tie of rule 6 b); while refused, step out of the column a
-    blocker will sweep (rule 7).  'free', or 'failed' after
-    ``team.lock_timeout``."""
+    blocker will sweep (rule 7).  'free', or 'failed' after ``team.lock_timeout``
+    (``team.place_lock_timeout`` in S12: the UAV holds a brick, which a failure lets go)."""
 
     def __init__(self, ctx):
         MissionState.__init__(self, ctx, ['free', 'failed'])
@@ -65,8 +65,9 @@ class AreaLock(MissionState):
                 r = self.step_aside(way, peers, rules, z)
                 if r:
                     return r
-            if ctx.port.now() - t0 > p.lock_timeout:
-                ctx.warn('area lock not obtained within %.0f s' % p.lock_timeout)
+            timeout = p.place_lock_timeout if self.path.startswith('S12_') else p.lock_timeout
+            if ctx.port.now() - t0 > timeout:
+                ctx.warn('area lock not obtained within %.0f s' % timeout)
                 return 'failed'
             ctx.tick()
 

@@ -54,7 +54,7 @@ SCHEMA = {
               'align_spread': POS, 'incomplete_behind': NONNEG, 'release_settle_radius': POS,
               'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'blind_estimator': STR, 'hold_margin': NONNEG, 'over_radius': POS, 'axis_gain': FRAC, 'axis_step': POS, 'frame_smoothing': NONNEG, 'search_dwell': POS,
               'search_step': POS, 'search_steps': COUNT0},
-    'team': {'lock_radius': POS, 'lock_timeout': POS, 'layer_margin': NONNEG,
+    'team': {'lock_radius': POS, 'lock_timeout': POS, 'place_lock_timeout': POS, 'layer_margin': NONNEG,
              'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS,
              'lock_confirm': NONNEG},
 }
