@@ -158,11 +158,15 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # ROS trials) moves the spot 0.03-0.07 m between ALIGN and the release (plant
                              # seed 11: 0.214 -> 0.268 m in 2.4 s)
   max_realigns: 1            # [-] more than 2 x release_lateral_tolerance across the channel at the
-                             # settle timeout (the brick would bounce off): climb back and align again
+                             # settle timeout (the brick would bounce off; or release_along_realign along
+                             # it, below): climb back and align again
                              # this many times per placing, then release anyway; chosen
                              # short: the goal is the last spot seen above spot_min_height, and the
                              # GPS frame moves ~0.06 m/s (docs/mission.md "The release check"), so
                              # waiting longer for a GPS-frame precision only adds drift
+  release_along_realign: 0.08  # [m] ... or more than this along it (2 x release_tolerance): full trial seed 31
+                             # (session 8), released 0.10 m off "anyway", a RED brick landed 0.17 m before
+                             # its slot, on its neighbour, fell, and the check took it for placed
   release_wait: 0.5          # [s] after the magnet is off; chosen (short: the check compares
                              # detections in the GPS frame, which drifts ~0.06 m/s in the sim)
   align_above_layer: 1.5     # [m] body above the layer surface while aligning with the spot (at most

@@ -217,3 +217,16 @@ def test_the_frame_watch_maps_the_placing_frame_into_the_optic_flow_frame():
     assert fw.from_active((w[0] + port.of_off[0], w[1] + port.of_off[1], 2.0)) == pytest.approx(p + (2.0,))
     fw.use(GPS)
     assert fw.to_active(p) == pytest.approx(fw.to_gps(p))
+
+
+def test_off_the_spot_at_the_settle_timeout_across_or_along_aligns_again():
+    # Full trial seed 31 (session 8): released 0.10 m along off its spot "anyway", a RED brick
+    # landed on its neighbour and fell; across, the brick bounces off (session 7).
+    from wall_building.mission.params import load_mission_params
+    from wall_building.mission.place_rules import realign_reason
+    pp = load_mission_params().place
+    assert realign_reason(0.10, 0.0, pp) == 'along'
+    assert realign_reason(-0.10, 0.01, pp) == 'along'
+    assert realign_reason(0.0, 0.09, pp) == 'across'
+    assert realign_reason(0.10, -0.09, pp) == 'across'
+    assert realign_reason(0.05, 0.05, pp) is None          # released: within what waiting gains

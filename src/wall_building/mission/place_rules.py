@@ -255,6 +255,19 @@ def check_height(surface, length, heading, channel_heading, pp):
     return z
 
 
+def realign_reason(e_along, e_lat, pp):
+    """Why the body, still off its spot at the release height after the settle timeout, should
+    climb back and align again rather than let the brick go: 'across' when more than 2 x
+    ``release_lateral_tolerance`` across the channel (the brick would bounce off), 'along' when
+    more than ``release_along_realign`` along it (the brick lands on its neighbour or a slot on,
+    and the rest of the row follows it), else None.  e_along, e_lat [m]: body - spot."""
+    if abs(e_lat) > 2.0 * pp.release_lateral_tolerance:
+        return 'across'
+    if abs(e_along) > pp.release_along_realign:
+        return 'along'
+    return None
+
+
 def check_verdict(votes, margin, dead_zone, min_bounced=1):
     """'placed', 'bounced' or 'unconfirmed' from the release check's votes [m] (where the free wall
     begins, from where the brick was let go, along the channel): the median beyond ``margin`` +-

@@ -35,6 +35,7 @@ from ..arena import constants as K
 from .grasping import BRICK_TYPE
 from .port import DET_OFF, DET_PLACE, GPS, OPTFLOW, PlaceSpot
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
+                          realign_reason,
                           AxisWatch, SpeedWatch, brick_shift, check_viewpoint, filter_spot,
                           nearer_peer, robust_spot, view_point)
 from .smach_compat import smach
@@ -407,11 +408,14 @@ class DescendPlace(_PlaceState):
                     return 'reached'
                 if now - t_low > pp.release_settle_timeout:
                     n = ctx.place.get('realigns', 0)
-                    if abs(e_lat) > 2.0 * pp.release_lateral_tolerance and n < pp.max_realigns:
-                        # across the channel the brick would bounce off: align again from above
+                    why = realign_reason(e_along, e_lat, pp)
+                    if why is not None and n < pp.max_realigns:
+                        # across the channel the brick would bounce off, along it it would land
+                        # on its neighbour or a slot on: align again from above
                         ctx.place['realigns'] = n + 1
-                        ctx.warn('S12: %.2f m across the channel off the spot after %.1f s: '
-                                 'aligning again' % (abs(e_lat), pp.release_settle_timeout))
+                        ctx.warn('S12: %.2f m %s the channel off the spot after %.1f s: '
+                                 'aligning again' % (abs(e_lat) if why == 'across' else abs(e_along),
+                                                     why, pp.release_settle_timeout))
                         port.set_constraints(ctx.p.grasp.grasp_constraints)
                         return 'realign'
                     ctx.warn('S12: %.2f m off the spot after %.1f s: releasing anyway'
