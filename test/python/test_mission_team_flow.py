@@ -9,6 +9,7 @@ from mission_plant import SimPort, airborne, make_context, with_plan
 from wall_building.arena import load_arena
 from wall_building.mission.base import MissionState
 from wall_building.mission.common_states import AreaLock
+from wall_building.mission.params import load_mission_params
 from wall_building.mission.port import Peer
 
 ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
@@ -67,10 +68,13 @@ def test_a_blocked_level_leg_flies_on_to_the_edge_of_the_claim_and_holds_there(a
                       port.odometry().position[1] - goal[1]) < 0.5
 
 
-def lock_run(arena, peer_state):
-    """uav2 in AREA_LOCK above its grasp target; uav1 (lower index) with a target 1 m away in
-    ``peer_state`` for the first 20 s, then gone: the time uav2 took the lock."""
-    port, ctx = flying(arena, 'uav2', seed=7)
+def run_lock(arena, peer_state, path, peer_for=20.0, time_limit=200.0):
+    """uav2 in the AREA_LOCK state ``path`` above its target; uav1 (lower index) with a target 1 m
+    away in ``peer_state`` for the first ``peer_for`` s [sim], then gone: (outcome, the time uav2
+    waited, ctx, port)."""
+    port = SimPort(arena, 'uav2', seed=7, time_limit=time_limit)
+    ctx = with_plan(make_context(port))
+    airborne(port)
     od = port.odometry()
     ctx.target = (od.position[0], od.position[1], 0.0)
     other = (od.position[0] + 1.0, od.position[1], 0.0)
@@ -78,13 +82,20 @@ def lock_run(arena, peer_state):
 
     def peer(p):
         p.peers = {'uav1': Peer('uav1', True, (other[0] + 8.0, other[1], 3.0), target=other,
-                                state=peer_state)} if p.now() - t0 < 20.0 else {}
+                                state=peer_state)} if p.now() - t0 < peer_for else {}
         return False
     port.stop = peer
     lock = AreaLock(ctx)
-    lock.path = 'S10_GRASPING/AREA_LOCK'
-    assert lock.execute(None) == 'free'
-    return port.now() - t0, ctx
+    lock.path = path
+    out = lock.execute(None)
+    return out, port.now() - t0, ctx, port
+
+
+def lock_run(arena, peer_state):
+    """The time uav2 took the lock (run_lock for 20 s of uav1)."""
+    out, dt, ctx, _ = run_lock(arena, peer_state, 'S10_GRASPING/AREA_LOCK')
+    assert out == 'free'
+    return dt, ctx
 
 
 def test_the_lock_goes_to_the_lower_index_only_when_it_waits_for_it_too(arena):
@@ -101,24 +112,11 @@ def test_the_lock_goes_to_the_lower_index_only_when_it_waits_for_it_too(arena):
 def test_a_placing_waits_longer_for_its_area_than_a_grasp(arena, path):
     # Full trial seed 31 (session 8): uav1 let its BLUE brick go beside the wall after 60 s in the
     # placing's area lock (two peers held for each other); a placing waits place_lock_timeout.
-    port = SimPort(arena, 'uav2', seed=7, time_limit=400.0)
-    ctx = with_plan(make_context(port))
-    airborne(port)
-    od = port.odometry()
-    ctx.target = (od.position[0], od.position[1], 0.0)
-    other = (od.position[0] + 1.0, od.position[1], 0.0)
-    t0 = port.now()
-
-    def peer(p):
-        p.peers = {'uav1': Peer('uav1', True, (other[0] + 8.0, other[1], 3.0), target=other,
-                                state='S12_PLACING/DESCEND')}
-        return p.now() - t0 > ctx.p.team.place_lock_timeout + 10.0
-    port.stop = peer
-    lock = AreaLock(ctx)
-    lock.path = path
-    tp = ctx.p.team
+    tp = load_mission_params().team
     assert tp.place_lock_timeout > tp.lock_timeout
-    assert lock.execute(None) == 'failed'
+    out, dt, ctx, port = run_lock(arena, 'S12_PLACING/DESCEND', path, peer_for=1e9,
+                                  time_limit=tp.place_lock_timeout + 200.0)
+    assert out == 'failed'
     want = tp.place_lock_timeout if path.startswith('S12_') else tp.lock_timeout
-    assert port.now() - t0 > want
+    assert dt > want
     assert any('area lock not obtained within %.0f s' % want in t for _, _, t in port.log)
