@@ -505,3 +505,24 @@ def test_the_brick_is_aimed_aim_gap_after_its_neighbour_and_checked_on_the_detec
     # an incomplete spot (the leftmost visible wall point) is where it was seen
     seen = PlaceSpot(seen.position, seen.heading, False, port.now())
     assert st.spot().position == seen.position
+
+
+def test_a_rejected_place_detection_is_reported_with_where_it_lay(arena):
+    # Full trial seed 31 (session 8): channel 1's slot 0 at the W joint was given up three times
+    # on "12 too far from the plan"; the note now says where they lay.
+    from wall_building.mission.placing import DescendPlace
+    from wall_building.mission.port import PlaceSpot
+    port = SimPort(arena, 'uav1', seed=3, time_limit=30.0)
+    ctx = with_plan(make_context(port))
+    ctx.place = {}
+    it, pp = ctx.item, ctx.p.place
+    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
+    off = pp.spot_lateral_gate + 0.2
+    seen = PlaceSpot((it.place[0] + off * n[0], it.place[1] + off * n[1], it.place[2]), it.place_heading,
+                     True, port.now())
+    port.place_spot = lambda: seen
+    st = DescendPlace(ctx)
+    assert st.spot() is None
+    text = st.rejections()
+    assert '1 too far from the plan' in text
+    assert '%+.2f m across' % off in text, text

@@ -91,6 +91,7 @@ class _PlaceState(MissionState):
         lat = along(it.place_heading + 0.5 * math.pi, s.position, it.place)
         if abs(lat) > pp.spot_lateral_gate or not -pp.spot_gate <= a <= it.length + pp.spot_gate:
             rejected['distance'].add(s.stamp)
+            ctx.place['rejected_last'] = (a, lat)
             return None
         return s
 
@@ -109,8 +110,10 @@ class _PlaceState(MissionState):
 
     def rejections(self):
         r = self.ctx.place.get('rejected', {})
-        return '%d place detections with the wrong heading, %d too far from the plan' % (
-            len(r.get('heading', ())), len(r.get('distance', ())))
+        last = self.ctx.place.get('rejected_last')
+        return '%d place detections with the wrong heading, %d too far from the plan%s' % (
+            len(r.get('heading', ())), len(r.get('distance', ())),
+            ' (the last %+.2f m along, %+.2f m across from the planned place)' % last if last else '')
 
     def fly(self, goal, heading, tol=None, watch=True):
         """A transfer by the team rules (MissionState.transfer); None, 'dropped', 'failed' or
