@@ -6,8 +6,9 @@ import pytest
 
 from wall_building.arena import load_arena
 from wall_building.mission.coordination import (Team, above_blockers, clear_point, column_blockers,
-                                                finished_channels, in_the_way, lock_blockers,
-                                                path_blockers, seg_dist, transfer_legs)
+                                                deferring, finished_channels, in_the_way,
+                                                level_leg, lock_blockers, path_blockers, seg_dist,
+                                                transfer_legs)
 from wall_building.planning.task_split import map_from_arena
 from wall_building.mission.params import load_mission_params
 from wall_building.mission.port import Peer
@@ -328,3 +329,42 @@ def test_a_grasping_peer_seen_in_the_brick_frame_claims_the_whole_search_disc():
     assert lock_blockers(1, (15.2, 22.13), {'uav1': gps}, team, (0.0, 4.0)) == []
     # a target 5.7 m away: outside R + s
     assert lock_blockers(1, (13.2, 23.12), {'uav1': u1}, team, (0.0, 4.0)) == []
+
+
+def test_a_peer_waiting_in_an_area_lock_claims_its_working_band_for_level_legs():
+    # rule 3b (full trial seed 33): uav3 waits at 5 m to grasp at (20, 30); a level leg at 4 m
+    # toward a brick 1.6 m from there stops R + H short, before uav3 takes the lock
+    wait = {'uav3': Peer('uav3', True, (20.0, 30.0, 5.0), target=(20.0, 30.0, 0.0),
+                         state='S10_GRASPING/AREA_LOCK')}
+    assert path_blockers((26.0, 30.0), (21.0, 28.8), 4.0, wait, TEAM) == ['uav3']
+    who, xy = level_leg((26.0, 30.0), (21.0, 28.8), 4.0, wait, TEAM)
+    assert who == ['uav3'] and math.hypot(xy[0] - 20.0, xy[1] - 30.0) == pytest.approx(4.0, abs=0.05)
+    assert path_blockers((26.0, 30.0), (21.0, 28.8), 4.0, wait, TEAM, ignore={'uav3'}) == []
+    assert path_blockers((20.0, 36.0), (20.0, 50.0), 4.0, wait, TEAM) == []     # leads away
+    # the same peer on its way (not yet waiting) claims its layer only
+    fly = {'uav3': Peer('uav3', True, (20.0, 30.0, 5.0), target=(20.0, 30.0, 0.0),
+                        state='S10_GRASPING/FLY_TO_GRASP')}
+    assert path_blockers((26.0, 30.0), (21.0, 28.8), 4.0, fly, TEAM) == []
+    # a grasp's band is [0, its layer]: uav1 waiting to grasp from 3 m holds no 4 m leg
+    low = {'uav1': Peer('uav1', True, (20.0, 30.0, 3.0), target=(20.0, 30.0, 0.0),
+                        state='S10_GRASPING/AREA_LOCK')}
+    assert path_blockers((26.0, 30.0), (21.0, 28.8), 4.0, low, TEAM) == []
+    assert path_blockers((26.0, 30.0), (21.0, 28.8), 3.0, {'uav2': Peer(
+        'uav2', True, (20.0, 30.0, 4.0), target=(20.0, 30.0, 0.0),
+        state='S12_PLACING/AREA_LOCK')}, TEAM) == ['uav2']
+    # vertical moves do not anticipate (the waiter may wait for that very move: rule 4)
+    assert column_blockers((21.0, 30.0), 3.0, 4.0, wait, TEAM) == []
+
+
+def test_a_waiter_that_gives_way_by_the_tie_does_not_hold_the_uav_it_gives_way_to():
+    # rule 6 (b): uav2 (index 1) and uav3 (index 2) wait for targets 2.5 m apart; uav3 gives way,
+    # so uav2 (stepped aside) must be able to fly back to its target past uav3's
+    wait3 = Peer('uav3', True, (20.0, 30.0, 5.0), target=(20.0, 30.0, 0.0),
+                 state='S10_GRASPING/AREA_LOCK')
+    mine = (22.5, 30.0, 0.0)
+    assert deferring(1, 'S10_GRASPING/AREA_LOCK', mine, {'uav3': wait3}, TEAM) == {'uav3'}
+    assert deferring(1, 'S10_GRASPING/FLY_TO_GRASP', mine, {'uav3': wait3}, TEAM) == set()
+    assert deferring(1, 'S10_GRASPING/AREA_LOCK', (26.0, 30.0, 0.0), {'uav3': wait3}, TEAM) == set()
+    wait1 = Peer('uav1', True, (20.0, 30.0, 3.0), target=(20.0, 30.0, 0.0),
+                 state='S12_PLACING/AREA_LOCK')
+    assert deferring(1, 'S12_PLACING/AREA_LOCK', mine, {'uav1': wait1}, TEAM) == set()

@@ -68,6 +68,47 @@ def test_a_blocked_level_leg_flies_on_to_the_edge_of_the_claim_and_holds_there(a
                       port.odometry().position[1] - goal[1]) < 0.5
 
 
+def test_a_level_leg_keeps_out_of_the_area_a_peer_waits_to_work_in(arena):
+    # Full trial seed 33 (session 8): uav3 waited in its grasp lock at 5 m; uav2's own lock timed
+    # out and it flew level at 4 m toward a brick 1.6 m from uav3's target, uav3 took its lock when
+    # uav2 was 3.2 m away (> R, so not a blocker) and descended: they collided.  A peer waiting in
+    # an area lock claims its working band around its target for level legs (rule 3b).
+    port, ctx = flying(arena, 'uav2', seed=5)
+    z = ctx.transit_altitude()
+    Fly(ctx, (port.odometry().position[0], port.odometry().position[1], z)).execute(None)
+    start = port.odometry().position
+    goal = (start[0] + 8.0, start[1], z)
+    p3 = (goal[0] + 0.8, goal[1] + 1.4, 0.0)                   # 1.6 m from uav2's goal
+    waiting, working = [], []
+    t0 = port.now()
+
+    def peer(p):
+        dt = p.now() - t0
+        tr = p.uav.truth.position
+        d = math.hypot(tr[0] - p3[0], tr[1] - p3[1])
+        if dt < 30.0:
+            p.peers = {'uav3': Peer('uav3', True, (p3[0], p3[1], 5.0), target=p3,
+                                    state='S10_GRASPING/AREA_LOCK')}
+            waiting.append(d)
+        elif dt < 50.0:
+            p.peers = {'uav3': Peer('uav3', True, (p3[0], p3[1], max(1.0, 5.0 - (dt - 30.0))),
+                                    target=p3, state='S10_GRASPING/ALIGN_GPS')}
+            working.append(d)
+        else:
+            p.peers = {'uav3': Peer('uav3', True, (p3[0] + 20.0, p3[1], 5.0), target=None,
+                                    state='S12_PLACING/FLY_TO_WAIT')}
+        return False
+    port.stop = peer
+    assert Fly(ctx, goal).execute(None) == 'arrived'
+    reach = ctx.p.team.lock_radius + ctx.p.team.hold_margin
+    assert min(waiting) > reach - 0.3                # held at R + H while uav3 only waited
+    assert min(working) > ctx.p.team.lock_radius     # and out of its column when it worked
+    assert any('uav3' in t and 'level leg' in t for _, _, t in port.log)
+    assert port.now() - t0 > 50.0                    # it waited for uav3, then went on
+    assert math.hypot(port.odometry().position[0] - goal[0],
+                      port.odometry().position[1] - goal[1]) < 0.5
+
+
 def run_lock(arena, peer_state, path, peer_for=20.0, time_limit=200.0):
     """uav2 in the AREA_LOCK state ``path`` above its target; uav1 (lower index) with a target 1 m
     away in ``peer_state`` for the first ``peer_for`` s [sim], then gone: (outcome, the time uav2

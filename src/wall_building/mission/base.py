@@ -261,7 +261,7 @@ class MissionState(smach.State):
         blocking claims and holds there, or backs away from a claim it stands in (rule 5,
         coordination.level_leg), unless it can fly round them (coordination.detour: a via
         point, at most 3 per leg).  Blocked time counts toward team.hold_timeout."""
-        from .coordination import column_blockers, detour, level_leg
+        from .coordination import column_blockers, deferring, detour, level_leg
         ctx, port = self.ctx, self.ctx.port
         rules = ctx.team_rules()
         od = port.odometry()
@@ -282,8 +282,9 @@ class MissionState(smach.State):
                                       max(z0, od.position[2], leg[2]), peers, rules)
                 point = None
             else:
-                who, xy = level_leg(od.position, leg, leg[2], peers, rules, reach)
-                via = detour(od.position, leg, leg[2], who, peers, rules) \
+                ignore = deferring(ctx.index, self.path, ctx.target, peers, rules)
+                who, xy = level_leg(od.position, leg, leg[2], peers, rules, reach, ignore)
+                via = detour(od.position, leg, leg[2], who, peers, rules, ignore=ignore) \
                     if who and n_detours < 3 and detours else None
                 if via is not None:            # round the blocking claims (at most 3 times)
                     n_detours += 1

@@ -1,7 +1,7 @@
 """States used by both sub-machines (ROS-free): the area lock of coordination.py."""
 from .base import MissionState, dist2
-from .coordination import (clear_point, in_the_way, lock_blockers, path_blockers, tie_partners,
-                           work_top)
+from .coordination import (clear_point, deferring, in_the_way, lock_blockers, path_blockers,
+                           tie_partners, work_top)
 
 
 class AreaLock(MissionState):
@@ -32,8 +32,9 @@ class AreaLock(MissionState):
             peers = ctx.port.team()
             od = ctx.port.odometry()
             blockers = lock_blockers(ctx.index, ctx.target, peers, rules, band)
-            blockers += [n for n in path_blockers(od.position, ctx.target, z, peers, rules)
-                         if n not in blockers]
+            ignore = deferring(ctx.index, self.path, ctx.target, peers, rules)
+            blockers += [n for n in path_blockers(od.position, ctx.target, z, peers, rules,
+                                                  ignore=ignore) if n not in blockers]
             now = ctx.port.now()
             if blockers:
                 t_free = None

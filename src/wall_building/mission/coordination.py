@@ -28,6 +28,15 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    (> the 0.3 m collision height), and with the altitude a peer hovering at 3.95 m on the 4 m
    layer conflicted with the 3 m layer (strict test below): ROS trial seed 31 (1500 s), every UAV
    held ~60 % of its flight for peers that were only flying their own layers.
+3b. **Anticipated claims** (:func:`anticipated`).  A peer waiting in an area lock (rule 6) for
+   its target p may take the lock and leave its layer at any tick, its claim of [0, top] around
+   p (rule 3) then known to the others a relay period later: for level legs (rule 5) it claims
+   that band around p already while it waits.  ROS trial seed 33: uav3 waited in its grasp lock
+   at 5 m; uav2's own lock had timed out and it flew level at 4 m toward a brick 1.6 m from
+   uav3's; uav3 took its lock when uav2 was 3.2 m away (> R) and descended, and they collided
+   1.2 s later.  Not for the vertical moves (rule 4: the waiter may be waiting for that move) and
+   not the claim of a waiter that gives way to this UAV by rule 6 (b) (:func:`deferring`: this
+   UAV waits in an area lock too and gets back to its own target past it).
 4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
    (4b) The climb out of a grasp (S10 ASCEND, RECOVER) waits while a peer is physically above it
@@ -84,7 +93,10 @@ climb from the wall and uav2's level leg past it waited for each other 180 s).  
 start in the same relay period stop each other where they are (both hover: safe) and the one in
 a level leg can always back away.  Left to the timeouts: two vertical movers within R of each
 other (each waits for the other's claim) and a backing away that would run toward another claim
-(the UAV hovers).  Dead peers (no heartbeat) and landed peers are ignored by rules 3-7.
+(the UAV hovers).  Anticipated claims (3b) hold level legs only, and those stay R + H outside
+the waiter's target, where the waiter's lock (rule 6 a, c: within R) does not wait for them; a
+waiter that gives way to this UAV (6 b) is not anticipated by it.  Dead peers (no heartbeat) and
+landed peers are ignored by rules 3-7.
 """
 import math
 
@@ -156,6 +168,30 @@ def claim(peer, team):
     return [pos[:2]], layer, layer
 
 
+def anticipated(peer, team):
+    """(centres [(x, y)], lo, hi) [m] a peer waiting in an area lock claims for level legs
+    (rule 3b): the working band [0, top] around its target; None when it does not wait."""
+    if not peer.alive or peer.landed or peer.target is None or \
+            not waiting_for_lock(peer.state) or peer.name not in team.layers:
+        return None
+    return [peer.target[:2]], 0.0, work_top(peer.state, team.layers[peer.name][1], team)
+
+
+def deferring(me_index, state, target, peers, team):
+    """Peers that give way to this UAV (index ``me_index``, in ``state``, for ``target``) by
+    rule 6 (b): both wait in an area lock, their targets within R, the peer's index higher.
+    Their anticipated claims (rule 3b) do not hold this UAV's legs (it would wait for a peer
+    that waits for it)."""
+    if target is None or not waiting_for_lock(state):
+        return frozenset()
+    out = set()
+    for name, peer in peers.items():
+        if name in team.layers and team.layers[name][0] > me_index and \
+                anticipated(peer, team) is not None and dist2(peer.target, target) < team.radius:
+            out.add(name)
+    return frozenset(out)
+
+
 def _band_conflict(lo, hi, a, b, c):
     """The band [lo, hi] comes within c of [a, b] (strict: layers exactly c apart are fine)."""
     return a < hi + c - 1e-9 and b > lo - c + 1e-9
@@ -193,12 +229,17 @@ def above_blockers(q, z, z_top, peers, team):
     return out
 
 
-def _level_claims(peers, z, team):
-    """(name, claim centres) of the peers whose claim's band is within c of altitude z [m]."""
+def _level_claims(peers, z, team, ignore=()):
+    """(name, claim centres) of the peers whose claim (rule 3) or anticipated claim (rule 3b,
+    not for the peers in ``ignore``) has a band within c of altitude z [m]."""
     for name in sorted(peers):
-        cl = claim(peers[name], team)
-        if cl is not None and _band_conflict(cl[1], cl[2], z, z, team.clearance):
-            yield name, cl[0]
+        centres = []
+        for cl in (claim(peers[name], team),
+                   None if name in ignore else anticipated(peers[name], team)):
+            if cl is not None and _band_conflict(cl[1], cl[2], z, z, team.clearance):
+                centres += cl[0]
+        if centres:
+            yield name, centres
 
 
 def seg_dist(p, a, b):
@@ -229,7 +270,7 @@ def _leg_entry(ct, here, goal, r):
     return t if t <= 1.0 else None
 
 
-def level_leg(here, goal, z, peers, team, reach=None):
+def level_leg(here, goal, z, peers, team, reach=None, ignore=()):
     """(blockers, point) of a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5).
     Blockers: the peers with a claim whose band is within c of z and whose centre the rest of the
     leg passes closer than R + H, unless the leg never comes nearer than the UAV already is (it
@@ -265,14 +306,14 @@ def level_leg(here, goal, z, peers, team, reach=None):
             return out, (here[0], here[1])
         k = (reach - d) / d
         back = (here[0] + k * (here[0] - ct[0]), here[1] + k * (here[1] - ct[1]))
-        if _away(here, back, z, peers, team):          # never toward another claim
+        if _away(here, back, z, peers, team, ignore):  # never toward another claim
             return out, back
         return out, (here[0], here[1])
     p = (here[0] + t_stop * (goal[0] - here[0]), here[1] + t_stop * (goal[1] - here[1]))
     return out, p
 
 
-def detour(here, goal, z, blockers, peers, team, directions=16, max_extra=15.0):
+def detour(here, goal, z, blockers, peers, team, directions=16, max_extra=15.0, ignore=()):
     """(x, y) [m] of a via point R + H + 0.5 m from the centres of the claims of ``blockers`` such
     that the level legs here-via (kept R + H/2 outside the claims: the UAV was held at R + H) and
     via-goal (R + H) at z are free (:func:`path_blockers`), the shortest one at most
@@ -283,43 +324,39 @@ def detour(here, goal, z, blockers, peers, team, directions=16, max_extra=15.0):
     near = team.radius + 0.5 * team.hold          # the first leg, from where the UAV was held
     direct = dist2(here, goal)
     best, best_len = None, direct + max_extra
+    claims = dict(_level_claims(peers, z, team, ignore))
     for name in blockers:
-        cl = claim(peers[name], team)
-        if cl is None:
-            continue
-        for ct in cl[0]:
+        for ct in claims.get(name, ()):
             for k in range(directions):
                 a = 2.0 * math.pi * k / directions
                 via = (ct[0] + r * math.cos(a), ct[1] + r * math.sin(a))
                 n = dist2(here, via) + dist2(via, goal)
                 if n >= best_len:
                     continue
-                if path_blockers(here, via, z, peers, team, near) or \
-                        path_blockers(via, goal, z, peers, team):
+                if path_blockers(here, via, z, peers, team, near, ignore) or \
+                        path_blockers(via, goal, z, peers, team, ignore=ignore):
                     continue
                 best, best_len = via, n
     return best
 
 
-def _away(here, back, z, peers, team):
+def _away(here, back, z, peers, team, ignore=()):
     """The leg here-back never comes nearer to any claim within c of z than the UAV is."""
-    for name in peers:
-        cl = claim(peers[name], team)
-        if cl is None or not _band_conflict(cl[1], cl[2], z, z, team.clearance):
-            continue
-        for ct in cl[0]:
+    for _, centres in _level_claims(peers, z, team, ignore):
+        for ct in centres:
             if seg_dist(ct, here, back) < dist2(ct, here) - 0.05:
                 return False
     return True
 
 
-def path_blockers(here, goal, z, peers, team, reach=None):
+def path_blockers(here, goal, z, peers, team, reach=None, ignore=()):
     """Peers that hold a level leg from ``here`` to ``goal`` at altitude z [m] (rule 5): a claim
-    whose band is within c of z and whose centre the rest of the leg passes closer than ``reach``
-    (default R + H), unless the leg never comes nearer than the UAV already is (it leads away)."""
+    (or anticipated claim, rule 3b, but not of the peers in ``ignore``) whose band is within c of
+    z and whose centre the rest of the leg passes closer than ``reach`` (default R + H), unless
+    the leg never comes nearer than the UAV already is (it leads away)."""
     out = []
     reach = team.radius + team.hold if reach is None else reach
-    for name, centres in _level_claims(peers, z, team):
+    for name, centres in _level_claims(peers, z, team, ignore):
         for ct in centres:
             d = seg_dist(ct, here, goal)
             if d < reach and d < dist2(ct, here) - 0.05:
