@@ -37,6 +37,11 @@ int BrickRelativePose::track(const std::vector<Detection>& dets, uint8_t type, c
   {
     if (type != TYPE_UNKNOWN && dets[i].type != type)
       continue;
+    // The depth camera sees no colour: its detections of the wanted size may be other bricks of
+    // a packed stack (full trial seed 33: uav1 aligned with a dozen such "BLUE" bricks around a
+    // taken one).  They keep a track going (the colour fails close to the brick), never start one.
+    if (!have_ && dets[i].source == SOURCE_DEPTH)
+      continue;
     const double d = (dets[i].position.head<2>() - ref).norm();
     if (d < bd)
     {

@@ -183,6 +183,31 @@ TEST(Fusion, WeightedAverage)
   EXPECT_EQ(fuseBricks({ c }, { d }, FusionParams()).size(), 2u);
 }
 
+TEST(RelativePose, ATrackStartsOnlyOnABrickTheColourCameraSaw)
+{
+  // Full trial seed 33: in a packed stack the depth camera finds "bricks" of the wanted length
+  // that are other colours; uav1 aligned with them and broke off the descent 0.4-1.35 m away.
+  BrickRelativePose t;
+  Detection fake, blue;
+  fake.type = blue.type = TYPE_BLUE;
+  fake.source = SOURCE_DEPTH;
+  fake.position = Eigen::Vector3d(0.2, 0.0, 0.1);
+  blue.source = SOURCE_COLOUR;
+  blue.position = Eigen::Vector3d(2.0, 0.0, 0.1);
+  EXPECT_EQ(t.track({ fake }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), -1);
+  EXPECT_FALSE(t.tracking());
+  EXPECT_EQ(t.track({ fake, blue }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), 1);
+  // once tracking, a depth-only detection continues it (the colour fails close to the brick)
+  Detection near = fake;
+  near.position = Eigen::Vector3d(2.1, 0.05, 0.1);
+  EXPECT_EQ(t.track({ fake, near }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), 1);
+  EXPECT_NEAR(t.brick().x(), 2.1, 1e-12);
+  Detection fused = fake;
+  fused.source = SOURCE_FUSED;
+  t.reset();
+  EXPECT_EQ(t.track({ fused }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), 0);
+}
+
 TEST(RelativePose, Eq6AmbiguityAndEq7)
 {
   BrickRelativePose t;

@@ -271,3 +271,31 @@ def test_no_grasp_next_to_a_uav_that_came_down_at_the_stack(arena):
     assert grasping_machine(ctx2).execute() == 'failed'
     assert any('clear of the UAV(s) landed' in t for _, _, t in port2.log)
     assert port2.uav.truth.position[2] > 1.5              # it never went down
+
+
+def test_the_grasp_does_not_follow_a_brick_into_the_area_of_a_working_peer(arena):
+    """Team rule 6 (e): the area lock covers R around the grasp target, but the grasp follows the
+    brick it sees up to search_radius from there; a peer that started working 1.5 m beyond the
+    brick (its lock did not see uav1, which was still on its layer) keeps uav1 out: no brick in
+    the peer's area is followed, the grasp fails softly instead of descending beside the peer."""
+    from wall_building.mission.port import Peer
+    seen = {}
+
+    def setup(port, ctx):
+        def peer_working(p):
+            if ctx.status.path.startswith('S10_GRASPING/ALIGN_GPS') and 'start' not in seen:
+                t = ctx.grasp_target
+                seen['start'], seen['peer'] = p.now(), (t.x + 1.5, t.y, 1.5)
+            if 'start' in seen:
+                q = seen['peer']
+                p.peers = {'uav2': Peer('uav2', True, q, target=(q[0], q[1], 0.0),
+                                        state='S10_GRASPING/DESCEND_GPS')}
+                tr = p.uav.truth.position
+                seen['min_z'] = min(seen.get('min_z', 9.0), tr[2])
+            return False
+        port.stop = peer_working
+    port, ctx, outcome = grasp(arena, seed=1, setup=setup)
+    assert outcome == 'failed'
+    assert 'S10_GRASPING/DESCEND_GPS' not in visited(ctx)
+    assert seen['min_z'] > 1.5                   # never down beside the peer
+    assert any('in the area of uav2: not followed' in t for _, _, t in port.log)

@@ -368,3 +368,23 @@ def test_a_waiter_that_gives_way_by_the_tie_does_not_hold_the_uav_it_gives_way_t
     wait1 = Peer('uav1', True, (20.0, 30.0, 3.0), target=(20.0, 30.0, 0.0),
                  state='S12_PLACING/AREA_LOCK')
     assert deferring(1, 'S12_PLACING/AREA_LOCK', mine, {'uav1': wait1}, TEAM) == set()
+
+
+def test_busy_near_names_working_or_off_layer_peers_within_r_of_a_point():
+    from wall_building.mission.coordination import busy_near
+    peers = {'uav2': Peer('uav2', True, (20.0, 30.0, 1.5), target=(20.0, 30.0, 0.0),
+                          state='S10_GRASPING/DESCEND_GPS'),
+             'uav3': Peer('uav3', True, (24.0, 30.0, 5.0), target=(24.0, 30.0, 0.0),
+                          state='S10_GRASPING/FLY_TO_GRASP')}
+    assert busy_near((22.5, 30.0), peers, TEAM) == ['uav2']          # uav3 only flies its layer
+    assert busy_near((23.5, 30.0), peers, TEAM) == []
+    # a grasping peer's heartbeat in the BRICK frame (near the origin): its target counts
+    brick = {'uav2': Peer('uav2', True, (0.1, 0.0, 0.5), target=(20.0, 30.0, 0.0),
+                          state='S10_GRASPING/DESCEND_MAGNET')}
+    assert busy_near((22.0, 30.0), brick, TEAM) == ['uav2']
+    assert busy_near((1.0, 0.0), brick, TEAM) == []
+    # a climbing peer (off its layer) is busy too; a landed one is rule 8's
+    climb = {'uav3': Peer('uav3', True, (24.0, 30.0, 4.0), state='S12_PLACING/FLY_TO_WAIT')}
+    assert busy_near((22.0, 30.0), climb, TEAM) == ['uav3']
+    down = {'uav3': Peer('uav3', True, (24.0, 30.0, 0.1), landed=True)}
+    assert busy_near((22.0, 30.0), down, TEAM) == []

@@ -31,7 +31,8 @@ public:
   static Eigen::Vector3d relative(const Eigen::Vector3d& uav_world, const Eigen::Vector3d& brick_world, double eta);
 
   /// The detection of `dets` (of `type`, or any type if TYPE_UNKNOWN) nearest the last tracked
-  /// brick (or, before the first, nearest `uav_xy`); -1 when none is within `gate` [m] of the
+  /// brick (or, before the first, nearest `uav_xy`, and seen by the colour camera: a depth-only
+  /// detection, colour unknown, never starts a track); -1 when none is within `gate` [m] of the
   /// last one.
   int track(const std::vector<Detection>& dets, uint8_t type, const Eigen::Vector2d& uav_xy, double gate);
 

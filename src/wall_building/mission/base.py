@@ -91,6 +91,16 @@ class MissionContext:
         self.status.message = text
         self.log('warn', '%s: %s' % (self.name, text))
 
+    def warn_throttled(self, key, period, text):
+        """:meth:`warn` at most once every ``period`` [s] (sim time) per ``key``."""
+        last = getattr(self, '_warned', None)
+        if last is None:
+            last = self._warned = {}
+        now = self.port.now()
+        if now - last.get(key, -math.inf) >= period:
+            last[key] = now
+            self.warn(text)
+
     # --- checks -------------------------------------------------------------------------------
     def hard_failure(self):
         """Reason for an emergency landing now, or None."""

@@ -66,6 +66,9 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    peer's target within R of p (:func:`tie_partners`) the lock is taken only after nothing
    blocked it for ``lock_confirm`` (> twice a peer state's latency): two UAVs entering AREA_LOCK
    at once then both see the other waiting before either leaves its layer, and (b) lets one go.
+   (e) The lock covers R around p, but the grasp follows the brick it sees up to s from p
+   (:func:`busy_near`): it does not follow one within R of a peer working or off its layer (a
+   brick 2.7 m from p toward the next stack part, where a peer may work 3.5 m from p).
 7. **Waiting out of the way** (:func:`clear_point`).  The wait position beside the channel is on
    the side whose distance from the other UAVs' channels is at least R (at the W joint the UAV's
    own side can be right above the neighbouring channel: trial_short seed 5); while the area
@@ -388,6 +391,29 @@ def lock_blockers(me_index, target, peers, team, my_band):
         near_tgt = peer.target is not None and dist2(peer.target, target) < team.radius
         tie = idx < me_index and near_tgt and waiting_for_lock(peer.state)
         if (busy and (near_pos or near_tgt)) or tie or name in col:
+            out.append(name)
+    return out
+
+
+def busy_near(point, peers, team):
+    """Peers working or off their layer (rule 6 a) with their position or target within R of
+    ``point`` (x, y) [m]: the grasp does not follow a brick there (rule 6 e).  A grasping peer's
+    position farther than s + 0.5 m from its target (the BRICK frame's, rule 3) is not used."""
+    out = []
+    for name in sorted(peers):
+        peer = peers[name]
+        if not peer.alive or peer.landed or name not in team.layers:
+            continue
+        off = peer.position is not None and \
+            abs(peer.position[2] - team.layers[name][1]) > team.margin
+        if not (working(peer.state) or off):
+            continue
+        pts = [q for q in (peer.position, peer.target) if q is not None]
+        if peer.position is not None and peer.target is not None and \
+                peer.state.startswith('S10_') and \
+                dist2(peer.position, peer.target) > team.excursion + 0.5:
+            pts = [peer.target]
+        if any(dist2(q, point) < team.radius for q in pts):
             out.append(name)
     return out
 

@@ -30,7 +30,7 @@ import math
 
 from .base import HARD, PREEMPTED, MissionState, add_state, closest_axis_heading, dist2, wrap
 from .common_states import AreaLock
-from .coordination import landed_points
+from .coordination import busy_near, landed_points
 from .place_rules import held_offset
 from .port import BRICK, DET_GRASP, DET_OFF, GPS
 from .smach_compat import smach
@@ -56,6 +56,13 @@ class _GraspState(MissionState):
         if t is not None and math.hypot(b.position[0] - t.x, b.position[1] - t.y) > \
                 ctx.p.grasp.search_radius:
             return None
+        if t is not None:
+            busy = busy_near(b.position, ctx.port.team(), ctx.team_rules())   # team rule 6 (e)
+            if busy:
+                ctx.warn_throttled('busy', 5.0, 'the %s brick at (%.1f, %.1f) is in the area of '
+                                   '%s: not followed' % (ctx.item.colour, b.position[0],
+                                                         b.position[1], ', '.join(busy)))
+                return None
         return b
 
     def frame_is(self, frame, timeout=1.0):
