@@ -255,6 +255,16 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # 0.04-0.09 m to the camera's side across (session 7, one UAV: the body
                              # dragged 0.09 m off while settling, bounced); with 1.2: RED rows at +0.10,
                              # +0.15 m; ALIGN is at 1.5 (align_above_layer), the release at 1.25
+  spot_lateral_min_height: 1.2  # [m] ... but DESCEND keeps correcting the lateral goal (not the along one)
+                             # from complete spots down to this height, under the 1.246 m release
+                             # height: the GPS frame wanders ~0.1 m within 3 s (control.yaml gps) and
+                             # the UAV spends 1.5-3.5 s settling below spot_min_height.  1-UAV ROS trial
+                             # seed 31 (session 9, /work/tools-style analysis of its bag): complete spots'
+                             # lateral error against the truth, body 1.15-1.25 m above the layer: median
+                             # -0.004 m, p10/p90 -0.047/+0.039 (n 82; 1.35-1.45 m: +0.001, -0.028/+0.028);
+                             # the bricks were let go 0.06-0.09 m across while the last spots used lay
+                             # within 0.03 m; gtest PlacePipeline.SpotsDuringTheDescentDownToTheMinimumHeight
+                             # (1.2 m: across median < 0.05)
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 5            # [-] complete place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of

@@ -304,7 +304,8 @@ class SimPort(MissionPort):
         cam = a_uav + (0.23 if fwd else -0.23)
         view_lo, view_hi = (cam - VIEW_BACKWARD * hc, cam + VIEW_FORWARD * hc) if fwd else \
             (cam - VIEW_FORWARD * hc, cam + VIEW_BACKWARD * hc)
-        free = max([o.along + 0.5 * o.length for o in ch.layers[layer]], default=0.0)
+        free = max([o.along + 0.5 * o.length for o in ch.layers[layer]] + [self._lying_on(ch)],
+                   default=0.0)
         length = K.BRICK_TYPES[COLOURS[carried]].length if carried in COLOURS else 0.3
         surface = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)
         if self.low_spot_creep and self.env.gripper_state(self.name).brick_id and \
@@ -358,6 +359,20 @@ class SimPort(MissionPort):
             a, heading = ch.length - a, wrap(ch.heading + math.pi)
         x, y = ch.point(a - ch.half, lat)
         self._spot = PlaceSpot((x + off[0], y + off[1], z), heading, complete, self.world.t)
+
+    def _lying_on(self, ch):
+        """[m] along ch (from its start) of the far end of the bricks that lie on the wall without
+        being in it (bounced, resting on its top or on each other): the depth detector sees them
+        above the channel's floor, no free wall there (a brick's centre within 0.25 m of the axis,
+        0.05-1 m above the floor)."""
+        end = 0.0
+        for bid, c, centre, _, state in self.env.brick_poses():
+            if state != 'RESTING' or not 0.05 < centre[2] - ch.floor_z < 1.0:
+                continue
+            a, lat = ch.local(centre[0], centre[1])
+            if abs(lat) < 0.25 and -ch.half <= a <= ch.half:
+                end = max(end, a + ch.half + 0.5 * K.BRICK_TYPES[c].length)
+        return end
 
     def _detect_place_occluded(self, ch, layer, free, length, a_uav, fwd, view_lo, view_hi):
         """PLACE mode with ``occlusion`` (the module docstring); facing along the channel only."""

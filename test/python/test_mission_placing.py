@@ -8,6 +8,7 @@ import pytest
 from mission_plant import SimPort, airborne, make_context, visited, with_plan
 from wall_building.arena import load_arena
 from wall_building.mission.grasping import grasping_machine
+from wall_building.mission.place_rules import along
 from wall_building.mission.placing import placing_machine, wait_position
 from wall_building.mission.top import mission_machine
 from wall_building.planning.plan_state import PLACED
@@ -526,3 +527,45 @@ def test_a_rejected_place_detection_is_reported_with_where_it_lay(arena):
     text = st.rejections()
     assert '1 too far from the plan' in text
     assert '%+.2f m across' % off in text, text
+
+
+@pytest.mark.parametrize('seed', [14, 18])
+def test_the_lateral_goal_follows_the_spots_below_the_height_where_along_ones_are_ignored(arena,
+                                                                                         seed):
+    """1-UAV ROS trial seed 31 (session 9): the release (1.246 m above the layer) is below
+    place.spot_min_height (1.35 m), where DESCEND ignored the spots; settling there took 1.5-3.5 s
+    while the placing frame drifted, and the bricks were let go 0.06-0.09 m across the channel
+    with the last spots used within 0.03 m.  Across the channel the spots hold down to
+    spot_lateral_min_height (1.2 m).  Here the placing frame (anchored to the optic flow,
+    FrameWatch) drifts 0.04 m/s across from the moment the UAV is below spot_min_height (4 x the
+    configured bias sigma: an amplifier): the mean spot follows across, not along, and the brick
+    lands near the axis (plant, seeds 14 / 18: 0.145 / 0.052 m across with the goal held,
+    0.038 / 0.011 m now)."""
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    ctx = with_plan(make_context(port))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    pp, it = ctx.p.place, ctx.item
+    surface = it.place[2] - 0.1
+    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
+    st = {}
+
+    def drift_when_low(p):
+        if ctx.status.path.endswith('/DESCEND'):
+            if 'low' not in st and p.uav.truth.position[2] < surface + pp.spot_min_height - 0.02:
+                b = p.uav.est.of_bias
+                b[0].x, b[1].x = 0.04 * n[0], 0.04 * n[1]
+                st['low'], st['spot0'] = p.now(), ctx.place['spot']
+            if 'low' in st:
+                st['spot1'] = ctx.place['spot']
+        return False
+    port.stop = drift_when_low
+    out = placing_machine(ctx).execute()
+    assert 'low' in st
+    moved_along = along(it.place_heading, st['spot1'], st['spot0'])
+    moved_across = along(it.place_heading + 0.5 * math.pi, st['spot1'], st['spot0'])
+    assert abs(moved_along) < 1e-6 and abs(moved_across) > 0.01
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    _, lat = released_at(port, ctx, bid)
+    assert abs(lat) < 0.045, lat

@@ -39,6 +39,7 @@ def test_the_package_parameters_load_with_the_paper_values():
     ({'team': {'vertical_clearance': 0.0}}, 'team.vertical_clearance'),
     ({'bogus': {}}, 'bogus'),
     ({'grasp': {'break_distance': 0.1}}, 'break_distance'),
+    ({'place': {'spot_lateral_min_height': 1.5}}, 'spot_lateral_min_height'),
 ])
 def test_bad_parameters_are_refused_naming_the_key(override, key):
     with pytest.raises(ValueError, match=key):

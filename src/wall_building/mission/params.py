@@ -49,7 +49,7 @@ SCHEMA = {
               'check_view_tan_backward': POS,
               'check_back': NONNEG,
               'check_camera_offset': NONNEG, 'check_camera_below': NONNEG,
-              'spot_gap': NONNEG, 'aim_gap': NONNEG, 'release_along_realign': POS, 'align_above_layer': POS, 'spot_min_height': POS,
+              'spot_gap': NONNEG, 'aim_gap': NONNEG, 'release_along_realign': POS, 'align_above_layer': POS, 'spot_min_height': POS, 'spot_lateral_min_height': POS,
               'view_row_end': NONNEG, 'align_window': POS, 'align_min_spots': COUNT,
               'align_spread': POS, 'incomplete_behind': NONNEG, 'release_settle_radius': POS,
               'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'blind_estimator': STR, 'hold_margin': NONNEG, 'over_radius': POS, 'axis_gain': FRAC, 'axis_step': POS, 'frame_smoothing': NONNEG, 'search_dwell': POS,
@@ -129,6 +129,10 @@ def validate(d, source='mission parameters'):
     if out['place'].blind_estimator not in ('GPS', 'OPTFLOW'):
         raise ValueError('%s: place.blind_estimator %r must be GPS or OPTFLOW'
                          % (source, out['place'].blind_estimator))
+    pl = out['place']
+    if pl.spot_lateral_min_height > pl.spot_min_height:
+        raise ValueError('%s: place.spot_lateral_min_height %.2f > place.spot_min_height %.2f'
+                         % (source, pl.spot_lateral_min_height, pl.spot_min_height))
     t = out['team']
     if t.layer_margin >= 0.5 * t.vertical_clearance:
         raise ValueError('%s: team.layer_margin %.2f must be < half team.vertical_clearance %.2f '

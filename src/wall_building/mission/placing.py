@@ -356,8 +356,15 @@ class DescendPlace(_PlaceState):
             if r:
                 return r
             s, od, now = self.spot(), port.odometry(), port.now()
+            lateral_only = False
             if od.position[2] < surface + pp.spot_min_height:
-                s = None      # the carried brick hides the wall from the camera: spots go wrong
+                # the carried brick hides the row's end from the camera: along the channel the
+                # spots go wrong; across it they hold down to spot_lateral_min_height (under the
+                # release height: the GPS frame's wander, ~0.1 m within 3 s, is followed)
+                lateral_only = s is not None and \
+                    od.position[2] >= surface + pp.spot_lateral_min_height
+                if not lateral_only:
+                    s = None
                 if not blind:
                     # the rest is flown on the last spot: quickly, the GPS frame moves ~0.06 m/s
                     blind = True
@@ -377,7 +384,7 @@ class DescendPlace(_PlaceState):
                 mean = filter_spot(mean, p, s.complete, it.place_heading, pp.lateral_gate,
                                    lateral_any=pp.lateral_from_incomplete,
                                    along_ok=pp.descend_along and s.complete and
-                                   dist2(p, mean) < pp.align_spread)
+                                   not lateral_only and dist2(p, mean) < pp.align_spread)
                 ctx.place['spot'] = (mean[0], mean[1])
             # the body in the placing frame (None: not measurable, the GPS frame is all there is)
             here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None
