@@ -259,6 +259,9 @@ class AlignPlace(_PlaceState):
                 goal = view(spot)
                 if dist2(od.position, goal) < pp.align_tolerance and not turning:
                     ctx.place['spot'] = spot
+                    g = fw.to_gps(spot)
+                    ctx.info('S12: aligned on the spot (%.3f, %.3f) (GPS now; %d complete spots)'
+                             % (g[0], g[1], len(recent)))
                     return 'aligned'
             elif new and not s.complete and spot is None and \
                     along(h, od.position, s.position) > pp.incomplete_behind:
@@ -412,9 +415,12 @@ class DescendPlace(_PlaceState):
                 e_along = along(it.place_heading, here, target)
                 e_lat = along(it.place_heading + 0.5 * math.pi, here, target)
                 if abs(e_along) < pp.release_tolerance and abs(e_lat) < pp.release_lateral_tolerance:
+                    g = fw.to_gps(mean)
                     ctx.info('S12: releasing %s %+.3f m along / %+.3f m across the channel from '
-                             'its spot (placing frame, %s; brick shift %+.3f, %+.3f m)'
-                             % (it.id, e_along, e_lat, fw.active, sh[0], sh[1]))
+                             'its spot (placing frame, %s; brick shift %+.3f, %+.3f m; spot '
+                             '(%.3f, %.3f) GPS now, last corrected %.1f s ago)'
+                             % (it.id, e_along, e_lat, fw.active, sh[0], sh[1], g[0], g[1],
+                                now - t_last))
                     return 'reached'
                 if now - t_low > pp.release_settle_timeout:
                     n = ctx.place.get('realigns', 0)
