@@ -265,6 +265,13 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # the bricks were let go 0.06-0.09 m across while the last spots used lay
                              # within 0.03 m; gtest PlacePipeline.SpotsDuringTheDescentDownToTheMinimumHeight
                              # (1.2 m: across median < 0.05)
+  spot_lateral_max_length: 0.3  # [m] ... only while carrying a brick this long or shorter: a longer one hides
+                             # more of the wall.  Full ROS trial seed 33 (session 9), complete spots'
+                             # lateral error against the truth by the carried length, body 1.15-1.35 m
+                             # above the layer: RED (0.3) median +0.009 / -0.009 m (n 68 / 236), GREEN
+                             # (0.6) -0.073 / -0.068 (84 % / 70 % beyond 0.06 m; at 1.35-1.45 m -0.006),
+                             # BLUE (1.2) -0.015 / -0.025 (26 % / 16 % beyond 0.06 m): 8 bounces, all
+                             # to that side, 4 of them with the last spot 0.07-0.10 m off
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 5            # [-] complete place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of

@@ -529,20 +529,14 @@ def test_a_rejected_place_detection_is_reported_with_where_it_lay(arena):
     assert '%+.2f m across' % off in text, text
 
 
-@pytest.mark.parametrize('seed', [14, 18])
-def test_the_lateral_goal_follows_the_spots_below_the_height_where_along_ones_are_ignored(arena,
-                                                                                         seed):
-    """1-UAV ROS trial seed 31 (session 9): the release (1.246 m above the layer) is below
-    place.spot_min_height (1.35 m), where DESCEND ignored the spots; settling there took 1.5-3.5 s
-    while the placing frame drifted, and the bricks were let go 0.06-0.09 m across the channel
-    with the last spots used within 0.03 m.  Across the channel the spots hold down to
-    spot_lateral_min_height (1.2 m).  Here the placing frame (anchored to the optic flow,
-    FrameWatch) drifts 0.04 m/s across from the moment the UAV is below spot_min_height (4 x the
-    configured bias sigma: an amplifier): the mean spot follows across, not along, and the brick
-    lands near the axis (plant, seeds 14 / 18: 0.145 / 0.052 m across with the goal held,
-    0.038 / 0.011 m now)."""
+def _place_with_low_drift(arena, seed, max_length=None):
+    """One placing on the plant whose placing frame drifts 0.04 m/s across the channel from the
+    moment the UAV is below spot_min_height in DESCEND (4 x the configured optic-flow bias sigma:
+    an amplifier): (port, ctx, bid, outcome, the mean spot's move along, across it since then)."""
     port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
     ctx = with_plan(make_context(port))
+    if max_length is not None:
+        ctx.p.place.spot_lateral_max_length = max_length
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
     bid = held_brick(port)
@@ -563,9 +557,33 @@ def test_the_lateral_goal_follows_the_spots_below_the_height_where_along_ones_ar
     port.stop = drift_when_low
     out = placing_machine(ctx).execute()
     assert 'low' in st
-    moved_along = along(it.place_heading, st['spot1'], st['spot0'])
-    moved_across = along(it.place_heading + 0.5 * math.pi, st['spot1'], st['spot0'])
+    return (port, ctx, bid, out, along(it.place_heading, st['spot1'], st['spot0']),
+            along(it.place_heading + 0.5 * math.pi, st['spot1'], st['spot0']))
+
+
+@pytest.mark.parametrize('seed', [14, 18])
+def test_the_lateral_goal_follows_the_spots_below_the_height_where_along_ones_are_ignored(arena,
+                                                                                         seed):
+    """1-UAV ROS trial seed 31 (session 9): the release (1.246 m above the layer) is below
+    place.spot_min_height (1.35 m), where DESCEND ignored the spots; settling there took 1.5-3.5 s
+    while the placing frame drifted, and the bricks were let go 0.06-0.09 m across the channel
+    with the last spots used within 0.03 m.  Across the channel the spots hold down to
+    spot_lateral_min_height (1.2 m) while a RED brick is carried: with the placing frame
+    drifting across below spot_min_height the mean spot follows across, not along, and the brick
+    lands near the axis (plant, seeds 14 / 18: 0.145 / 0.052 m across with the goal held,
+    0.038 / 0.011 m now)."""
+    port, ctx, bid, out, moved_along, moved_across = _place_with_low_drift(arena, seed)
+    assert ctx.item.length <= ctx.p.place.spot_lateral_max_length
     assert abs(moved_along) < 1e-6 and abs(moved_across) > 0.01
     assert_placed_or_rightly_judged(port, ctx, bid, out)
     _, lat = released_at(port, ctx, bid)
     assert abs(lat) < 0.045, lat
+
+
+def test_a_longer_carried_brick_uses_no_spot_below_spot_min_height(arena):
+    """Full ROS trial seed 33 (session 9): carrying GREEN (0.6 m) the complete spots 1.15-1.35 m
+    above the layer lay -0.07 m across (84 % beyond 0.06 m): over spot_lateral_max_length no spot
+    below spot_min_height moves the goal."""
+    _, ctx, _, _, moved_along, moved_across = _place_with_low_drift(arena, 14, max_length=0.2)
+    assert ctx.item.length > ctx.p.place.spot_lateral_max_length
+    assert moved_along == 0.0 and moved_across == 0.0

@@ -49,7 +49,7 @@ SCHEMA = {
               'check_view_tan_backward': POS,
               'check_back': NONNEG,
               'check_camera_offset': NONNEG, 'check_camera_below': NONNEG,
-              'spot_gap': NONNEG, 'aim_gap': NONNEG, 'release_along_realign': POS, 'align_above_layer': POS, 'spot_min_height': POS, 'spot_lateral_min_height': POS,
+              'spot_gap': NONNEG, 'aim_gap': NONNEG, 'release_along_realign': POS, 'align_above_layer': POS, 'spot_min_height': POS, 'spot_lateral_min_height': POS, 'spot_lateral_max_length': POS,
               'view_row_end': NONNEG, 'align_window': POS, 'align_min_spots': COUNT,
               'align_spread': POS, 'incomplete_behind': NONNEG, 'release_settle_radius': POS,
               'release_speed': POS, 'aim_brick': BOOL, 'check_min_bounced': COUNT, 'lateral_from_incomplete': BOOL, 'descend_along': BOOL, 'blind_estimator': STR, 'hold_margin': NONNEG, 'over_radius': POS, 'axis_gain': FRAC, 'axis_step': POS, 'frame_smoothing': NONNEG, 'search_dwell': POS,

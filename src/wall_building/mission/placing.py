@@ -364,7 +364,7 @@ class DescendPlace(_PlaceState):
                 # the carried brick hides the row's end from the camera: along the channel the
                 # spots go wrong; across it they hold down to spot_lateral_min_height (under the
                 # release height: the GPS frame's wander, ~0.1 m within 3 s, is followed)
-                lateral_only = s is not None and \
+                lateral_only = s is not None and it.length <= pp.spot_lateral_max_length and \
                     od.position[2] >= surface + pp.spot_lateral_min_height
                 if not lateral_only:
                     s = None
