@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""The complete place spots of a trial against the truth, across the channel: median and spread of
+their lateral error [m] per carried brick length and per 0.1 m band of the body's true height above
+the layer-1 surface (the channel floor).  Each spot (``/<uav>/detector/place``, GPS frame) is moved
+into the world by the UAV's GPS offset at that instant (``/tf`` world -> <uav>/fcu against
+``/sim/<uav>/ground_truth``) and measured from the axis of the channel the UAV is over.  Layer-1
+spots only (their z is the channel floor).  Reads REPORT_DIR/trial.bag and REPORT_DIR/arena.yaml.
+
+    scripts/ros_env.sh python3 scripts/analysis/trial_spot_lateral.py REPORT_DIR [--uav uav1 ...]
+"""
+import argparse
+import collections
+import os
+import sys
+
+import numpy as np
+import rosbag
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bag_util import channel_coords  # noqa: E402
+from wall_building.arena import load_arena  # noqa: E402
+
+COMPLETE = 0.99          # weight of a complete spot (detector: 1.0; incomplete ones lower)
+LAYER_TOL = 0.05         # [m] a layer-1 spot's z within this of the channel floor
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('report_dir')
+    ap.add_argument('--uav', nargs='+', default=['uav1', 'uav2', 'uav3'])
+    ap.add_argument('--min-count', type=int, default=5, help='bands with fewer spots are not printed')
+    a = ap.parse_args()
+    arena = load_arena(os.path.join(a.report_dir, 'arena.yaml'))
+    floor = float(arena.channels[0].floor_z)
+    rows = collections.defaultdict(list)
+    with rosbag.Bag(os.path.join(a.report_dir, 'trial.bag')) as b:
+        for uav in a.uav:
+            est = truth = None
+            topics = ['/tf', '/sim/%s/ground_truth' % uav, '/%s/detector/place' % uav]
+            for top, m, _ in b.read_messages(topics=topics):
+                if top == '/tf':
+                    for tr in m.transforms:
+                        if tr.header.frame_id == 'world' and tr.child_frame_id == uav + '/fcu':
+                            est = tr.transform.translation
+                elif top.endswith('ground_truth'):
+                    truth = m.pose.pose.position
+                elif est is not None and truth is not None and m.detections:
+                    d = m.detections[0]
+                    if d.weight < COMPLETE or abs(d.position.z - floor) > LAYER_TOL:
+                        continue
+                    x, y = d.position.x - (est.x - truth.x), d.position.y - (est.y - truth.y)
+                    c_uav = channel_coords(arena, truth.x, truth.y)[0]
+                    c, _, lat = channel_coords(arena, x, y)
+                    if c is not c_uav:
+                        continue            # a spot on another channel (the W joint)
+                    band = round((truth.z - floor) * 10.0) / 10.0
+                    rows[(round(d.length, 1), band)].append(lat)
+    if not rows:
+        print('no complete layer-1 place spots in the bag', file=sys.stderr)
+        return 1
+    print('carried [m]  body above the layer [m]     n   median    p10     p90   |lat| > 0.06 m')
+    for (length, band) in sorted(rows):
+        v = np.array(rows[(length, band)])
+        if len(v) < a.min_count:
+            continue
+        print('%8.1f %14.1f %16d %+8.3f %+7.3f %+7.3f %8.0f %%' % (
+            length, band, len(v), np.median(v), np.percentile(v, 10), np.percentile(v, 90),
+            100.0 * np.mean(np.abs(v) > 0.06)))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
