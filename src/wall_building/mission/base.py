@@ -54,6 +54,7 @@ class MissionContext:
         if self.name not in self.uav_names:
             raise ValueError('mission: UAV %r is not one of %r' % (self.name, self.uav_names))
         self.index = self.uav_names.index(self.name)
+        self._warned = {}                    # warn_throttled: key -> sim time of the last warning
         self.split_params = split_params
         self.plan_state_kw = dict(plan_state_kw or {})
         self.plan_path = plan_path
@@ -93,12 +94,9 @@ class MissionContext:
 
     def warn_throttled(self, key, period, text):
         """:meth:`warn` at most once every ``period`` [s] (sim time) per ``key``."""
-        last = getattr(self, '_warned', None)
-        if last is None:
-            last = self._warned = {}
         now = self.port.now()
-        if now - last.get(key, -math.inf) >= period:
-            last[key] = now
+        if now - self._warned.get(key, -math.inf) >= period:
+            self._warned[key] = now
             self.warn(text)
 
     # --- checks -------------------------------------------------------------------------------

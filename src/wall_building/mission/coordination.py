@@ -384,15 +384,21 @@ def lock_blockers(me_index, target, peers, team, my_band):
         peer = peers[name]
         if not peer.alive or peer.landed or name not in team.layers:
             continue
-        idx, alt = team.layers[name]
-        off = peer.position is not None and abs(peer.position[2] - alt) > team.margin
-        busy = working(peer.state) or off
+        idx = team.layers[name][0]
+        busy = _busy(name, peer, team)
         near_pos = peer.position is not None and dist2(peer.position, target) < team.radius
         near_tgt = peer.target is not None and dist2(peer.target, target) < team.radius
         tie = idx < me_index and near_tgt and waiting_for_lock(peer.state)
         if (busy and (near_pos or near_tgt)) or tie or name in col:
             out.append(name)
     return out
+
+
+def _busy(name, peer, team):
+    """The peer (a team member) works or is off its layer by more than m (rule 6 a)."""
+    off = peer.position is not None and \
+        abs(peer.position[2] - team.layers[name][1]) > team.margin
+    return working(peer.state) or off
 
 
 def busy_near(point, peers, team):
@@ -404,9 +410,7 @@ def busy_near(point, peers, team):
         peer = peers[name]
         if not peer.alive or peer.landed or name not in team.layers:
             continue
-        off = peer.position is not None and \
-            abs(peer.position[2] - team.layers[name][1]) > team.margin
-        if not (working(peer.state) or off):
+        if not _busy(name, peer, team):
             continue
         pts = [q for q in (peer.position, peer.target) if q is not None]
         if peer.position is not None and peer.target is not None and \
