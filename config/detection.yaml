@@ -109,3 +109,10 @@ place:
                              #     with margin; the GPS frame moves ~0.1 m in 4 s (control.yaml drift)
   min_brick_bins: 3          # [bins] occupied 0.05 m bins in a row that make a brick: half the shortest (0.3 m)
                              #     brick; shorter runs are the 8 x 8 minimum of the stereo noise (measured)
+  level_tolerance: 0.05      # [m] a wall pixel is a top of its level only this close to the level's plane;
+                             #     between two levels it sees a face (a row's end face, seen from the camera
+                             #     ahead, projected onto the level above lay beyond the row's end).  Measured
+                             #     (gtest PlacePipeline.SpotsUnbiasedWhateverTheCarriedBrick, D435 noise, body
+                             #     1.35-1.45 m above the layer): complete spots' along median +0.034..+0.097 m
+                             #     with no limit (and the end from the farthest pixel), +0.019..+0.042 with
+                             #     0.05 and the lanes' median; 0.04: fewer complete spots.  0.1 = off

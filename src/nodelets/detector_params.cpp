@@ -84,6 +84,7 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.place.mapped_search_angle = params::range(pc, "mapped_search_angle", 0.005, 1.5);
   p.place.min_bin_px = int(params::range(pc, "min_bin_px", 1, 100));
   p.place.min_brick_bins = int(params::range(pc, "min_brick_bins", 1, 100));
+  p.place.level_tolerance = params::range(pc, "level_tolerance", 0.005, 0.5 * p.place.layer_height);
   return p;
 }
 

@@ -1,6 +1,7 @@
 #include "wall_building/vision/place_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -84,7 +85,22 @@ struct Bin
            (crossing == 0 || (left > 0 && right > 0));
   }
   std::vector<int> levels;  ///< surface levels of the central pixels (channel floor width)
-  double high_s = -INFINITY;  ///< [m] largest s of a central pixel on the requested layer or above
+  /// Largest s of a central pixel on the requested layer or above, per lateral lane (Bin::lanes across the channel floor): the row's end
+  /// is the lanes' median, not the one farthest pixel (the stereo noise lifts single pixels
+  /// beyond the end face to the layer above).
+  std::array<double, 6> lane_s{ { -INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY } };
+  double rowEnd() const
+  {
+    std::array<double, 6> v;
+    int n = 0;
+    for (double x : lane_s)
+      if (std::isfinite(x))
+        v[n++] = x;
+    if (n == 0)
+      return -INFINITY;
+    std::sort(v.begin(), v.begin() + n);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
 };
 
 enum class Occ
@@ -117,8 +133,6 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       m[x] = std::isnan(z[x]) ? 255 : 0;
   }
   bin &= ~nan_mask;  // the closing must not invent wall where the depth is invalid or masked
-  if (binary)
-    bin.copyTo(*binary);
   // The surface levels from the wall itself: the ground estimate carries the bias of the 8 x 8
   // minimum at the ground's range, the wall is nearer.  The lowest surface of the wall (the lower
   // quantile of its altitudes) is the channel floor or, when layer 1 is full in view, the top of
@@ -136,11 +150,26 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   const int low_level = std::abs(low - (floor_expected + p.layer_height)) < std::abs(low - floor_expected) ? 1 : 0;
   const double floor0 = low - p.layer_height * low_level;  // channel floor (level 0)
   const double base_z = floor0 + p.layer_height * (layer - 1);
+  // The erosion again, on the tops alone: a wall's side face, seen from a camera beside it, is
+  // above the threshold and shielded the top's near edge from the first erosion while the far
+  // edge lost its outermost pixel, shifting the channel's mid-line toward the camera by half a
+  // reduced pixel (docs/detectors.md "The channel's mid-line").  Both edges lose one now.
+  {
+    cv::Mat closed = f.z > thr;
+    cv::morphologyEx(closed, closed, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.close_px, p.close_px)));
+    // (invalid or masked depth neither erodes a top nor becomes one, as in the first erosion)
+    cv::Mat tops = ((f.z >= float(floor0 - 0.5 * p.layer_height)) & closed) | nan_mask;
+    cv::erode(tops, bin, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px, p.erode_px)));
+    bin &= ~nan_mask;
+  }
+  if (binary)
+    bin.copyTo(*binary);
   // Wall pixels on the plane of their own surface level; rays that reached the ground, on the
   // channel floor's plane (nothing stands there at the wall's height).
   std::vector<Eigen::Vector2d> wall_xy, free_xy;
   std::vector<int> wall_level;
-  std::vector<uint8_t> wall_edge;
+  std::vector<uint8_t> wall_edge, wall_cut;
   // Unseen: invalid or masked depth, grown by what the erosion removed next to it (+1 px).
   // (strict_unseen: see PlaceParams; otherwise only the image border hides the start end)
   cv::Mat unseen = p.strict_unseen ? nan_mask.clone() : cv::Mat(H, W, CV_8UC1, cv::Scalar(0));
@@ -150,6 +179,13 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   const int m = p.erode_px / 2 + 1;
   const auto invalid = [&](int x, int y) {
     return x < m || y < m || x >= W - m || y >= H - m || unseen.at<uint8_t>(y, x);
+  };
+  // For the channel's cross-section: an edge beside masked or invalid depth (the carried brick's
+  // shadow) may be cut whatever strict_unseen says (a cut edge would pull the mid-line aside).
+  cv::Mat hidden_px;
+  cv::dilate(nan_mask, hidden_px, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.erode_px + 2, p.erode_px + 2)));
+  const auto hidden = [&](int x, int y) {
+    return x < m || y < m || x >= W - m || y >= H - m || hidden_px.at<uint8_t>(y, x);
   };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
@@ -165,12 +201,17 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
         if (z < floor0 - 0.5 * p.layer_height)
           continue;
         const int lev = std::min(4, int(std::lround((z - floor0) / p.layer_height)));
+        // Between two levels: a face (the end face of a brick row, seen from the camera ahead of
+        // it, projected onto the level above would lie beyond the row's end), not a top.
+        if (std::abs(z - floor0 - lev * p.layer_height) > p.level_tolerance)
+          continue;
         if (!geo.onPlane(x, y, f.world_T_cam, floor0 + lev * p.layer_height, xy))
           continue;
         wall_xy.push_back(xy);
         wall_level.push_back(lev);
         // At the image border or beside removed/invalid pixels the wall may continue unseen.
         wall_edge.push_back(invalid(x - 1, y) || invalid(x + 1, y) || invalid(x, y - 1) || invalid(x, y + 1));
+        wall_cut.push_back(hidden(x - 1, y) || hidden(x + 1, y) || hidden(x, y - 1) || hidden(x, y + 1));
       }
       else if (z <= thr && geo.onPlane(x, y, f.world_T_cam, floor0, xy))
         free_xy.push_back(xy);
@@ -184,7 +225,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   double axis = 0, offset = 0;
   const double range = !narrow ? 0.5 * M_PI : ctx->has_heading ? p.mapped_search_angle : p.search_angle;
   if (!findStrip(wall_xy, p.wall_width, centre, range, narrow ? std::min(0.01, range / 5) : 0.02, axis,
-                 offset, &wall_edge))
+                 offset, &wall_cut))
     return res;
   Eigen::Vector2d u(std::cos(axis), std::sin(axis)), n(-u.y(), u.x());
   // Orientation (place_detector.h): away from the channel's start end.
@@ -246,7 +287,10 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     {
       b.levels.push_back(q.level);
       if (q.level >= layer)
-        b.high_s = std::max(b.high_s, q.s);
+      {
+        const int lane = std::clamp(int((q.l + centre_half) / (2 * centre_half) * 6), 0, 5);
+        b.lane_s[lane] = std::max(b.lane_s[lane], q.s);
+      }
     }
   }
   for (double sb : beside)
@@ -430,7 +474,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     {
       // (a remembered bin has no pixels now: the brick reaches its end)
       const bool from_memory = remembered[b] == Occ::OCCUPIED;
-      start = std::max(start, from_memory ? b_hi : std::min(b_hi, bn.high_s));
+      start = std::max(start, from_memory ? b_hi : std::min(b_hi, bn.rowEnd()));
       pending = true;
       anchored = false;
       end_remembered = from_memory;

@@ -47,6 +47,9 @@ struct PlaceParams
   double mapped_search_angle = 0.1;  ///< [rad] ... around the mapped direction given by the request
   int min_bin_px = 2;         ///< [px] central pixels a bin needs to be observed (free or occupied)
   int min_brick_bins = 3;     ///< occupied bins in a row that make a brick (shorter runs: noise)
+  /// [m] a wall pixel is a surface of its level only within this of the level's plane (between
+  /// two levels it sees a face: the row's end face would be projected beyond the row's end)
+  double level_tolerance = 0.05;
   double mask_range = 0.8;    ///< [m] automatic mask: depth nearer than this right after a grasp
   int mask_frames = 5;        ///< frames accumulated into the mask
   double mask_tolerance = 0.1;  ///< [m] a masked pixel is dropped while its depth is within this beyond
