@@ -259,20 +259,21 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # from complete spots down to this height, under the 1.246 m release
                              # height: the GPS frame wanders ~0.1 m within 3 s (control.yaml gps) and
                              # the UAV spends 1.5-3.5 s settling below spot_min_height.  1-UAV ROS trial
-                             # seed 31 (session 9, scripts/analysis/trial_spot_lateral.py): complete spots'
+                             # seed 31 (session 9, scripts/analysis/trial_spot_error.py): complete spots'
                              # lateral error against the truth carrying RED, body 1.15-1.25 m above the
                              # layer: median +0.001 m, p10/p90 -0.043/+0.041 (n 66; 1.35-1.45 m: -0.002,
                              # -0.028/+0.028);
                              # the bricks were let go 0.06-0.09 m across while the last spots used lay
                              # within 0.03 m; gtest PlacePipeline.SpotsDuringTheDescentDownToTheMinimumHeight
                              # (1.2 m: across median < 0.05)
-  spot_lateral_max_length: 0.3  # [m] ... only while carrying a brick this long or shorter: a longer one hides
-                             # more of the wall.  Full ROS trial seed 33 (session 9, trial_spot_lateral.py), complete spots'
-                             # lateral error against the truth by the carried length, body 1.15-1.35 m
-                             # above the layer: RED (0.3) median +0.009 / -0.009 m (n 68 / 236), GREEN
-                             # (0.6) -0.073 / -0.068 (84 % / 70 % beyond 0.06 m; at 1.35-1.45 m -0.006),
-                             # BLUE (1.2) -0.015 / -0.025 (26 % / 16 % beyond 0.06 m): 8 bounces, all
-                             # to that side, 4 of them with the last spot 0.07-0.10 m off
+  spot_lateral_max_length: 1.2  # [m] ... only while carrying a brick this long or shorter (1.2: every colour).
+                             # Session 9 had 0.3 (RED only): full ROS trial seed 33, complete spots' lateral
+                             # error against the truth by the carried length, body 1.15-1.35 m above the
+                             # layer: RED median +0.009 / -0.009 m, GREEN -0.073 / -0.068 (84 % / 70 % beyond
+                             # 0.06 m), BLUE -0.015 / -0.025.  The place detector's one-sided erosion and the
+                             # carried brick's shadow on the far edge caused it (docs/detectors.md "The
+                             # channel's mid-line", session 10; gtest PlacePipeline.SpotsUnbiasedWhateverThe
+                             # CarriedBrick: GREEN at 1.15 m -0.052 -> -0.003 m)
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 5            # [-] complete place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of

@@ -329,7 +329,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       if (bins[e].wall())
       {
         last = e;
-        ++full;
+        full += bins[e].crossing == 0;  // (a crossing wall's bins do not make the run a channel)
       }
       else if (bins[e].free > 0)
         break;
@@ -342,8 +342,13 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     }
     b = e;
   }
-  if (best_first < 0)
-    return res;
+  // A strip laid across another wall (the W neighbour, 90 deg to the request's direction) holds
+  // its cross-section with the wall beside the strip in every bin, and the neighbour's end at the
+  // joint is a square of the wall's width: no channel is shorter than twice its width in view.
+  // (No run: no channel either.  The nodelet published such a result at left_end = 0, the world
+  // origin: the mission counted them "too far from the plan", full ROS trial seed 32.)
+  if (best_first < 0 || best_full * p.bin < 2.0 * p.wall_width - 1e-9)
+    return PlaceResult();
   // The start end: where the outer thirds seen in the run's first bin begin (a neighbour at the
   // W joint covers one of them before the channel starts, the larger start is the channel's),
   // grown back by what the erosion removed.

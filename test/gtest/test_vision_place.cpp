@@ -123,6 +123,33 @@ TEST(PlacePipeline, ChannelKeptApartFromItsNeighbourAtTheWJoint)
   }
 }
 
+// Over the neighbour alone, 0.5-2 m before the channel's start at the W joint (full ROS trial seed
+// 32, session 9: uav3, 1.9 m across its channel through GPS drift, hovered over the neighbour): the
+// request's channel direction crosses the neighbour at 90 deg.  A strip of that direction laid
+// across the neighbour holds its cross-section (the wall beside the strip all along it, in every
+// bin) and is no channel: no wall is reported.  The old detector reported one there, and the
+// mission's axis estimate (AxisWatch) followed it farther onto the neighbour.
+TEST(PlacePipeline, NoChannelAcrossTheNeighbour)
+{
+  const double h = M_PI / 4, h_prev = -M_PI / 4;
+  const Eigen::Vector2d joint(0.0, 0.0), d = dirOf(h);
+  const rd::Scene s = rd::buildScene({ block("prev", joint - 4.0 * dirOf(h_prev), h_prev), block("this", joint, h) }, "",
+                                     rd::SceneConfig());
+  for (double back : { 0.5, 1.0, 1.5, 2.0 })
+  {
+    const PlaceRun r = place(s, joint - back * dirOf(h_prev), std::vector<double>(3, h), true, h);
+    for (const vn::PlaceResult& p : r.results)
+    {
+      if (!p.wall)
+        continue;
+      // only the channel itself (from 1 m at the image's edge, its cross-section cut by the
+      // border: the strip slides toward the image's middle, by 0.24 m at 1 m, still on its way)
+      EXPECT_LT(std::abs(Eigen::Vector2d(-d.y(), d.x()).dot(p.left_end.head<2>() - joint)), 0.3)
+          << back << " m before the joint: a strip across the neighbour, heading " << p.heading << " left end " << p.left_end.transpose() << " visible " << p.left_end_visible;
+    }
+  }
+}
+
 // The mission flies along the channel, so the depth camera's x axis lies across it: the old rule
 // (axis toward the image's right) flipped with every small yaw change.  With the mapped direction
 // the heading runs along it; without, it keeps the first frame's orientation.

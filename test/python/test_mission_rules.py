@@ -364,6 +364,13 @@ def test_a_waiter_that_gives_way_by_the_tie_does_not_hold_the_uav_it_gives_way_t
                  state='S10_GRASPING/AREA_LOCK')
     mine = (22.5, 30.0, 0.0)
     assert deferring(1, 'S10_GRASPING/AREA_LOCK', mine, {'uav3': wait3}, TEAM) == {'uav3'}
+    # ... by every level-leg rule (full trial seed 33, session 10: level_leg did not pass the
+    # ignored peers on; uav1 and uav2 held for each other's anticipated claims for 180 s)
+    back, aside = (22.5, 30.0, 4.0), (22.5, 33.5)
+    assert path_blockers(aside, back, 4.0, {'uav3': wait3}, TEAM) == ['uav3']
+    assert level_leg(aside, back, 4.0, {'uav3': wait3}, TEAM)[0] == ['uav3']
+    assert path_blockers(aside, back, 4.0, {'uav3': wait3}, TEAM, ignore={'uav3'}) == []
+    assert level_leg(aside, back, 4.0, {'uav3': wait3}, TEAM, ignore={'uav3'}) == ([], back[:2])
     assert deferring(1, 'S10_GRASPING/FLY_TO_GRASP', mine, {'uav3': wait3}, TEAM) == set()
     assert deferring(1, 'S10_GRASPING/AREA_LOCK', (26.0, 30.0, 0.0), {'uav3': wait3}, TEAM) == set()
     wait1 = Peer('uav1', True, (20.0, 30.0, 3.0), target=(20.0, 30.0, 0.0),

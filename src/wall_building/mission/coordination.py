@@ -285,7 +285,7 @@ def level_leg(here, goal, z, peers, team, reach=None, ignore=()):
     (the first leg of a detour: R + H/2)."""
     reach = team.radius + team.hold if reach is None else reach
     out, t_stop, inside = [], 1.0, []
-    for name, centres in _level_claims(peers, z, team):
+    for name, centres in _level_claims(peers, z, team, ignore):
         hit = False
         for ct in centres:
             d = dist2(ct, here)

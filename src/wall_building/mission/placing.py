@@ -28,117 +28,17 @@ let go at the wait position beside the wall and the UAV goes for a fresh one ('f
 import functools
 import math
 
-from .base import HARD, PREEMPTED, MissionState, add_state, dist2, wrap
-from .coordination import clear_point
+from .base import HARD, PREEMPTED, add_state, dist2, wrap
 from .common_states import AreaLock
-from ..arena import constants as K
+from .place_check import CheckPlace, Discard
+from .placing_base import _PlaceState, other_channels, wait_position  # noqa: F401
 from .grasping import BRICK_TYPE
-from .port import DET_OFF, DET_PLACE, GPS, OPTFLOW, PlaceSpot
+from .port import DET_PLACE, OPTFLOW
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
                           realign_reason,
                           AxisWatch, SpeedWatch, brick_shift, check_viewpoint, filter_spot,
                           nearer_peer, robust_spot, view_point)
 from .smach_compat import smach
-
-
-class _PlaceState(MissionState):
-    def holding(self):
-        g = self.ctx.port.gripper()
-        return g is not None and any(g.hall)
-
-    def stopped(self):
-        """PREEMPTED / HARD (interrupted), 'dropped' when the brick is lost, else None."""
-        return self.interrupted() or (None if self.holding() else self.dropped())
-
-    def dropped(self):
-        """Count and report a brick lost before its release; returns 'dropped'."""
-        ctx = self.ctx
-        ctx.status.count('dropped')
-        ctx.warn('S12: %s dropped before its release' % ctx.item.id)
-        ctx.port.set_magnet(False)
-        ctx.plan_state.report_place(ctx.item.id, False)
-        return 'dropped'
-
-    def spot(self, aim=True):
-        """The latest place detection if it can belong to this brick's channel, else None.
-        aim: a complete spot is moved to where the brick is aimed (``aim_gap`` after the left
-        neighbour instead of the detector's ``spot_gap``, and past abandoned slots); False: as
-        detected (the release check).
-
-        The detector measures the free wall from the image's left (``PlaceSpot.heading`` points
-        to the image's right); the spot is used only when that direction runs along the mapped
-        channel from its start end (cos > 0.5: the detector's "left" is the channel's start;
-        its sign is ill-defined when the channel lies across the camera's x axis) and when it
-        lies within ``spot_gate`` of the planned place and ``spot_lateral_gate`` of the mapped
-        channel line (GPS drift since the scan is allowed for; another channel is not)."""
-        ctx = self.ctx
-        s = ctx.port.place_spot()
-        if s is None:
-            return None
-        it, pp = ctx.item, ctx.p.place
-        skip = self.skipped() + pp.aim_gap - pp.spot_gap if aim else 0.0
-        if skip != 0.0 and s.complete:
-            # aim_gap, and the row's leftmost free spot is the gap of abandoned slots before this
-            # brick's own
-            s = PlaceSpot((s.position[0] + skip * math.cos(it.place_heading),
-                           s.position[1] + skip * math.sin(it.place_heading), s.position[2]),
-                          s.heading, s.complete, s.stamp)
-        rejected = ctx.place.setdefault('rejected', {'heading': set(), 'distance': set()})
-        if math.cos(s.heading - it.place_heading) < 0.5:
-            rejected['heading'].add(s.stamp)
-            return None
-        a = along(it.place_heading, s.position, it.place)
-        lat = along(it.place_heading + 0.5 * math.pi, s.position, it.place)
-        if abs(lat) > pp.spot_lateral_gate or not -pp.spot_gate <= a <= it.length + pp.spot_gate:
-            rejected['distance'].add(s.stamp)
-            ctx.place['rejected_last'] = (a, lat)
-            return None
-        return s
-
-    def skipped(self):
-        """[m] the abandoned slots' length right before this brick in its row
-        (PlanState.skipped_before), 0 without a plan state."""
-        ps = getattr(self.ctx, 'plan_state', None)
-        return ps.skipped_before(self.ctx.item) if ps is not None else 0.0
-
-    def leave_optflow(self):
-        """Back to the GPS estimator if DESCEND flew its blind part on the optic flow."""
-        fw = self.ctx.place.get('frame')
-        if fw is not None and fw.active == OPTFLOW:
-            self.ctx.port.set_estimator(GPS)
-            fw.use(GPS)
-
-    def rejections(self):
-        r = self.ctx.place.get('rejected', {})
-        last = self.ctx.place.get('rejected_last')
-        return '%d place detections with the wrong heading, %d too far from the plan%s' % (
-            len(r.get('heading', ())), len(r.get('distance', ())),
-            ' (the last %+.2f m along, %+.2f m across from the planned place)' % last if last else '')
-
-    def fly(self, goal, heading, tol=None, watch=True):
-        """A transfer by the team rules (MissionState.transfer); None, 'dropped', 'failed' or
-        PREEMPTED / HARD."""
-        each = (lambda: None if self.holding() else self.dropped()) if watch else None
-        return self.transfer(goal, heading, tol, each)
-
-
-def other_channels(ctx):
-    """[(start, end)] (x, y) [m] of the mapped channels other than this UAV's (the places the
-    other UAVs work at)."""
-    m = ctx.port.arena_map()
-    own = ctx.item.channel if ctx.item is not None else None
-    out = []
-    for i, ch in enumerate(getattr(m, 'channels', None) or ()):
-        if i != own:
-            out.append((tuple(ch.point(-0.5 * ch.length)), tuple(ch.point(0.5 * ch.length))))
-    return out
-
-
-def wait_position(item, uav_xy, offset, avoid=(), clearance=0.0):
-    """(x, y) ``offset`` [m] beside the item's place, perpendicular to the channel, on the side of
-    ``uav_xy`` unless that side is closer than ``clearance`` to a segment of ``avoid`` (another
-    UAV's channel: coordination rule 7), then the other side, then farther out."""
-    return clear_point(item.place, item.place_heading, uav_xy, offset, avoid, (), clearance)
 
 
 class FlyToWait(_PlaceState):
@@ -458,127 +358,6 @@ class Release(_PlaceState):
         r = self.wait(lambda: port.now() - t0 >= ctx.p.place.release_wait, None, None)
         self.leave_optflow()                      # back to the GPS frame for the check
         return r or 'released'
-
-
-class CheckPlace(_PlaceState):
-    """Did the brick stay?  The detector's automatic mask uncovers the pixels of the brick let go
-    (docs/detectors.md "The automatic mask"), so it sees the placed brick.  The detector is asked
-    for the shortest (RED) brick's spot on the same layer (the same request otherwise: the mask is
-    kept); the UAV climbs quickly to ``check_height`` and moves back along the channel to
-    ``check_viewpoint`` (the front leg's shadow hides the wall under the body).  ``check_frames``
-    complete spots vote: the free wall must begin ahead of where the brick was let go (stayed: L/2
-    ahead; bounced: L/2 behind, where the brick should lie; ``stay_margin`` is the middle).  The
-    spot and the release position are both in the GPS frame, which moves ~0.06 m/s in the sim
-    (control.yaml gps), so the check is done at once (~2 s).  No complete spot (a long brick
-    beyond the view at the place height, the layer full in view) counts as stayed, logged as
-    unconfirmed.  Then up to ``place_height``."""
-
-    OUTCOMES = ['placed', 'bad_place']
-
-    def run(self):
-        ctx = self.ctx
-        port, pp, it = ctx.port, ctx.p.place, ctx.item
-        h = it.place_heading
-        rel = ctx.place['release_xy']                 # in the placing frame (FrameWatch)
-        fw = ctx.place['frame']
-        port.set_detector(DET_PLACE, channel=it.channel, layer=it.layer, carried=BRICK_TYPE['RED'],
-                          heading=h)
-        check_len = K.BRICK_TYPES['RED'].length
-        surface = it.place[2] - 0.1
-        z = min(check_height(surface, it.length, ctx.place['heading'], h, pp),
-                ctx.p.altitudes.place_height)
-        # up first (vertically), then back along the channel to the viewpoint; quickly: the GPS
-        # frame moves
-        port.set_constraints(ctx.p.grasp.transfer_constraints)
-        od = port.odometry()
-        up = (od.position[0], od.position[1], max(z, od.position[2]))
-        ctx.goto(up, ctx.place['heading'])
-        r = self.wait(lambda: port.odometry().position[2] >= up[2] - 0.03, ctx.flight_timeout(up),
-                      None)
-        if r:
-            return r
-        gap = self.skipped()
-        if gap <= 0.0:                                # (with a gap there is nothing to look at)
-            v = check_viewpoint(rel, it.length, h, pp)
-            goal = fw.to_gps((v[0], v[1], up[2]))
-            ctx.goto(goal, ctx.place['heading'])
-            r = self.wait(lambda: dist2(port.odometry().position, goal) < 0.05,
-                          ctx.flight_timeout(goal), None)
-            if r:
-                return r
-        t_last = port.now()
-        votes = []
-
-        def enough():
-            nonlocal t_last
-            s = self.spot(aim=False)
-            if s is not None and s.stamp > t_last:
-                t_last = s.stamp
-                if s.complete:
-                    votes.append(along(h, fw.to_placing(s.position[:2]), rel) - pp.spot_gap -
-                                 0.5 * check_len)
-            return len(votes) >= pp.check_frames
-        if gap > 0.0:
-            # the leftmost free spot is the abandoned slots' gap before this brick whether it
-            # stayed or not: no vote (taken as placed, unconfirmed)
-            ctx.info('S12: %.2f m of abandoned slots before %s: the release check cannot tell '
-                     'whether it stayed' % (gap, it.id))
-        else:
-            r = self.wait(enough, pp.check_timeout, 'timeout')
-            if r in (PREEMPTED, HARD):
-                return r
-        verdict = check_verdict(votes, pp.stay_margin, pp.check_dead_zone, pp.check_min_bounced)
-        stayed = verdict != 'bounced'
-        ctx.place['check'] = votes
-        od = port.odometry()
-        goal = (od.position[0], od.position[1], max(ctx.p.altitudes.place_height, od.position[2]))
-        ctx.goto(goal, ctx.place['heading'])
-        r = self.wait(lambda: ctx.arrived(goal), ctx.flight_timeout(goal), None)
-        if r:
-            return r
-        port.set_detector(DET_OFF)
-        ctx.target = None
-        free = ', '.join('%.2f' % v for v in votes)
-        if not stayed:
-            ctx.status.count('bounced')
-            ctx.warn('S12: %s did not stay on the wall (free wall begins %s m from where it was '
-                     'let go)' % (it.id, free))
-            ctx.plan_state.report_place(it.id, False)
-            return 'bad_place'
-        if not votes:
-            ctx.warn('S12: no complete place detection after the release (%s): %s taken as placed, '
-                     'unconfirmed' % (self.rejections(), it.id))
-        elif verdict == 'unconfirmed':
-            ctx.warn('S12: the free wall begins %s m from where %s was let go, within the GPS '
-                     'frame\'s motion of the middle: taken as placed, unconfirmed' % (free, it.id))
-        ctx.status.count('placed')
-        ctx.plan_state.report_place(it.id, True)
-        ctx.info('S12: placed %s (free wall begins %s m after where it was let go)' % (it.id, free))
-        return 'placed'
-
-
-class Discard(_PlaceState):
-    """A placing failure with the brick still held: let it go at the wait position beside the
-    wall (not over the channel), report the brick to be planned again."""
-
-    OUTCOMES = ['failed']
-
-    def run(self):
-        ctx = self.ctx
-        port = ctx.port
-        w = ctx.place.get('wait') if getattr(ctx, 'place', None) else None
-        if w is not None and self.holding():
-            od = port.odometry()
-            r = self.fly((w[0], w[1], ctx.transit_altitude()), od.heading, watch=False)
-            if r in (PREEMPTED, HARD):
-                return r
-        port.set_magnet(False)
-        port.set_detector(DET_OFF)
-        ctx.target = None
-        ctx.plan_state.report_place(ctx.item.id, False)
-        ctx.status.count('dropped')
-        ctx.warn('S12: placing %s failed: brick let go beside the wall' % ctx.item.id)
-        return 'failed'
 
 
 def placing_machine(ctx, prefix='S12_PLACING'):
