@@ -266,14 +266,18 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # the bricks were let go 0.06-0.09 m across while the last spots used lay
                              # within 0.03 m; gtest PlacePipeline.SpotsDuringTheDescentDownToTheMinimumHeight
                              # (1.2 m: across median < 0.05)
-  spot_lateral_max_length: 1.2  # [m] ... only while carrying a brick this long or shorter (1.2: every colour).
+  spot_lateral_max_length: 0.6  # [m] ... only while carrying a brick this long or shorter (RED, GREEN).
                              # Session 9 had 0.3 (RED only): full ROS trial seed 33, complete spots' lateral
                              # error against the truth by the carried length, body 1.15-1.35 m above the
                              # layer: RED median +0.009 / -0.009 m, GREEN -0.073 / -0.068 (84 % / 70 % beyond
                              # 0.06 m), BLUE -0.015 / -0.025.  The place detector's one-sided erosion and the
-                             # carried brick's shadow on the far edge caused it (docs/detectors.md "The
-                             # channel's mid-line", session 10; gtest PlacePipeline.SpotsUnbiasedWhateverThe
-                             # CarriedBrick: GREEN at 1.15 m -0.052 -> -0.003 m)
+                             # carried brick's shadow on the far edge caused most of it (docs/detectors.md
+                             # "The channel's mid-line", session 10; gtest PlacePipeline.SpotsUnbiasedWhatever
+                             # TheCarriedBrick: GREEN at 1.15 m -0.052 -> -0.003 m).  Session 10, the same
+                             # trial with that detector and 1.2 (scripts/analysis/trial_spot_error.py): RED
+                             # 1.15-1.25 / 1.25-1.35 m -0.001 / -0.007 (0 % beyond 0.06), GREEN -0.060 (n 13)
+                             # / +0.006 (n 22), BLUE -0.060 / -0.028 (50 % / 11 % beyond 0.06): 2 of 4 BLUE
+                             # released bounced, -0.073 / -0.083 m across, 0 of 9 GREEN
   check_timeout: 3.0         # [s] complete place detections at the check height; chosen
   check_frames: 5            # [-] complete place detections voting on "the brick stayed"; chosen
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
@@ -348,3 +352,9 @@ team:                        # sharing the arena (mission/coordination.py, docs/
                              # retried, a held brick let go beside the wall): longer than
                              # lock_timeout, since the peers it waits for finish their attempt and
                              # leave (no cycle, coordination.py); only a stuck peer gets here; chosen
+  yield_after: 5.0           # [s] a transfer's vertical leg held this long by a working peer whose claimed
+                             # column it stands in backs away R + H from it at its altitude, then goes on
+                             # (rule 4c): that peer's own descent may wait for this UAV.  Full trial seed 33
+                             # (session 10): uav2, climbing to its layer 2.1 m from uav3's place, and uav3,
+                             # descending onto it, held for each other 180 s; chosen: a few decision-relay
+                             # periods over the lock_confirm (1 s) a peer needs to see the state

@@ -396,3 +396,24 @@ def test_busy_near_names_working_or_off_layer_peers_within_r_of_a_point():
     assert busy_near((22.0, 30.0), climb, TEAM) == ['uav3']
     down = {'uav3': Peer('uav3', True, (24.0, 30.0, 0.1), landed=True)}
     assert busy_near((22.0, 30.0), down, TEAM) == []
+
+
+def test_a_vertical_leg_yields_only_to_a_working_peer_whose_column_holds_it():
+    from wall_building.mission.coordination import yield_point
+    here = (10.0, 13.1, 3.5)
+    work = {'uav3': Peer('uav3', True, (10.4, 11.0, 5.0), target=(10.4, 11.0, 1.9),
+                         state='S12_PLACING/ABOVE_CHANNEL')}
+    back = yield_point(here, 3.5, ['uav3'], work, TEAM)
+    assert back is not None
+    assert math.hypot(back[0] - 10.4, back[1] - 11.0) == pytest.approx(TEAM.radius + TEAM.hold)
+    assert back[1] > here[1]                                   # straight away from it
+    # a peer only transferring on its layer: no yield (it does not wait for this UAV's column)
+    fly = {'uav3': Peer('uav3', True, (10.4, 11.0, 5.0), target=(30.0, 11.0, 0.0),
+                        state='S10_GRASPING/FLY_TO_GRASP')}
+    assert yield_point(here, 3.5, ['uav3'], fly, TEAM) is None
+    # outside R of the working column: nothing to yield
+    assert yield_point((10.0, 15.0, 3.5), 3.5, ['uav3'], work, TEAM) is None
+    # the way back would lead toward another claim: stay
+    other = dict(work, uav1=Peer('uav1', True, (10.0, 16.5, 3.5), target=None,
+                                 state='S10_GRASPING/FLY_TO_GRASP'))
+    assert yield_point(here, 3.5, ['uav3'], other, TEAM) is None

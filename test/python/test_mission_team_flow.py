@@ -109,6 +109,35 @@ def test_a_level_leg_keeps_out_of_the_area_a_peer_waits_to_work_in(arena):
                       port.odometry().position[1] - goal[1]) < 0.5
 
 
+def test_a_climb_held_by_a_working_peer_whose_column_it_stands_in_backs_away(arena):
+    # Full trial seed 33 (session 10): uav2 had placed on channel 1 and climbed from 3.5 m to its
+    # 4 m layer 2.1 m from uav3, which hovered at 5 m above its place on channel 2 (ABOVE_CHANNEL,
+    # working: it claims [0, W] there) to descend.  uav2's climb waited for uav3's claim and
+    # uav3's descent for uav2: 180 s each.  Rule 4c: the climb held yield_after by a working peer
+    # whose column it stands in backs away R + H from it at its altitude, then goes on.
+    port, ctx = flying(arena, 'uav2', seed=5)
+    z = ctx.transit_altitude()
+    od = port.odometry()
+    Fly(ctx, (od.position[0], od.position[1], z - 0.5)).execute(None)
+    here = port.odometry().position
+    p3 = (here[0] + 0.4, here[1] - 2.1)
+    goal = (here[0] - 10.0, here[1] + 6.0, z)
+    t0 = port.now()
+    rules = ctx.p.team
+
+    def peer(p):
+        tr = p.uav.truth.position
+        near = math.hypot(tr[0] - p3[0], tr[1] - p3[1]) < rules.lock_radius + 0.3
+        z3 = 5.0 if near or p.now() - t0 < 2.0 else 3.2      # its descent waits for uav2
+        p.peers = {'uav3': Peer('uav3', True, (p3[0], p3[1], z3), target=(p3[0], p3[1], 1.9),
+                                state='S12_PLACING/ABOVE_CHANNEL')}
+        return False
+    port.stop = peer
+    assert Fly(ctx, goal).execute(None) == 'arrived'
+    assert port.now() - t0 < 60.0
+    assert any('yielding to uav3' in t for _, _, t in port.log)
+
+
 def run_lock(arena, peer_state, path, peer_for=20.0, time_limit=200.0):
     """uav2 in the AREA_LOCK state ``path`` above its target; uav1 (lower index) with a target 1 m
     away in ``peer_state`` for the first ``peer_for`` s [sim], then gone: (outcome, the time uav2

@@ -218,11 +218,20 @@ class MissionState(smach.State):
         legs = transfer_legs(od.position, goal, ctx.p.team.layer_margin,
                              ctx.p.altitudes.arrive_tolerance, ctx.transit_altitude())
         held = [0.0]
-        for k, leg in enumerate(legs):
-            r = self._leg(leg, heading, tol if k == len(legs) - 1 else None, each, held)
-            if r:
-                return r
-        return None
+        for attempt in range(4):
+            for k, leg in enumerate(legs):
+                r = self._leg(leg, heading, tol if k == len(legs) - 1 else None, each, held,
+                              may_yield=attempt < 3)
+                if r == 'yielded':
+                    break                      # (backed away from a working peer: new legs)
+                if r:
+                    return r
+            else:
+                return None
+            od = ctx.port.odometry()
+            legs = transfer_legs(od.position, goal, ctx.p.team.layer_margin,
+                                 ctx.p.altitudes.arrive_tolerance, ctx.transit_altitude())
+        return 'failed'                        # (not reached: the last attempt does not yield)
 
     def climb_out(self, goal, heading):
         """The vertical climb out of a grasp to ``goal`` (team rule 4b): hover while a peer is
@@ -263,20 +272,23 @@ class MissionState(smach.State):
             t_last = now
             ctx.tick()
 
-    def _leg(self, leg, heading, tol, each, held, detours=True, reach=None):
+    def _leg(self, leg, heading, tol, each, held, detours=True, reach=None, may_yield=False):
         """One leg of :meth:`transfer`: a vertical one waits (hovers) while a claim is in its
         column (rule 4); a level one flies on while blocked to the last point R + H outside the
         blocking claims and holds there, or backs away from a claim it stands in (rule 5,
         coordination.level_leg), unless it can fly round them (coordination.detour: a via
-        point, at most 3 per leg).  Blocked time counts toward team.hold_timeout."""
-        from .coordination import column_blockers, deferring, detour, level_leg
+        point, at most 3 per leg).  A vertical one held longer than team.yield_after by a working
+        peer whose column it stands in backs away from it (rule 4c, coordination.yield_point;
+        ``may_yield``) and returns 'yielded': the transfer plans its legs again from there.
+        Blocked time counts toward team.hold_timeout."""
+        from .coordination import column_blockers, deferring, detour, level_leg, yield_point
         ctx, port = self.ctx, self.ctx.port
         rules = ctx.team_rules()
         od = port.odometry()
         vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
         z0 = od.position[2]
         cmd, shown, t_last = None, None, port.now()     # cmd: the point commanded now
-        n_detours = 0
+        n_detours, t_held = 0, None
         t_end = port.now() + ctx.flight_timeout(leg)
         while True:
             r = self.interrupted() or (each() if each is not None else None)
@@ -289,6 +301,16 @@ class MissionState(smach.State):
                 who = column_blockers(leg, min(z0, od.position[2], leg[2]),
                                       max(z0, od.position[2], leg[2]), peers, rules)
                 point = None
+                t_held = (t_held if t_held is not None else now) if who else None
+                back = yield_point(od.position, od.position[2], who, peers, rules) \
+                    if who and may_yield and now - t_held > ctx.p.team.yield_after else None
+                if back is not None:           # rule 4c: out of the working peer's column
+                    ctx.info('yielding to %s: backing away to (%.1f, %.1f) at %.1f m' % (
+                        ', '.join(who), back[0], back[1], od.position[2]))
+                    held[0] += now - t_last
+                    r = self._leg((back[0], back[1], od.position[2]), heading, None, each, held,
+                                  False)
+                    return r or 'yielded'
             else:
                 ignore = deferring(ctx.index, self.path, ctx.target, peers, rules)
                 who, xy = level_leg(od.position, leg, leg[2], peers, rules, reach, ignore)

@@ -41,6 +41,12 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
    (4b) The climb out of a grasp (S10 ASCEND, RECOVER) waits while a peer is physically above it
    in that column (:func:`above_blockers`), at most ``hold_timeout``.
+   (4c) A transfer's vertical move held ``yield_after`` by a *working* peer whose claim centre is
+   within R of it (it stands in that peer's column, and the peer's own descent waits for it by
+   rule 4) backs away R + H straight from that centre at its altitude (:func:`yield_point`, only
+   when the way leads away from every claim), then plans its legs again (seed 33, session 10:
+   uav2 climbing to its layer 2.1 m from uav3's place and uav3 descending onto it held for
+   each other 180 s).
 5. **Level legs** (:func:`level_leg`): a level leg at z_i is blocked while the rest of the leg
    comes within R + H of a claim whose band is within c of z_i, unless the leg leads away from it
    (never nearer than the UAV already is).  Blocked, the UAV flies on along the leg to its last
@@ -94,8 +100,9 @@ which never wait for a UAV outside their column; a level UAV inside a vertical m
 (which waits for it by rule 4) backs away out of it instead of waiting for it (seed 31: uav3's
 climb from the wall and uav2's level leg past it waited for each other 180 s).  Two UAVs that
 start in the same relay period stop each other where they are (both hover: safe) and the one in
-a level leg can always back away.  Left to the timeouts: two vertical movers within R of each
-other (each waits for the other's claim) and a backing away that would run toward another claim
+a level leg can always back away; a vertical mover in a working peer's column backs away from it
+(4c).  Left to the timeouts: two vertical movers within R of each other, neither working
+(each waits for the other's claim), and a backing away that would run toward another claim
 (the UAV hovers).  Anticipated claims (3b) hold level legs only, and those stay R + H outside
 the waiter's target, where the waiter's lock (rule 6 a, c: within R) does not wait for them; a
 waiter that gives way to this UAV (6 b) is not anticipated by it.  Dead peers (no heartbeat) and
@@ -350,6 +357,34 @@ def _away(here, back, z, peers, team, ignore=()):
             if seg_dist(ct, here, back) < dist2(ct, here) - 0.05:
                 return False
     return True
+
+
+def yield_point(here, z, blockers, peers, team):
+    """(x, y) [m] a UAV whose vertical leg at ``here`` (altitude z) is held by ``blockers`` backs
+    away to (rule 4c): R + H straight away from the nearest claim centre within R of it of a
+    blocker that works (its claimed column holds this UAV, and its own move may wait for this
+    one: full trial seed 33, uav2 climbing to its layer 2.1 m from uav3's place held for uav3
+    descending onto it, and uav3 for uav2, 180 s); None when no working blocker's claim holds it,
+    or the way back leads toward another claim."""
+    best = None
+    for name in blockers:
+        peer = peers.get(name)
+        if peer is None or not working(peer.state):
+            continue
+        cl = claim(peer, team)
+        for ct in (cl[0] if cl else ()):
+            d = dist2(ct, here)
+            if d < team.radius and (best is None or d < best[0]):
+                best = (d, ct)
+    if best is None:
+        return None
+    d, ct = best
+    reach = team.radius + team.hold
+    if d < 1e-3:
+        return None
+    k = (reach - d) / d
+    back = (here[0] + k * (here[0] - ct[0]), here[1] + k * (here[1] - ct[1]))
+    return back if _away(here, back, z, peers, team) else None
 
 
 def path_blockers(here, goal, z, peers, team, reach=None, ignore=()):

@@ -56,7 +56,7 @@ SCHEMA = {
               'search_step': POS, 'search_steps': COUNT0},
     'team': {'lock_radius': POS, 'lock_timeout': POS, 'place_lock_timeout': POS, 'layer_margin': NONNEG,
              'vertical_clearance': POS, 'hold_margin': NONNEG, 'hold_timeout': POS,
-             'lock_confirm': NONNEG},
+             'lock_confirm': NONNEG, 'yield_after': POS},
 }
 
 
@@ -134,6 +134,9 @@ def validate(d, source='mission parameters'):
         raise ValueError('%s: place.spot_lateral_min_height %.2f > place.spot_min_height %.2f'
                          % (source, pl.spot_lateral_min_height, pl.spot_min_height))
     t = out['team']
+    if t.yield_after >= t.hold_timeout:
+        raise ValueError('%s: team.yield_after %.1f s must be < team.hold_timeout %.1f s'
+                         % (source, t.yield_after, t.hold_timeout))
     if t.layer_margin >= 0.5 * t.vertical_clearance:
         raise ValueError('%s: team.layer_margin %.2f must be < half team.vertical_clearance %.2f '
                          '(a UAV on its layer must not claim the next one)'
