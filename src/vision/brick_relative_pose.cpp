@@ -42,6 +42,11 @@ int BrickRelativePose::track(const std::vector<Detection>& dets, uint8_t type, c
     // taken one).  They keep a track going (the colour fails close to the brick), never start one.
     if (!have_ && dets[i].source == SOURCE_DEPTH)
       continue;
+    // ... and only near where the colour camera last saw it: step by step (each within the gate
+    // of the last) they would walk the track along the stack (full trial seed 33, session 10:
+    // "alignment broken: 0.3-1.4 m off the brick", 12 times, 6 grasps abandoned).
+    if (dets[i].source == SOURCE_DEPTH && (dets[i].position.head<2>() - anchor_).norm() >= gate)
+      continue;
     const double d = (dets[i].position.head<2>() - ref).norm();
     if (d < bd)
     {
@@ -55,6 +60,8 @@ int BrickRelativePose::track(const std::vector<Detection>& dets, uint8_t type, c
       have_heading_ = false;
     have_ = true;
     brick_ = dets[best].position;
+    if (dets[best].source != SOURCE_DEPTH)
+      anchor_ = brick_.head<2>();
   }
   return best;
 }

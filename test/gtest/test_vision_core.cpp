@@ -202,6 +202,21 @@ TEST(RelativePose, ATrackStartsOnlyOnABrickTheColourCameraSaw)
   near.position = Eigen::Vector3d(2.1, 0.05, 0.1);
   EXPECT_EQ(t.track({ fake, near }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), 1);
   EXPECT_NEAR(t.brick().x(), 2.1, 1e-12);
+  // ... but only near where the colour camera last saw it: depth-only "bricks" 0.4 m apart, each
+  // within the gate of the last, do not walk the track along a packed stack (session 10)
+  for (double x : { 2.45, 2.8, 3.2 })
+  {
+    Detection step = fake;
+    step.position = Eigen::Vector3d(x, 0.0, 0.1);
+    t.track({ step }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5);
+  }
+  EXPECT_LT(std::abs(t.brick().x() - 2.0), 0.5);
+  // a colour detection moves the anchor with it (GPS drift, a brick seen better)
+  Detection seen = blue;
+  seen.position = Eigen::Vector3d(2.3, 0.0, 0.1);
+  EXPECT_EQ(t.track({ seen }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), 0);
+  near.position = Eigen::Vector3d(2.7, 0.0, 0.1);
+  EXPECT_EQ(t.track({ near }, TYPE_BLUE, Eigen::Vector2d::Zero(), 0.5), 0);
   Detection fused = fake;
   fused.source = SOURCE_FUSED;
   t.reset();

@@ -32,8 +32,8 @@ public:
 
   /// The detection of `dets` (of `type`, or any type if TYPE_UNKNOWN) nearest the last tracked
   /// brick (or, before the first, nearest `uav_xy`, and seen by the colour camera: a depth-only
-  /// detection, colour unknown, never starts a track); -1 when none is within `gate` [m] of the
-  /// last one.
+  /// detection, colour unknown, never starts a track, and continues one only within `gate` of
+  /// where the colour camera last saw it); -1 when none is within `gate` [m] of the last one.
   int track(const std::vector<Detection>& dets, uint8_t type, const Eigen::Vector2d& uav_xy, double gate);
 
   void reset()
@@ -53,6 +53,7 @@ private:
   bool have_ = false, have_heading_ = false;
   double eta_ = 0;
   Eigen::Vector3d brick_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d anchor_ = Eigen::Vector2d::Zero();  ///< where the colour camera last saw it
 };
 
 }  // namespace vision
