@@ -259,10 +259,13 @@ void DepthNoise::apply(const cv::Mat& inv_depth, cv::Mat& out_mm)
         for (const int end = std::min(w, (j + 1) * s); u < end; ++u)
           nrow[u] = ((1 - ct[u]) * a + ct[u] * b) * cn[u];
       }
+      // (the range limits hold for the measured depth: a pixel just inside the minimum range,
+      // e.g. a landing leg, must not be reported below it: rostest sim_cameras, session 10)
       for (int u = 0; u < w; ++u)
       {
         const float z = zr[u];
-        zr[u] = std::max(z + z * z * k * nrow[u], 0.0f);
+        const float zn = z + z * z * k * nrow[u];
+        zr[u] = (z > 0.0f) & (zn >= zmin) & (zn <= zmax) ? zn : 0.0f;
       }
       // Dropout blobs (1 % of them): only the dropped ones are visited.
       const uint8_t* __restrict drop = &drop_[size_t(v / bp) * bw_];

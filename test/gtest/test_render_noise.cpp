@@ -164,6 +164,18 @@ TEST(DepthNoise, DropoutsAndRangeLimits)
   EXPECT_EQ(cv::countNonZero(mm), 848 * 480);
   ideal.apply(cv::Mat(480, 848, CV_32FC1, cv::Scalar(0)), mm);  // nothing in view (sky)
   EXPECT_EQ(cv::countNonZero(mm), 0);
+  // With the stereo noise a surface just inside the minimum range (a landing leg) is never
+  // reported below it: the limits hold for the measured depth (rostest sim_cameras failed once
+  // on a value under 170 mm, session 10)
+  DepthNoiseParams q = clean();
+  q.noise = true;
+  q.subpixel = 0.5;
+  DepthNoise near(848, 480, 424.0, q, 3);
+  near.apply(flat(0.1705), mm);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(mm, &lo, &hi, nullptr, nullptr, mm > 0);
+  EXPECT_GT(cv::countNonZero(mm), 0);
+  EXPECT_GE(lo, 170.0);
 }
 
 TEST(DepthNoise, SeededAndRepeatable)
