@@ -37,7 +37,7 @@ install(FILES vision_nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 # gtests test_vision_* (built with the package so scripts/run_tests.sh finds them in devel/lib).
 if(CATKIN_ENABLE_TESTING)
-  foreach(T core rendered place layer ground)
+  foreach(T core rendered place place_spots layer ground)
     catkin_add_executable_with_gtest(test_vision_${T} test/gtest/test_vision_${T}.cpp)
     target_include_directories(test_vision_${T} PRIVATE test/gtest)
     target_link_libraries(test_vision_${T} ${PROJECT_NAME}_vision ${PROJECT_NAME}_render ${OpenCV_LIBS} gtest_main)

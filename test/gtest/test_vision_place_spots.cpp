@@ -1,0 +1,174 @@
+// Place detection (paper Sec. 7.1) with a brick carried under the body during the descent, on
+// depth images rendered by the camera simulation: the spots' errors along and across the channel
+// by height and carried brick, the long brick's spot beyond the view (docs/detectors.md).
+#include <gtest/gtest.h>
+
+#include "place_test_util.h"
+
+using namespace wall_building;
+using namespace wall_building::render::test;
+using namespace wall_building::vision::test::place_util;
+using wall_building::vision::test::depthK;
+
+// The descent over the spot (the carried RED brick under the body, the camera 0.23 m forward and
+// right of it, tilted 10 deg toward the body, stereo noise): from the alignment height (body 1.5 m
+// above the layer surface, mission.yaml place.align_above_layer) down to 1.2 m the complete spots
+// of the slot after two placed bricks have a median error <= 0.05 m along and across.  Lower, the
+// carried brick hides the wall's cross-section from the camera and the spots go wrong (measured:
+// body at 1.1 m, incomplete spots on the first brick; at 0.9 m, "complete" spots 0.2-0.6 m off):
+// the mission uses spots only above place.spot_min_height (1.2 m).  Higher, the stereo noise
+// grows: at 1.8 m (the old 3.5 m place height) the median was 0.10 m along, one frame 0.6 m.
+TEST(PlacePipeline, SpotsDuringTheDescentDownToTheMinimumHeight)
+{
+  const double h = 0.0, surface = 1.7;
+  const Eigen::Vector2d start(0.0, 0.0), body_xy(0.9, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55) };
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  for (double above : { 1.5, 1.35, 1.2 })
+  {
+    const double zb = surface + above;
+    rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    pipe.setMode(placeRequest(true, h));
+    cv::Mat mm(480, 848, CV_16UC1);
+    std::vector<double> along, across;
+    for (int i = 0; i < 12; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { body_xy.x(), body_xy.y(), zb - 0.426 }, h));
+      Eigen::Isometry3d T = downCamera(Eigen::Vector3d(body_xy.x() + cam.x(), body_xy.y() + cam.y(), zb - 0.08), h);
+      T.linear() = T.linear() * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5 || !p.complete)
+        continue;
+      along.push_back(std::abs(p.position.x() - 0.9));
+      across.push_back(std::abs(p.position.y()));
+      EXPECT_LT(along.back(), 0.12) << "body " << above << " m above the layer, frame " << i;
+      EXPECT_LT(across.back(), 0.08) << "body " << above << " m above the layer, frame " << i;
+    }
+    ASSERT_GE(along.size(), 4u) << "body " << above << " m above the layer";
+    std::sort(along.begin(), along.end());
+    std::sort(across.begin(), across.end());
+    EXPECT_LT(along[along.size() / 2], 0.05) << "body " << above << " m above the layer";
+    EXPECT_LT(across[across.size() / 2], 0.05) << "body " << above << " m above the layer";
+  }
+}
+
+// A GREEN brick carried (0.6 m): two RED bricks end 0.821 m along the channel, the body 0.42-0.5 m
+// before that end at the alignment height (1.5 m above the layer, the camera 0.23 m ahead, its
+// 58 deg axis along the channel): the view ends ~0.81 m ahead of the body, before the spot's far
+// end.  The free wall runs to the image border, so the channel continues free beyond it: the spot
+// is complete (the row's end is seen) and open-ended at the slot after the second brick.  Without
+// place.open_end no spot fits the view (full trial seed 31: every row stopped at its first GREEN).
+TEST(PlacePipeline, LongBrickSpotOpenEndedBeyondTheView)
+{
+  const double h = 0.0, zb = 1.7 + 1.5, slot = 0.821 + 0.05 + 0.3;
+  const Eigen::Vector2d start(0.0, 0.0), cam(0.23, -0.23);
+  const std::vector<rd::Body> wall = twoBrickWall(start, h);
+  rd::DepthNoiseParams np;
+  np.noise = false;
+  for (double open_end : { 0.25, 0.0 })
+  {
+    int complete = 0, frames = 0;
+    for (double x : { 0.32, 0.4 })
+    {
+      rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+      vn::PipelineParams pp = params(false);
+      pp.place.open_end = open_end;
+      vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), pp);
+      vn::ModeRequest m = placeRequest(true, h);
+      m.carried = vn::TYPE_GREEN;
+      pipe.setMode(m);
+      cv::Mat mm(480, 848, CV_16UC1);
+      for (int i = 0; i < 6; ++i)
+      {
+        std::vector<rd::Body> bodies = wall;
+        bodies.push_back(brick(rd::BodyType::BRICK_GREEN, { x, 0.0, zb - 0.426 }, h));
+        const Eigen::Isometry3d T = downCamera(Eigen::Vector3d(x + cam.x(), cam.y(), zb - 0.08), h + M_PI / 2);
+        sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+        const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+        if (i < 5)
+          continue;  // the automatic mask is built from the first frames
+        ++frames;
+        if (!p.spot || !p.complete)
+          continue;
+        ++complete;
+        EXPECT_TRUE(p.open_ended) << "body at " << x;
+        EXPECT_NEAR(p.position.x(), slot, 0.05) << "body at " << x << ", open_end " << open_end;
+      }
+    }
+    if (open_end > 0)
+      EXPECT_EQ(complete, frames);
+    else
+      EXPECT_EQ(complete, 0);
+  }
+}
+
+// The descent over the slot after two placed bricks carrying each colour, the camera 0.23 m ahead
+// and 0.23 m right of the body (tilted 10 deg toward it, stereo noise), the body's heading along
+// the channel as the mission flies it (placing.py ALIGN): the complete spots' median error across the channel stays within
+// 0.02 m at every height down to 1.15 m above the layer, along within 0.05 m from 1.35 m up (the
+// mission's spot_min_height).  The old detector eroded the top's far edge and not its near one
+// (the wall's side face, above the threshold, shielded it): the mid-line lay toward the camera by
+// half a reduced pixel, and by more where the carried brick's shadow cut the far edge (measured:
+// carrying GREEN -0.052 m at 1.15 m; full ROS trial seed 33: -0.07 m, 84 % of the spots beyond
+// 0.06 m).  Along, the farthest pixel on the layer, lifted by the noise or on the row's end face
+// projected onto the layer above, put the row's end up to 0.05 m beyond it (BLUE +0.097 m).
+TEST(PlacePipeline, SpotsUnbiasedWhateverTheCarriedBrick)
+{
+  const double h = 0.0, surface = 1.7;
+  const Eigen::Vector2d start(0.0, 0.0);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2), placed(start, h, 0.55) };
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  struct Carried
+  {
+    const char* name;
+    rd::BodyType body;
+    uint8_t type;
+    double length;
+  };
+  for (const Carried& c : { Carried{ "RED", rd::BodyType::BRICK_RED, vn::TYPE_RED, 0.3 },
+                            Carried{ "GREEN", rd::BodyType::BRICK_GREEN, vn::TYPE_GREEN, 0.6 },
+                            Carried{ "BLUE", rd::BodyType::BRICK_BLUE, vn::TYPE_BLUE, 1.2 } })
+    for (double yaw : { h })
+      for (double above : { 1.45, 1.35, 1.25, 1.15 })
+      {
+        if (c.length > 1 && above < 1.2)
+          continue;  // the BLUE brick hides the row's end below 1.25 m: no complete spot
+        const std::string what = std::string(c.name) + ", body heading " + std::to_string(yaw) + ", " +
+                                 std::to_string(above) + " m above the layer";
+        const double zb = surface + above, slot = 0.7 + 0.05 + 0.5 * c.length;
+        const Eigen::Vector2d cam = Eigen::Rotation2Dd(yaw) * Eigen::Vector2d(0.23, -0.23);
+        rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+        vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+        vn::ModeRequest m = placeRequest(true, h);
+        m.carried = c.type;
+        pipe.setMode(m);
+        cv::Mat mm(480, 848, CV_16UC1);
+        std::vector<double> along, across;
+        for (int i = 0; i < 16; ++i)
+        {
+          std::vector<rd::Body> bodies = wall;
+          bodies.push_back(brick(c.body, { slot, 0.0, zb - 0.426 }, h));
+          Eigen::Isometry3d T = downCamera(Eigen::Vector3d(slot + cam.x(), cam.y(), zb - 0.08), yaw);
+          T.linear() = T.linear() * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitX()).toRotationMatrix();
+          sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+          const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+          if (i < 5 || !p.complete)
+            continue;  // (the automatic mask is built from the first frames)
+          along.push_back(p.position.x() - slot);
+          across.push_back(p.position.y());
+        }
+        ASSERT_GE(along.size(), 4u) << what;
+        std::sort(along.begin(), along.end());
+        std::sort(across.begin(), across.end());
+        EXPECT_LT(std::abs(across[across.size() / 2]), 0.02) << what << ": " << across[across.size() / 2];
+        if (above >= 1.35)
+        {
+          EXPECT_LT(std::abs(along[along.size() / 2]), 0.05) << what << ": " << along[along.size() / 2];
+        }
+      }
+}
