@@ -133,19 +133,28 @@ def test_the_frame_watch_low_passes_the_gps_estimates_noise():
     assert out[-1] == pytest.approx(0.1, abs=0.01)
 
 
-def test_align_does_not_move_toward_a_peer_near_its_level():
+def test_align_moves_toward_a_peer_near_its_level_only_to_r_from_it():
     from wall_building.mission.place_rules import nearer_peer
     from wall_building.mission.port import Peer
     here, goal = (0.0, 0.0, 3.2), (0.8, 0.0, 3.2)
-    peers = {'uav1': Peer('uav1', True, position=(2.5, 0.3, 3.0))}
-    assert nearer_peer(here, goal, peers, 3.0, 1.0) == 'uav1'          # along toward it
-    assert nearer_peer(here, (-0.8, 0.0, 3.2), peers, 3.0, 1.0) is None  # away from it
+    peers = {'uav1': Peer('uav1', True, position=(3.3, 0.0, 3.0))}
+    who, edge = nearer_peer(here, goal, peers, 3.0, 1.0)              # along toward it
+    assert who == 'uav1'
+    assert edge == pytest.approx((0.3, 0.0, 3.2))                     # to R from it, not further
+    who, edge = nearer_peer((0.5, 0.0, 3.2), goal, peers, 3.0, 1.0)   # already within R: holds
+    assert who == 'uav1' and edge == pytest.approx((0.5, 0.0, 3.2))
+    two = dict(peers, uav2=Peer('uav2', True, position=(0.8, 2.9, 3.4)))
+    who, edge = nearer_peer(here, goal, two, 3.0, 1.0)                # the nearer edge counts
+    assert who == 'uav2' and edge[0] < 0.3
+    assert math.hypot(edge[0] - 0.8, edge[1] - 2.9) == pytest.approx(3.0)
+    away = (-0.8, 0.0, 3.2)
+    assert nearer_peer(here, away, peers, 3.0, 1.0) == (None, away)   # away from it
     assert nearer_peer(here, goal, {'uav1': Peer('uav1', True, position=(2.5, 0.3, 4.5))},
-                       3.0, 1.0) is None                                  # 1.3 m above
+                       3.0, 1.0) == (None, goal)                      # 1.3 m above
     assert nearer_peer(here, goal, {'uav1': Peer('uav1', False, position=(2.5, 0.3, 3.0))},
-                       3.0, 1.0) is None                                  # gone
+                       3.0, 1.0) == (None, goal)                      # gone
     assert nearer_peer(here, goal, {'uav1': Peer('uav1', True, position=(6.0, 0.0, 3.0))},
-                       3.0, 1.0) is None                                  # farther than R
+                       3.0, 1.0) == (None, goal)                      # farther than R
 
 
 def test_a_non_finite_optic_flow_estimate_is_held_not_used():

@@ -68,6 +68,38 @@ def test_a_blocked_level_leg_flies_on_to_the_edge_of_the_claim_and_holds_there(a
                       port.odometry().position[1] - goal[1]) < 0.5
 
 
+def test_a_held_level_leg_backs_away_from_a_claim_that_comes_within_r_plus_half_h(arena):
+    # Full trial seed 1 (session 11): uav1 held its leg for uav3 aligning on its channel; uav3's
+    # view point moved 0.7 m toward uav1 (3.3 m from it: inside R + H/2) and stopped short of R
+    # from uav1, which did not back away (a step under 1 m from hovering was not flown): each
+    # waited for the other until uav3's alignment timed out and its brick was let go.
+    port, ctx = flying(arena, 'uav1', seed=5)
+    z = ctx.transit_altitude()
+    Fly(ctx, (port.odometry().position[0], port.odometry().position[1], z)).execute(None)
+    start = port.odometry().position
+    goal = (start[0] + 16.0, start[1], z)
+    work = (start[0] + 12.0, start[1], 3.2)
+    rules = ctx.p.team
+    t0 = port.now()
+    late = []
+
+    def peer(p):
+        dt = p.now() - t0
+        if dt < 60.0:
+            q = work if dt < 30.0 else (work[0] - 0.8, work[1], work[2])   # ALIGN moves on
+            p.peers = {'uav3': Peer('uav3', True, q, target=work, state='S12_PLACING/ALIGN')}
+            if dt > 45.0:
+                tr = p.uav.truth.position
+                late.append(math.hypot(tr[0] - q[0], tr[1] - q[1]))
+        else:
+            p.peers = {}
+        return False
+    port.stop = peer
+    assert Fly(ctx, goal).execute(None) == 'arrived'
+    assert late and min(late) > rules.lock_radius + 0.5 * rules.hold_margin - 0.15
+    assert any('backing away' in t and 'uav3' in t for _, _, t in port.log)
+
+
 def test_a_level_leg_keeps_out_of_the_area_a_peer_waits_to_work_in(arena):
     # Full trial seed 33 (session 8): uav3 waited in its grasp lock at 5 m; uav2's own lock timed
     # out and it flew level at 4 m toward a brick 1.6 m from uav3's target, uav3 took its lock when

@@ -288,7 +288,7 @@ class MissionState(smach.State):
         vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
         z0 = od.position[2]
         cmd, shown, t_last = None, None, port.now()     # cmd: the point commanded now
-        n_detours, t_held = 0, None
+        n_detours, t_held, back_to = 0, None, None
         t_end = port.now() + ctx.flight_timeout(leg)
         while True:
             r = self.interrupted() or (each() if each is not None else None)
@@ -327,8 +327,22 @@ class MissionState(smach.State):
                     t_end += port.now() - now
                     cmd, shown, t_last = None, None, port.now()
                     continue
+                # a backing away (a claim came within R + H/2) goes on to its point R + H out
+                # whatever its step: with a 1 m step a claim 3.0-3.5 m away never moved it, and
+                # stopped at R + H/2 it held 3.5 m from the claim; a peer's ALIGN that moves only
+                # to R from it waited for it (full trial seed 1, session 11: 30 s, then the
+                # brick was let go beside the wall)
+                if not who:
+                    back_to = None
+                elif dist2(xy, od.position) >= 0.2 and dist2(xy, leg) >= dist2(od.position, leg):
+                    back_to = xy
+                elif back_to is not None and dist2(xy, od.position) < 0.2:
+                    if dist2(od.position, back_to) > 0.15:
+                        xy = back_to
+                    else:
+                        back_to = None
                 # hovering, fly on only for a step worth it (the claims jitter with GPS noise)
-                step = 1.0 if cmd == 'hover' else 0.2
+                step = 0.2 if back_to is not None or cmd != 'hover' else 1.0
                 point = None if not who or dist2(xy, od.position) < step else (xy[0], xy[1], leg[2])
             if who:
                 held[0] += now - t_last

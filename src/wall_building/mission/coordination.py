@@ -54,7 +54,8 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    31, uav1 hovered at the stack for 130 s for a peer working 15 m away at the wall); standing
    within R + H/2 of a blocking claim (the claim came to it: a neighbour's ALIGN / CHECK moves
    along its channel, a climb started beside it) it backs away, straight from that claim to
-   R + H, unless that runs toward another claim.  Where it can, it flies round the blocking
+   R + H (all the way, however short the step: seed 1, session 11), unless that runs toward
+   another claim.  Where it can, it flies round the blocking
    claims instead (:func:`detour`): via a point R + H + 0.5 m from their centres, the first leg
    kept R + H/2 clear (it starts from the R + H edge), the second R + H, at most 15 m longer
    (seed 31: uav2's legs from channel 1 to the stack crossed channel 2 while uav3 placed there).

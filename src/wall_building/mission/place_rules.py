@@ -125,21 +125,45 @@ def brick_shift(offset, heading):
 
 
 def nearer_peer(here, goal, peers, radius, clearance):
-    """The name of a live, flying peer within ``radius`` [m] horizontally of ``goal`` (x, y, z) and
-    within ``clearance`` [m] vertically that the move from ``here`` would bring closer, or None.
+    """(name, point) of the move from ``here`` to ``goal`` (x, y, z) [m] among live, flying peers
+    within ``clearance`` [m] vertically of the goal: ``(None, goal)`` when it comes nearer than
+    ``radius`` [m] horizontally to none of them (or leads away from them); else the first such
+    peer and the farthest point of the move that stays ``radius`` from every one (``here`` when
+    the UAV already stands within ``radius`` of one and the move brings it closer).
     ALIGN's moves along the channel (the view point, the search) are no transfers, and a peer's leg
     near the channel can "lead away" from where this UAV was (ROS trial seed 31, session 6: the
-    search along channel 1 met uav1's leg at the W joint: collision)."""
-    for name, p in (peers or {}).items():
+    search along channel 1 met uav1's leg at the W joint: collision).  The move goes on to the
+    edge instead of holding where it is: a peer on a level leg held R + H outside this UAV's claim
+    backs away once this UAV's position comes within R + H/2 of it (team rule 5), and holding
+    short of R from it would wait for a peer that waits for this UAV (full trial seed 1, session
+    11: uav3's view point 0.9 m beyond its place toward uav1, which held its leg 3.3 m away; the
+    alignment timed out after 30 s and the brick was let go beside the wall)."""
+    t_stop, who = 1.0, None
+    dx, dy = goal[0] - here[0], goal[1] - here[1]
+    a = dx * dx + dy * dy
+    for name in sorted(peers or {}):
+        p = peers[name]
         if not p.alive or p.landed or p.position is None:
             continue
         q = p.position
         if abs(q[2] - goal[2]) >= clearance:
             continue
+        dh = math.hypot(here[0] - q[0], here[1] - q[1])
         dg = math.hypot(goal[0] - q[0], goal[1] - q[1])
-        if dg < radius and dg < math.hypot(here[0] - q[0], here[1] - q[1]) - 0.05:
-            return name
-    return None
+        if not (dg < radius and dg < dh - 0.05):
+            continue
+        if dh <= radius or a < 1e-12:
+            t = 0.0
+        else:                        # where the move enters the disc of radius R around q
+            bx, by = here[0] - q[0], here[1] - q[1]
+            b = bx * dx + by * dy
+            disc = max(0.0, b * b - a * (bx * bx + by * by - radius * radius))
+            t = max(0.0, min(1.0, (-b - math.sqrt(disc)) / a))
+        if who is None or t < t_stop:
+            t_stop, who = t, name
+    if who is None:
+        return None, tuple(goal)
+    return who, (here[0] + t_stop * dx, here[1] + t_stop * dy, goal[2])
 
 
 def view_point(spot, length, heading, channel_heading, pp):

@@ -112,7 +112,7 @@ class AlignPlace(_PlaceState):
         fw = ctx.place['frame']
         t0 = t_complete = t_any = port.now()
         last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
-        steps, t_step, first, blocked = 0, t0, 1.0, None
+        steps, t_step, first, blocked, partial = 0, t0, 1.0, None, None
         recent = []                                 # [(stamp, (x, y))] complete spots
         # the channel's axis across it from every detection: the search's view points lie on it
         axis = AxisWatch(it.place[:2], it.place_heading, pp.axis_gain)
@@ -205,17 +205,19 @@ class AlignPlace(_PlaceState):
                 # the detected axis has moved across the channel: the search view point follows
                 goal, base_lat = search(base), axis.lateral
             if goal is not None and (last is None or dist2(goal, last) > 0.03):
-                who = nearer_peer(od.position, goal, port.team(), ctx.p.team.lock_radius,
-                                  ctx.p.team.vertical_clearance)
+                who, edge = nearer_peer(od.position, goal, port.team(), ctx.p.team.lock_radius,
+                                        ctx.p.team.vertical_clearance)
                 if who is not None:
                     if blocked != who:
-                        ctx.info('S12: not moving along the channel toward %s' % who)
+                        ctx.info('S12: moving along the channel toward %s only to %.1f m from it'
+                                 % (who, ctx.p.team.lock_radius))
                         blocked = who
-                    if last is not None:
-                        ctx.goto(od.position, h)      # hold here
-                        last = None
+                    if last is not None or partial is None or dist2(edge, partial) > 0.1:
+                        ctx.goto(edge, h)              # on to the edge R from it, or hold here
+                        partial = edge
+                    last = None
                 elif ctx.goto(goal, h)[0]:
-                    last, blocked = goal, None
+                    last, blocked, partial = goal, None, None
             if now - t0 > pp.align_timeout:
                 ctx.warn('S12: alignment with the channel not reached in %.0f s (%d complete spots '
                          'in the last %.0f s)' % (pp.align_timeout, len(recent), pp.align_window))
