@@ -378,6 +378,31 @@ def test_a_waiter_that_gives_way_by_the_tie_does_not_hold_the_uav_it_gives_way_t
     assert deferring(1, 'S12_PLACING/AREA_LOCK', mine, {'uav1': wait1}, TEAM) == set()
 
 
+def test_a_working_uav_is_not_held_by_a_waiter_whose_lock_its_own_target_holds():
+    # full trial seed 1 (session 11): uav1 waited at its wait position (19.8, 13.4) to place at
+    # (22.3, 11.8); uav2 held its lock (ABOVE_CHANNEL) for a place 3.2 m from there, and its level
+    # leg to above it held R + H short of uav1's anticipated claim, while uav1's lock waited for
+    # uav2's target (rule 6 d): 180 s, both bricks let go beside the wall
+    wait1 = Peer('uav1', True, (19.8, 13.4, 3.0), target=(22.3, 11.8, 1.8),
+                 state='S12_PLACING/AREA_LOCK')
+    mine, here, above = (23.74, 14.61, 1.8), (24.6, 14.5, 4.0), (23.74, 14.61, 4.0)
+    u2 = Peer('uav2', True, here, target=mine, state='S12_PLACING/ABOVE_CHANNEL')
+    assert path_blockers(wait1.position, wait1.target, 3.0, {'uav2': u2}, TEAM) == ['uav2']
+    assert path_blockers(here, above, 4.0, {'uav1': wait1}, TEAM) == ['uav1']     # the cycle
+    ign = deferring(1, 'S12_PLACING/ABOVE_CHANNEL', mine, {'uav1': wait1}, TEAM)
+    assert ign == {'uav1'}
+    assert level_leg(here, above, 4.0, {'uav1': wait1}, TEAM, ignore=ign) == ([], above[:2])
+    # not while uav2 is still on its way (it holds no lock: uav1 may take its own)
+    assert deferring(1, 'S12_PLACING/FLY_TO_WAIT', mine, {'uav1': wait1}, TEAM) == set()
+    # nor when uav2's target is too far to keep uav1 out (4.5 m: uav1 may take its lock)
+    far = (22.3 + 4.5, 11.8, 1.8)
+    assert deferring(1, 'S12_PLACING/ABOVE_CHANNEL', far, {'uav1': wait1}, TEAM) == set()
+    # nor when uav1 stands nearer to uav2's target than its own target is (its leg leads away)
+    near = Peer('uav1', True, (23.4, 13.8, 3.0), target=(22.3, 11.8, 1.8),
+                state='S12_PLACING/AREA_LOCK')
+    assert deferring(1, 'S12_PLACING/ABOVE_CHANNEL', mine, {'uav1': near}, TEAM) == set()
+
+
 def test_busy_near_names_working_or_off_layer_peers_within_r_of_a_point():
     from wall_building.mission.coordination import busy_near
     peers = {'uav2': Peer('uav2', True, (20.0, 30.0, 1.5), target=(20.0, 30.0, 0.0),

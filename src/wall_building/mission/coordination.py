@@ -36,7 +36,9 @@ vertically.  (The simulator's collision is < 1.04 m horizontally and < 0.3 m ver
    uav3's; uav3 took its lock when uav2 was 3.2 m away (> R) and descended, and they collided
    1.2 s later.  Not for the vertical moves (rule 4: the waiter may be waiting for that move) and
    not the claim of a waiter that gives way to this UAV by rule 6 (b) (:func:`deferring`: this
-   UAV waits in an area lock too and gets back to its own target past it).
+   UAV waits in an area lock too and gets back to its own target past it), nor of a waiter whose
+   lock this working UAV's target holds by rule 6 (a, d) (seed 1, session 11: a 180 s mutual
+   hold).
 4. **Vertical moves** (:func:`column_blockers`): before and during a vertical move at q through
    [a, b], a UAV waits (hovers) while a claim within R of q has a band within c of [a, b].
    (4b) The climb out of a grasp (S10 ASCEND, RECOVER) waits while a peer is physically above it
@@ -189,16 +191,31 @@ def anticipated(peer, team):
 
 
 def deferring(me_index, state, target, peers, team):
-    """Peers that give way to this UAV (index ``me_index``, in ``state``, for ``target``) by
-    rule 6 (b): both wait in an area lock, their targets within R, the peer's index higher.
-    Their anticipated claims (rule 3b) do not hold this UAV's legs (it would wait for a peer
-    that waits for it)."""
-    if target is None or not waiting_for_lock(state):
+    """Peers waiting in an area lock whose anticipated claims (rule 3b) do not hold this UAV's
+    legs (index ``me_index``, in ``state``, for ``target``), since they wait for it: (i) the tie
+    of rule 6 (b): this UAV waits in an area lock too, their targets within R, the peer's index
+    higher; (ii) this UAV works (it holds its lock) and its target alone keeps the peer out of
+    its lock: within R of the peer's target (6 a), or within R + H of it and nearer to it than
+    the peer stands (its level leg there, 6 d).  Otherwise this UAV would wait for a peer that
+    waits for it (full trial seed 1, session 11: uav2 in ABOVE_CHANNEL held its leg 180 s for
+    uav1's anticipated claim while uav1's lock waited for uav2's target 3.2 m away; both let
+    their bricks go)."""
+    if target is None:
         return frozenset()
+    waits, works = waiting_for_lock(state), working(state)
+    if not waits and not works:
+        return frozenset()
+    reach = team.radius + team.hold
     out = set()
     for name, peer in peers.items():
-        if name in team.layers and team.layers[name][0] > me_index and \
-                anticipated(peer, team) is not None and dist2(peer.target, target) < team.radius:
+        if name not in team.layers or anticipated(peer, team) is None:
+            continue
+        d = dist2(peer.target, target)
+        if waits and team.layers[name][0] > me_index and d < team.radius:
+            out.add(name)
+        elif works and (d < team.radius or (
+                d < reach and peer.position is not None and
+                d < dist2(peer.position, target) - 0.05)):
             out.add(name)
     return frozenset(out)
 
