@@ -270,7 +270,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     pts.push_back(q);
   }
   if (pts.size() < 5)
-    return res;
+    return PlaceResult();  // (not `res`, whose wall flag is set: left_end = 0, the world origin)
   const int nb = int((s_hi - s_lo) / p.bin) + 1;
   const auto binOf = [&](double s) { return int(std::floor((s - s_lo) / p.bin)); };
   std::vector<Bin> bins(nb);

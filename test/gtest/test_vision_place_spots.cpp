@@ -172,3 +172,48 @@ TEST(PlacePipeline, SpotsUnbiasedWhateverTheCarriedBrick)
         }
       }
 }
+
+// Full ROS trial seed 1 (session 11): 206 place results with a wall and the left end at (0, 0, 0),
+// the world origin (a strip found, but fewer than 5 of its pixels: the result was returned with
+// `wall` set).  A camera sliding off a channel 10 m from the origin, at the altitudes the UAV
+// flies over it: every result with a wall lies at that channel.
+TEST(PlacePipeline, NoWallAtTheWorldOrigin)
+{
+  const double h = 0.5;
+  const Eigen::Vector2d start(10.0, 5.0);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2) };
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  int with_wall = 0;
+  for (double z : { 3.2, 4.0, 5.0 })
+  {
+    rd::DepthCameraSim sim(d435(), np, 0.0, 11);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    vn::ModeRequest m = placeRequest(true, h);
+    m.carried = vn::TYPE_GREEN;
+    pipe.setMode(m);
+    cv::Mat mm(480, 848, CV_16UC1);
+    const Eigen::Vector2d mid = start + 1.0 * dirOf(h), side(-std::sin(h), std::cos(h));
+    for (int i = 0; i < 60; ++i)
+    {
+      const Eigen::Vector2d c = mid + (0.1 * i) * side;  // 0 .. 5.9 m beside the channel
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_GREEN, { c.x(), c.y(), z - 0.426 }, h));
+      const Eigen::Vector2d cam = c + Eigen::Rotation2Dd(h) * Eigen::Vector2d(0.23, -0.23);
+      Eigen::Isometry3d T = downCamera(Eigen::Vector3d(cam.x(), cam.y(), z - 0.08), h);
+      T.linear() = T.linear() * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (!p.wall)
+        continue;
+      ++with_wall;
+      EXPECT_LT((p.left_end.head<2>() - start).norm(), 4.5) << "z " << z << ", " << 0.1 * i << " m beside: left end "
+                                                           << p.left_end.transpose();
+      if (p.complete)
+      {
+        EXPECT_LT((p.position.head<2>() - start).norm(), 4.5) << "z " << z << ", " << 0.1 * i << " m beside";
+      }
+    }
+  }
+  EXPECT_GT(with_wall, 10) << with_wall;  // the channel was seen
+}
