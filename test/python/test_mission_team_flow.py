@@ -170,6 +170,28 @@ def test_a_climb_held_by_a_working_peer_whose_column_it_stands_in_backs_away(are
     assert any('yielding to uav3' in t for _, _, t in port.log)
 
 
+def test_a_climb_waits_only_for_what_is_left_of_it(arena):
+    # Full trial seed 1 (session 11): uav3 climbed from its place (3.2 m) to its 5 m layer; near
+    # the top uav1 came to hover 0.5 m beside it on the 3 m layer (its wait position), and the
+    # climb, which still counted the column from 3.2 m, held 180 s at 4.95 m.
+    port, ctx = flying(arena, 'uav3', seed=5)
+    z = ctx.transit_altitude()
+    od = port.odometry()
+    Fly(ctx, (od.position[0], od.position[1], 3.2)).execute(None)
+    here = port.odometry().position
+    t0 = port.now()
+
+    def peer(p):
+        if p.uav.truth.position[2] > z - 0.6:           # it has left the 3 m layer's band
+            p.peers = {'uav1': Peer('uav1', True, (here[0] + 0.5, here[1], 3.0),
+                                    target=(here[0] + 3.0, here[1] - 1.5, 1.8),
+                                    state='S12_PLACING/AREA_LOCK')}
+        return False
+    port.stop = peer
+    assert Fly(ctx, (here[0], here[1], z)).execute(None) == 'arrived'
+    assert port.now() - t0 < 30.0
+
+
 def run_lock(arena, peer_state, path, peer_for=20.0, time_limit=200.0):
     """uav2 in the AREA_LOCK state ``path`` above its target; uav1 (lower index) with a target 1 m
     away in ``peer_state`` for the first ``peer_for`` s [sim], then gone: (outcome, the time uav2

@@ -286,7 +286,6 @@ class MissionState(smach.State):
         rules = ctx.team_rules()
         od = port.odometry()
         vertical = dist2(od.position, leg) < ctx.p.altitudes.arrive_tolerance
-        z0 = od.position[2]
         cmd, shown, t_last = None, None, port.now()     # cmd: the point commanded now
         n_detours, t_held, back_to = 0, None, None
         t_end = port.now() + ctx.flight_timeout(leg)
@@ -298,8 +297,10 @@ class MissionState(smach.State):
             now = port.now()
             peers = port.team()
             if vertical:
-                who = column_blockers(leg, min(z0, od.position[2], leg[2]),
-                                      max(z0, od.position[2], leg[2]), peers, rules)
+                # what is left of the move: a climb held at 4.95 m of 5 m for a peer hovering
+                # on the 3 m layer under its start waited 180 s (full trial seed 1, session 11)
+                who = column_blockers(leg, min(od.position[2], leg[2]),
+                                      max(od.position[2], leg[2]), peers, rules)
                 point = None
                 t_held = (t_held if t_held is not None else now) if who else None
                 back = yield_point(od.position, od.position[2], who, peers, rules) \
