@@ -37,7 +37,8 @@ else spots short of the row's end, incomplete; the free wall beyond the view is 
 ``low_spot_creep`` ((lo, hi) [m] or None: complete place spots seen with a brick carried below
 the alignment height lie uniform(lo, hi) beyond the right one along the channel: the ROS full trial
 seed 31, session 6, uav3 on the empty channel 2, DESCEND: 0.18-0.60 m for a 0.20 m slot centre),
-``edge_view`` (the wall is at the image's edge when the body is more than EDGE_VIEW x the camera's
+``out_of_view`` (no place detection with the body more than OUT_OF_VIEW x the camera's height
+above the wall across the channel), ``edge_view`` (the wall is at the image's edge when the body is more than EDGE_VIEW x the camera's
 height above it across the channel: incomplete spots on the wall's axis only),
 ``spot_outliers`` (share of complete place spots 0.2-0.7 m beyond the right one along the channel:
 the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40).
@@ -69,6 +70,10 @@ EDGE_VIEW = 0.2         # [m/m] ``edge_view``: the body this far across the chan
                         # camera's height above the wall puts the wall at the image's edge (ROS trial
                         # seed 31, session 7: 0.4 m off at 1.3 m, only incomplete spots; complete at
                         # <= 0.15 m; the 58 deg axis across the channel, the camera 0.23 m to the right)
+OUT_OF_VIEW = 0.55      # [m/m] ``out_of_view``: the body this far across the channel per metre of the
+                        # camera's height above the wall puts the wall outside the depth image (the
+                        # D435's 58 deg axis across the channel: tan 29 deg = 0.55; full trial seed 1,
+                        # session 11: 0.5-1.1 m off at 1.4 m with a BLUE brick, no place detection)
 HIDDEN_AHEAD = 0.2      # [m] ``occlusion``: the carried brick's and the front leg's shadows hide the
                         # wall from behind the view to this far ahead of the body (ROS trial seed 31,
                         # uav3 600-608 s: complete spots with the row's end 0.2-0.25 m ahead of the
@@ -112,6 +117,7 @@ class SimPort(MissionPort):
         self.spot_outliers = 0.0
         self.low_spot_creep = None
         self.edge_view = False
+        self.out_of_view = False
         self.released_centres = {}
         self.published = []
         self.commands = []
@@ -318,6 +324,9 @@ class SimPort(MissionPort):
             self._spot = PlaceSpot((x + off[0], y + off[1], surface), ch.heading, True, self.world.t)
             return
         lat_uav = ch.local(up[0], up[1])[1]
+        if self.out_of_view and abs(lat_uav) > OUT_OF_VIEW * hc:
+            self._spot = None                  # the wall beside the image across the channel
+            return
         if self.edge_view and abs(lat_uav) > EDGE_VIEW * hc and free + length <= ch.length:
             # the wall at the image's edge across the channel (its 58 deg axis): the strip's
             # cross-section is cut, the spot incomplete (ROS trial seed 31, session 7)

@@ -99,7 +99,9 @@ class AlignPlace(_PlaceState):
     (``align_min_spots`` within ``align_spread``) and the UAV is within ``align_tolerance`` of
     its view point.  No complete spot for ``search_dwell``: the view point moves along the channel
     by ``search_step``, alternately on and back (``search_steps`` times), first back when
-    incomplete spots came; an incomplete spot more than ``incomplete_behind`` behind the body (the
+    incomplete spots came; across the channel instead (each view point reached, the last one
+    given 2 x ``search_dwell``) when no place detection came at all (the wall beside the depth
+    image: the map's GPS frame off across); an incomplete spot more than ``incomplete_behind`` behind the body (the
     leftmost visible wall point: the left end is farther back) moves the view point to it.  Without a complete spot for
     ``spot_timeout``: back to the mapped place's view point (``spot_retries`` times), then failed:
     no blind release."""
@@ -113,6 +115,7 @@ class AlignPlace(_PlaceState):
         t0 = t_complete = t_any = port.now()
         last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
         steps, t_step, first, blocked, partial = 0, t0, 1.0, None, None
+        seen, across, step_goal = False, False, None  # any place detection; searching across
         recent = []                                 # [(stamp, (x, y))] complete spots
         # the channel's axis across it from every detection: the search's view points lie on it
         axis = AxisWatch(it.place[:2], it.place_heading, pp.axis_gain)
@@ -135,6 +138,7 @@ class AlignPlace(_PlaceState):
             new = s is not None and now - s.stamp < 1.0 and s.stamp > t_seen
             if new:
                 t_seen = t_any = s.stamp
+                seen = True
                 axis.add(fw.to_placing(s.position[:2]))
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
             turning = abs(math.remainder(od.heading - h, 2.0 * math.pi)) > 0.2
@@ -172,21 +176,39 @@ class AlignPlace(_PlaceState):
                 base = view_point(fw.to_placing(s.position[:2]), it.length, h, it.place_heading, pp)
                 goal, t_step, base_lat = search(base), now, axis.lateral
             elif spot is None and now - max(t_complete, t_step) > pp.search_dwell and \
-                    steps < pp.search_steps:
+                    steps < pp.search_steps and not (
+                        across and step_goal is not None and dist2(od.position, step_goal) > 0.2 and
+                        now - t_step < 4.0 * pp.search_dwell):
+                # (across, each view point is reached before the next: the moves there are up
+                # to 1.6 m, and no wall came into view in the first try's 2 s ones)
                 # no complete spot in view: look along the channel, alternately farther on and
                 # back, first back when incomplete spots came (the free wall's left end is not in
                 # view: Sec. 7.1 "move left"), else farther on (no free wall in view: the row ends
                 # beyond the view, the map's GPS frame has moved since the scan)
                 if steps == 0:
                     first = -1.0 if now - t_any < pp.search_dwell else 1.0
+                    # no wall seen at all in this alignment: the channel lies beside the view
+                    # across it (the D435's 58 deg axis; the map's GPS frame 0.5-1.1 m off across,
+                    # a BLUE brick's shadow: full trial seed 1, session 11, uav1 twice 0 place
+                    # detections over 20 s, both bricks let go): look across first
+                    across = not seen
                 steps, t_step = steps + 1, now
                 d = first * (1.0 if steps % 2 else -1.0) * ((steps + 1) // 2) * pp.search_step
                 v = view_point(it.place, it.length, h, it.place_heading, pp)
-                base = (v[0] + d * math.cos(h), v[1] + d * math.sin(h))
-                goal, base_lat = search(base), axis.lateral
-                ctx.info('S12: no complete place spot for %.0f s: looking %+.1f m along the '
-                         'channel from the planned place' % (pp.search_dwell, d))
-            elif spot is None and now - t_complete > pp.spot_timeout:
+                if across:
+                    c_ = (-math.sin(it.place_heading), math.cos(it.place_heading))
+                    base = (v[0] + d * c_[0], v[1] + d * c_[1])
+                    goal, base_lat = fw.to_gps((base[0], base[1], z)), axis.lateral
+                    step_goal = goal
+                else:
+                    base = (v[0] + d * math.cos(h), v[1] + d * math.sin(h))
+                    goal, base_lat = search(base), axis.lateral
+                ctx.info('S12: no complete place spot for %.0f s: looking %+.1f m %s the '
+                         'channel from the planned place'
+                         % (pp.search_dwell, d, 'across' if across else 'along'))
+            elif spot is None and now - t_complete > pp.spot_timeout and \
+                    (not across or now - t_step > 2.0 * pp.search_dwell):
+                # (across, the last view point gets its time too: it is the farthest)
                 # never released blind at the mapped place: the map is in the GPS frame of the
                 # scan, the GPS has drifted since (docs/mission.md "No blind release")
                 if retries >= pp.spot_retries:
@@ -200,7 +222,7 @@ class AlignPlace(_PlaceState):
                 base = view_point(it.place, it.length, h, it.place_heading, pp)
                 goal, base_lat = search(base), axis.lateral
                 t_complete = t_step = now
-                steps, last = 0, None
+                steps, last, step_goal = 0, None, None
             elif not steady and abs(axis.lateral - base_lat) > pp.axis_step:
                 # the detected axis has moved across the channel: the search view point follows
                 goal, base_lat = search(base), axis.lateral
