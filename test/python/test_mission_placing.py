@@ -383,55 +383,6 @@ def test_spots_seen_during_the_descent_do_not_move_the_brick_along_the_channel(a
     assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.1)   # creep: +0.1-0.15
 
 
-@pytest.mark.parametrize('seed', [11, 12])
-def test_align_centres_over_the_detected_wall_when_the_map_is_off_across_it(arena, seed):
-    """ROS trial seed 31 (session 7): the map in the scan's GPS frame 0.4 m across the channel from
-    where the wall now is; the D435's 58 deg axis across the channel put the wall at the image's
-    edge, where no spot was complete, and ALIGN searched along the mapped line until it timed out.
-    The detections (incomplete ones too) show the wall's axis: ALIGN moves onto it."""
-    import dataclasses
-    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
-    port.edge_view = True
-    ctx = with_plan(make_context(port))
-    it = ctx.item
-    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
-    ctx.item = dataclasses.replace(it, place=(it.place[0] + 0.45 * n[0], it.place[1] + 0.45 * n[1],
-                                              it.place[2]))
-    airborne(port)
-    assert grasping_machine(ctx).execute() == 'grasped'
-    bid = held_brick(port)
-    out = placing_machine(ctx).execute()
-    assert 'S12_PLACING/DISCARD' not in visited(ctx)
-    assert_placed_or_rightly_judged(port, ctx, bid, out)
-    along, lat = released_at(port, ctx, bid)
-    assert abs(lat) < 0.12          # over the channel's axis, not 0.45 m off (bench_placing: max 0.11 m)
-
-
-@pytest.mark.parametrize('seed', [11, 12])
-def test_align_looks_across_the_channel_when_no_wall_is_in_view(arena, seed):
-    """Full trial seed 1 (session 11): the map 0.5-1.1 m across the channel from where the wall
-    now was (uav1's GPS frame had drifted since its scan); with the wall beside the depth image no
-    place detection came, ALIGN searched along the mapped line only, and twice the BLUE brick was
-    let go beside the wall.  With no place detection at all, the search looks across first."""
-    import dataclasses
-    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
-    port.edge_view = port.out_of_view = True
-    ctx = with_plan(make_context(port))
-    it = ctx.item
-    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
-    ctx.item = dataclasses.replace(it, place=(it.place[0] + 1.0 * n[0], it.place[1] + 1.0 * n[1],
-                                              it.place[2]))
-    airborne(port)
-    assert grasping_machine(ctx).execute() == 'grasped'
-    bid = held_brick(port)
-    out = placing_machine(ctx).execute()
-    assert 'S12_PLACING/DISCARD' not in visited(ctx)
-    assert_placed_or_rightly_judged(port, ctx, bid, out)
-    along, lat = released_at(port, ctx, bid)
-    assert abs(lat) < 0.12
-    assert any('across the channel' in t for _, _, t in port.log)
-
-
 def test_descend_flies_onto_the_spot_before_going_down_to_the_release_height(arena):
     """ROS trial seed 31 (session 7): descending while flying along from the view point, half of
     the flight was below spot_min_height (no spots) and the brick landed 0.18 m past its spot.  The

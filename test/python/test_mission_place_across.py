@@ -1,0 +1,53 @@
+"""ALIGN when the map lies across the channel from the wall (the scan's GPS frame has drifted):
+it centres over the detected wall, and it looks across when no wall is in view at all."""
+import dataclasses
+import math
+
+import pytest
+
+from mission_plant import SimPort, airborne, make_context, visited, with_plan
+from test_mission_placing import (arena, assert_placed_or_rightly_judged,  # noqa: F401 (fixture)
+                                  held_brick, released_at)
+from wall_building.mission.grasping import grasping_machine
+from wall_building.mission.placing import placing_machine
+
+
+def place_with_map_off_across(arena, seed, off, **faults):
+    """One grasp and placing with the planned place ``off`` [m] across the channel from the wall
+    and the plant's ``faults``: (port, lateral [m] of the released brick); no DISCARD."""
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    for k, v in faults.items():
+        setattr(port, k, v)
+    ctx = with_plan(make_context(port))
+    it = ctx.item
+    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
+    ctx.item = dataclasses.replace(it, place=(it.place[0] + off * n[0], it.place[1] + off * n[1],
+                                              it.place[2]))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    out = placing_machine(ctx).execute()
+    assert 'S12_PLACING/DISCARD' not in visited(ctx)
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    return port, released_at(port, ctx, bid)[1]
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_align_centres_over_the_detected_wall_when_the_map_is_off_across_it(arena, seed):
+    """ROS trial seed 31 (session 7): the map in the scan's GPS frame 0.4 m across the channel from
+    where the wall now is; the D435's 58 deg axis across the channel put the wall at the image's
+    edge, where no spot was complete, and ALIGN searched along the mapped line until it timed out.
+    The detections (incomplete ones too) show the wall's axis: ALIGN moves onto it."""
+    _, lat = place_with_map_off_across(arena, seed, 0.45, edge_view=True)
+    assert abs(lat) < 0.12          # over the channel's axis, not 0.45 m off (bench_placing: max 0.11 m)
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_align_looks_across_the_channel_when_no_wall_is_in_view(arena, seed):
+    """Full trial seed 1 (session 11): the map 0.5-1.1 m across the channel from where the wall
+    now was (uav1's GPS frame had drifted since its scan); with the wall beside the depth image no
+    place detection came, ALIGN searched along the mapped line only, and twice the BLUE brick was
+    let go beside the wall.  With no place detection at all, the search looks across first."""
+    port, lat = place_with_map_off_across(arena, seed, 1.0, edge_view=True, out_of_view=True)
+    assert abs(lat) < 0.12
+    assert any('across the channel' in t for _, _, t in port.log)
