@@ -11,6 +11,10 @@ strategy:
   scanner: uav1              # the UAV that scans the arena (S5) and shares the map (Sec. 4.1)
   scan: true                 # false: no scanning flight; the map comes from the port (a given or
                              # saved map, e.g. a restart or a test with the ground-truth map)
+  scan_attempts: 2           # [-] scanning flights before S5 gives up without a map: a refused map
+                             # (a channel's walls not seen) flies the path again, back from its end,
+                             # adding to the same detection map (~165 s each); chosen (full trial
+                             # seed 1, session 11: the first of two identical runs got a map)
   max_items: 0               # [-] bricks of the plan handled (0 = all; >0 shortens a trial for tests)
   wait_start: true           # S1 waits for the start signal of the port (false: start at once)
 

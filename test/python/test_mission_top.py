@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from mission_plant import SimPort, make_context, visited
+from mission_plant import SimPort, airborne, make_context, visited
 from wall_building.arena import load_arena
 from wall_building.mission.port import Peer
 from wall_building.mission.top import mission_machine
@@ -213,3 +213,45 @@ def test_two_uavs_at_the_w_joint_keep_their_vertical_separation(arena, tmp_path)
     seg0 = (tuple(ch0.point(-2.0)), tuple(ch0.point(2.0)))
     w = team.ctx['uav2'].place['wait']
     assert seg_dist(w, *seg0) >= 2.9, w               # uav2 never waits above channel 0
+
+
+class MapOnSecondScan(SimPort):
+    """A port whose first map is refused (a channel's walls not seen), the second built."""
+
+    def __init__(self, arena, *a, **kw):
+        SimPort.__init__(self, arena, *a, **kw)
+        self.builds, self.trajectories = 0, []
+        self.full_map = __import__('wall_building.planning',
+                                   fromlist=['map_from_arena']).map_from_arena(arena)
+
+    def trajectory(self, dt, points):
+        self.trajectories.append((points[0][0], points[-1][0]))
+        return SimPort.trajectory(self, dt, points)
+
+    def build_map(self):
+        self.builds += 1
+        if self.builds < 2:
+            return None, 'walls: only 3 wall clusters found (4 channels needed)'
+        self.map = self.full_map
+        return self.map, 'ok'
+
+
+@pytest.mark.parametrize('attempts', [1, 2])
+def test_the_scanner_scans_again_when_its_map_is_refused(arena, attempts):
+    # full trial seed 1 (session 11): the scan found 3 wall clusters, the map was refused and
+    # every UAV landed at t = 238 s; the run before on the same seed had built the map
+    from wall_building.mission.top import Scanning
+    port = MapOnSecondScan(arena, 'uav1', seed=28, names=['uav1', 'uav2', 'uav3'], given_map=False,
+                           time_limit=700.0)
+    ctx = make_context(port)
+    ctx.p.strategy.scan_attempts = attempts
+    airborne(port)
+    out = Scanning(ctx).execute(None)
+    assert len(port.trajectories) == attempts and port.builds == attempts
+    if attempts == 1:
+        assert out == 'failed'
+        return
+    assert out == 'map'
+    (a0, b0), (a1, b1) = port.trajectories
+    assert a1 == b0 and b1 == a0                       # the second pass flies back from the end
+    assert any('scanning again' in t for _, _, t in port.log)

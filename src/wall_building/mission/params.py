@@ -21,8 +21,8 @@ POS, NONNEG, FRAC, BOOL, STR, COUNT, COUNT0 = 'pos', 'nonneg', 'frac', 'bool', '
 # section -> key -> kind (pos: float > 0, nonneg: float >= 0, frac: 0 < x <= 1, count: int >= 1,
 # count0: int >= 0)
 SCHEMA = {
-    'strategy': {'uav2_waits': BOOL, 'scanner': STR, 'scan': BOOL, 'max_items': COUNT0,
-                 'wait_start': BOOL},
+    'strategy': {'uav2_waits': BOOL, 'scanner': STR, 'scan': BOOL, 'scan_attempts': COUNT,
+                 'max_items': COUNT0, 'wait_start': BOOL},
     'timing': {'decision_period': POS, 'takeoff_timeout': POS, 'goto_speed_estimate': POS,
                'goto_margin': NONNEG, 'land_timeout': POS, 'odom_timeout': POS,
                'map_timeout': NONNEG, 'map_grace': NONNEG},

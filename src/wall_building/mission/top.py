@@ -159,23 +159,31 @@ class Scanning(MissionState):
         r = self.fly_to(pts[0][0], pts[0][1])
         if r:
             return r
-        port.set_detector(DET_SCAN)
-        ok, msg = port.trajectory(dt, pts)
-        if not ok:
-            ctx.warn('S5: scan trajectory refused: %s' % msg)
-            return 'failed'
-        ctx.predicted = (dt, pts[::10])
-        end = pts[-1][0]
-        duration = dt * len(pts)
-        r = self.wait(lambda: ctx.arrived(end, 1.0), duration + ctx.p.timing.goto_margin, None)
-        if r:
-            return r
-        port.set_detector(DET_OFF)
-        m, msg = port.build_map()
-        if m is None:
-            ctx.warn('S5: no map: %s' % msg)
-            return 'failed'
-        return 'map'
+        n = ctx.p.strategy.scan_attempts
+        for k in range(1, n + 1):
+            # a map refused (e.g. a channel's walls not seen: full trial seed 1, session 11, "only
+            # 3 wall clusters", every UAV landed at t = 238 s) flies the path again, back from its
+            # end: the detection map keeps what the first pass saw and adds the second's
+            port.set_detector(DET_SCAN)
+            ok, msg = port.trajectory(dt, pts)
+            if not ok:
+                ctx.warn('S5: scan trajectory refused: %s' % msg)
+                return 'failed'
+            ctx.predicted = (dt, pts[::10])
+            end = pts[-1][0]
+            r = self.wait(lambda: ctx.arrived(end, 1.0), dt * len(pts) + ctx.p.timing.goto_margin,
+                          None)
+            if r:
+                return r
+            port.set_detector(DET_OFF)
+            m, msg = port.build_map()
+            if m is not None:
+                return 'map'
+            if k < n:
+                ctx.warn('S5: no map after scan %d of %d (%s): scanning again' % (k, n, msg))
+                pts = pts[::-1]
+        ctx.warn('S5: no map: %s' % msg)
+        return 'failed'
 
     def fly_to(self, goal, heading):
         ctx = self.ctx
