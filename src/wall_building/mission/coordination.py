@@ -279,7 +279,7 @@ def seg_dist(p, a, b):
     return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
 
 
-def _leg_entry(ct, here, goal, r):
+def leg_entry(ct, here, goal, r):
     """Fraction t in [0, 1] of the leg here-goal at which it first comes nearer than r [m] to ct
     (horizontally), or None when it never does."""
     ax, ay = here[0] - ct[0], here[1] - ct[1]
@@ -315,7 +315,7 @@ def level_leg(here, goal, z, peers, team, reach=None, ignore=()):
         for ct in centres:
             d = dist2(ct, here)
             if d >= reach:
-                t = _leg_entry(ct, here, goal, reach)
+                t = leg_entry(ct, here, goal, reach)
             else:
                 t = 0.0 if seg_dist(ct, here, goal) < d - 0.05 else None
             if t is None:

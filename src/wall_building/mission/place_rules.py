@@ -138,9 +138,8 @@ def nearer_peer(here, goal, peers, radius, clearance):
     short of R from it would wait for a peer that waits for this UAV (full trial seed 1, session
     11: uav3's view point 0.9 m beyond its place toward uav1, which held its leg 3.3 m away; the
     alignment timed out after 30 s and the brick was let go beside the wall)."""
+    from .coordination import leg_entry
     t_stop, who = 1.0, None
-    dx, dy = goal[0] - here[0], goal[1] - here[1]
-    a = dx * dx + dy * dy
     for name in sorted(peers or {}):
         p = peers[name]
         if not p.alive or p.landed or p.position is None:
@@ -152,18 +151,14 @@ def nearer_peer(here, goal, peers, radius, clearance):
         dg = math.hypot(goal[0] - q[0], goal[1] - q[1])
         if not (dg < radius and dg < dh - 0.05):
             continue
-        if dh <= radius or a < 1e-12:
-            t = 0.0
-        else:                        # where the move enters the disc of radius R around q
-            bx, by = here[0] - q[0], here[1] - q[1]
-            b = bx * dx + by * dy
-            disc = max(0.0, b * b - a * (bx * bx + by * by - radius * radius))
-            t = max(0.0, min(1.0, (-b - math.sqrt(disc)) / a))
+        # where the move enters the disc of radius R around q (0: it stands inside already)
+        t = 0.0 if dh <= radius else (leg_entry(q, here, goal, radius) or 0.0)
         if who is None or t < t_stop:
             t_stop, who = t, name
     if who is None:
         return None, tuple(goal)
-    return who, (here[0] + t_stop * dx, here[1] + t_stop * dy, goal[2])
+    return who, (here[0] + t_stop * (goal[0] - here[0]), here[1] + t_stop * (goal[1] - here[1]),
+                 goal[2])
 
 
 def view_point(spot, length, heading, channel_heading, pp):

@@ -196,8 +196,8 @@ class AlignPlace(_PlaceState):
                 d = first * (1.0 if steps % 2 else -1.0) * ((steps + 1) // 2) * pp.search_step
                 v = view_point(it.place, it.length, h, it.place_heading, pp)
                 if across:
-                    c_ = (-math.sin(it.place_heading), math.cos(it.place_heading))
-                    base = (v[0] + d * c_[0], v[1] + d * c_[1])
+                    base = (v[0] - d * math.sin(it.place_heading),
+                            v[1] + d * math.cos(it.place_heading))
                     goal, base_lat = fw.to_gps((base[0], base[1], z)), axis.lateral
                     step_goal = goal
                 else:
