@@ -152,10 +152,21 @@ place:                       # S12, Fig. 19, Sec. 7.2
   lateral_gate: 0.1          # [m] DESCEND: a complete place spot this close to the spot across the channel
                              # corrects the lateral goal (ROS place frames jitter +-0.05 m across); chosen:
                              # < half the 0.24 m floor
-  lateral_from_incomplete: false  # true: incomplete spots correct it too (session 5).  Measured in the
-                             # full ROS trial seed 31 (session 6, all three UAVs, ALIGN + DESCEND, spots
+  lateral_from_incomplete: true  # true: incomplete spots correct it too, while the carried brick is at most
+                             # spot_lateral_max_length long.  Session 6 (full ROS trial seed 31, spots
                              # against the truth): complete spots' lateral median -0.026 / -0.009 / +0.004 m,
-                             # incomplete -0.073 / -0.062 / -0.012 m; 8 of the 10 bounces were to that side
+                             # incomplete -0.073 / -0.062 / -0.012 m (8 of the 10 bounces to that side):
+                             # false.  Session 12, full trial seed 1 with session 10's detector
+                             # (scripts/analysis/trial_spot_error.py [--incomplete], body 1.15-1.55 m above
+                             # the layer): incomplete RED -0.011 / +0.001 / -0.012 / -0.007 m median (p10
+                             # -0.05, p90 +0.03..+0.04), GREEN -0.001 / -0.008 / -0.010; complete RED
+                             # -0.022 / -0.012 / -0.009 / -0.011; BLUE incomplete -0.067 / -0.088 at
+                             # 1.25-1.45 m (n 12 / 15): not used.  Over the spot the carried brick hides
+                             # the row's end and only incomplete spots came for the last 3 s (uav2 at
+                             # 907-910 s: the placing frame drifted 0.06 m across meanwhile, the brick
+                             # bounced 0.064 m across).  bench_placing.py --seeds 20, seeds 11-30 / 31-50
+                             # stayed: false 19 / 11, true 18 / 17 (|lateral| median 0.028 / 0.051 ->
+                             # 0.025 / 0.019 m)
   descend_along: true        # DESCEND also corrects the spot along the channel, from complete spots within
                              # align_spread of the mean (seen above spot_min_height): the placing frame's
                              # own drift (the optic flow's velocity bias, control.yaml: 0.01-0.02 m/s in the

@@ -9,6 +9,10 @@ resting in that channel, ``/trial/world_state``, + the 0.05 m gap + half the car
 channel's start when the layer is empty).  Reads REPORT_DIR/trial.bag and REPORT_DIR/arena.yaml.
 
     scripts/ros_env.sh python3 scripts/analysis/trial_spot_error.py REPORT_DIR [--uav uav1 ...]
+        [--incomplete]
+
+``--incomplete``: the incomplete spots instead (the free stretch's start not in view: their along
+position means nothing, their across one is the channel's axis as the detector saw it).
 """
 import argparse
 import collections
@@ -50,6 +54,7 @@ def main():
     ap.add_argument('report_dir')
     ap.add_argument('--uav', nargs='+', default=['uav1', 'uav2', 'uav3'])
     ap.add_argument('--min-count', type=int, default=5, help='bands with fewer spots are not printed')
+    ap.add_argument('--incomplete', action='store_true', help='the incomplete spots (across only)')
     a = ap.parse_args()
     arena = load_arena(os.path.join(a.report_dir, 'arena.yaml'))
     floor = float(arena.channels[0].floor_z)
@@ -69,7 +74,7 @@ def main():
                     ends = row_ends(arena, m.bodies, floor)
                 elif est is not None and truth is not None and ends is not None and m.detections:
                     d = m.detections[0]
-                    if d.weight < COMPLETE or abs(d.position.z - floor) > LAYER_TOL:
+                    if (d.weight < COMPLETE) != a.incomplete or abs(d.position.z - floor) > LAYER_TOL:
                         continue
                     x, y = d.position.x - (est.x - truth.x), d.position.y - (est.y - truth.y)
                     c_uav = channel_coords(arena, truth.x, truth.y)[0]
@@ -80,7 +85,7 @@ def main():
                     band = round((truth.z - floor) * 10.0) / 10.0
                     rows[(round(d.length, 1), band)].append((al - slot, lat))
     if not rows:
-        print('no complete layer-1 place spots in the bag', file=sys.stderr)
+        print('no %s layer-1 place spots in the bag' % ('incomplete' if a.incomplete else 'complete'), file=sys.stderr)
         return 1
     print('carried [m]  above layer [m]     n | along median    p10    p90 | across median    p10    p90  '
           '|lat| > 0.06 m')

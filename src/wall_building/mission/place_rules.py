@@ -220,6 +220,43 @@ def along(heading, point, origin):
     return (point[0] - origin[0]) * math.cos(heading) + (point[1] - origin[1]) * math.sin(heading)
 
 
+class DescendSpot:
+    """DESCEND's place spot (x, y) [m] in the placing frame, from ALIGN's spot: across the channel
+    (``heading``) the low-pass of the spots within ``lateral_gate`` of it (filter_spot; the
+    incomplete ones too with ``lateral_any``); along it the median of the complete spots of the
+    last ``window`` [s] that lie within ``spread`` of ALIGN's spot (at least ``min_spots`` of
+    them, else it stays).  A low-pass gated around its own value walks with a run of spots too
+    far that come within its gate one after the other: full trial seed 1, session 11, uav3 over
+    the empty channel 2 at the W joint, 1.30-1.42 m above the layer, 3 in 10 complete spots
+    +0.09 to +0.41 m too far along; the mean moved +0.07 m, the first brick landed 0.17 m off its
+    slot and the whole row after it off the pattern.  Bound to ALIGN's median and taken as a
+    median, the many right spots hold it.  (The along correction is for the placing frame's own
+    drift, the optic flow's bias: a few cm between ALIGN and the release.)"""
+
+    def __init__(self, spot, heading, lateral_gate, spread, window, min_spots, lateral_any=False):
+        self.anchor, self.mean = tuple(spot[:2]), list(spot[:2])
+        self.heading, self.lateral_gate, self.lateral_any = heading, lateral_gate, lateral_any
+        self.spread, self.window, self.min_spots = spread, window, max(1, min_spots)
+        self.recent = []                        # [(stamp, (x, y))] complete spots used along
+
+    def add(self, stamp, p, complete, along_ok=True):
+        """A spot p (x, y) of the placing frame seen at ``stamp`` [s]; ``along_ok`` False: not
+        used along the channel (below spot_min_height).  Returns the spot."""
+        self.mean = filter_spot(self.mean, p, complete, self.heading, self.lateral_gate,
+                                lateral_any=self.lateral_any, along_ok=False)
+        if not (complete and along_ok and
+                math.hypot(p[0] - self.anchor[0], p[1] - self.anchor[1]) < self.spread):
+            return tuple(self.mean)         # (the median of a window thinning out is only noise)
+        self.recent.append((stamp, tuple(p[:2])))
+        self.recent = [(t, q) for t, q in self.recent if stamp - t <= self.window]
+        if len(self.recent) >= self.min_spots:
+            d = sorted(along(self.heading, q, self.mean) for _, q in self.recent)
+            n = len(d)
+            m = 0.5 * (d[(n - 1) // 2] + d[n // 2])
+            self.mean = [self.mean[0] + m * math.cos(self.heading), self.mean[1] + m * math.sin(self.heading)]
+        return tuple(self.mean)
+
+
 def filter_spot(mean, position, complete, heading, lateral_gate, gain=0.3, lateral_any=False,
                 along_ok=None):
     """The place spot's low-pass [m] (the spot is noisy frame to frame): across the channel

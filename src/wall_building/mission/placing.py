@@ -35,7 +35,7 @@ from .placing_base import _PlaceState, other_channels, wait_position  # noqa: F4
 from .grasping import BRICK_TYPE
 from .port import DET_PLACE, OPTFLOW
 from .place_rules import (FrameWatch, align_height, along, check_height, check_verdict,  # noqa: F401
-                          realign_reason,
+                          DescendSpot, realign_reason,
                           AxisWatch, SpeedWatch, brick_shift, check_viewpoint, filter_spot,
                           nearer_peer, robust_spot, view_point)
 from .smach_compat import smach
@@ -278,6 +278,9 @@ class DescendPlace(_PlaceState):
         t0 = t_last = port.now()
         mean, t_low, blind, over = list(ctx.place['spot']), None, False, z_hold <= z
         speed = SpeedWatch()
+        est = DescendSpot(mean, it.place_heading, pp.lateral_gate, pp.align_spread, pp.align_window,
+                          pp.align_min_spots, lateral_any=pp.lateral_from_incomplete and
+                          it.length <= pp.spot_lateral_max_length)
         while True:
             r = self.stopped()
             if r:
@@ -308,10 +311,7 @@ class DescendPlace(_PlaceState):
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 p = fw.to_placing(s.position[:2])
-                mean = filter_spot(mean, p, s.complete, it.place_heading, pp.lateral_gate,
-                                   lateral_any=pp.lateral_from_incomplete,
-                                   along_ok=pp.descend_along and s.complete and
-                                   not lateral_only and dist2(p, mean) < pp.align_spread)
+                mean = est.add(s.stamp, p, s.complete, along_ok=pp.descend_along and not lateral_only)
                 ctx.place['spot'] = (mean[0], mean[1])
             # the body in the placing frame (None: not measurable, the GPS frame is all there is)
             here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None
