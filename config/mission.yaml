@@ -125,7 +125,8 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # let go beside the wall, reported to be planned again): a brick is never
                              # released over the channel without a confirmed spot (docs/mission.md
                              # "No blind release"); chosen
-  align_timeout: 30.0        # [s] chosen
+  align_timeout: 45.0        # [s] the search across (4 view points) and, after the re-alignment, along
+                             # (session 12: 24 s for the across one in the full trial seed 2); chosen
   release_gap: 0.72          # [m] brick bottom above the layer surface at release: the body 1.246 m
                              # above it, just above spot_min_height (1.2 m + 0.046 for the ~0.02 m
                              # height noise), so the UAV follows the place spot down to the release:

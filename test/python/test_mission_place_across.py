@@ -12,16 +12,19 @@ from wall_building.mission.grasping import grasping_machine
 from wall_building.mission.placing import placing_machine
 
 
-def place_with_map_off_across(arena, seed, off, **faults):
+def place_with_map_off_across(arena, seed, off, off_along=0.0, **faults):
     """One grasp and placing with the planned place ``off`` [m] across the channel from the wall
-    and the plant's ``faults``: (port, lateral [m] of the released brick); no DISCARD."""
+    (and ``off_along`` [m] along it) and the plant's ``faults``: (port, lateral [m] of the released
+    brick); no DISCARD."""
     port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
     for k, v in faults.items():
         setattr(port, k, v)
     ctx = with_plan(make_context(port))
     it = ctx.item
     n = (-math.sin(it.place_heading), math.cos(it.place_heading))
-    ctx.item = dataclasses.replace(it, place=(it.place[0] + off * n[0], it.place[1] + off * n[1],
+    u = (math.cos(it.place_heading), math.sin(it.place_heading))
+    ctx.item = dataclasses.replace(it, place=(it.place[0] + off * n[0] + off_along * u[0],
+                                              it.place[1] + off * n[1] + off_along * u[1],
                                               it.place[2]))
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
@@ -51,3 +54,14 @@ def test_align_looks_across_the_channel_when_no_wall_is_in_view(arena, seed):
     port, lat = place_with_map_off_across(arena, seed, 1.0, edge_view=True, out_of_view=True)
     assert abs(lat) < 0.12
     assert any('across the channel' in t for _, _, t in port.log)
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_align_looks_along_the_channel_when_looking_across_found_nothing(arena, seed):
+    """Full trial seed 2 (session 12): uav3's map 1.1 m short of channel 2's start (and 0.6 m
+    across): from the view point the depth camera saw only the ground before the channel, no place
+    detection came, the search across found nothing, and after the re-alignment it searched across
+    again: the BLUE brick was let go beside the wall twice.  The re-alignment searches along."""
+    port, lat = place_with_map_off_across(arena, seed, 0.3, off_along=-1.1, out_of_view=True)
+    assert abs(lat) < 0.12
+    assert any('along the channel' in t for _, _, t in port.log)

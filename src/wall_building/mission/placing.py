@@ -191,7 +191,10 @@ class AlignPlace(_PlaceState):
                     # across it (the D435's 58 deg axis; the map's GPS frame 0.5-1.1 m off across,
                     # a BLUE brick's shadow: full trial seed 1, session 11, uav1 twice 0 place
                     # detections over 20 s, both bricks let go): look across first
-                    across = not seen
+                    # (on the re-alignment, still nothing: along, the map's GPS frame is as
+                    # far off along the channel: full trial seed 2, session 12, uav3's BLUE
+                    # 1.1 m short of channel 2's start, twice let go after the across search)
+                    across = not seen and retries == 0
                 steps, t_step = steps + 1, now
                 d = first * (1.0 if steps % 2 else -1.0) * ((steps + 1) // 2) * pp.search_step
                 v = view_point(it.place, it.length, h, it.place_heading, pp)
