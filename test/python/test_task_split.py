@@ -271,4 +271,13 @@ def test_abandoned_slots_leave_their_length_before_the_next_brick(team):
     assert st.skipped_before(row[3]) == pytest.approx(start(row[3]) - start(row[1]))
     assert st.skipped_before(row[3]) > row[1].length + row[2].length   # the gaps between them too
     st.report_place(row[3].id, True)
-    assert st.skipped_before(row[4]) == 0.0                   # a placed brick ends the run
+    # a brick placed after the gap does not end it: the detector still finds the gap first (full
+    # trial seed 2, session 12: the next GREEN, let go with no skip, landed in the BLUE's slot 0)
+    assert st.skipped_before(row[4]) == pytest.approx(start(row[4]) - start(row[1]))
+    fresh = PlanState(team.uavs['uav1'], max_attempts=1)
+    for it in row[:3]:
+        fresh.report_place(it.id, True)
+    assert fresh.skipped_before(row[3]) == 0.0                # placed slots alone leave no gap
+    fresh.report_grasp(row[3].id, False, 0.0, 0)
+    fresh.report_place(row[4].id, True)
+    assert fresh.skipped_before(row[5]) == pytest.approx(start(row[5]) - start(row[3]))
