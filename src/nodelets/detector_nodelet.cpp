@@ -223,7 +223,9 @@ class DetectorNodelet : public nodelet::Nodelet
     d.position = p.complete ? p.position : p.left_end;
     d.heading = p.heading;
     d.length = vision::brickLength(d.type);
-    d.weight = p.complete ? 1.0 : 0.0;
+    // 1: complete; 0.25: a free stretch whose left border is not in view (move left); 0: no free
+    // stretch in view, the position is the wall's leftmost visible point (the mission's PlaceSpot.free)
+    d.weight = p.complete ? 1.0 : p.spot ? 0.25 : 0.0;
     d.source = vision::SOURCE_DEPTH;
     msg->detections.push_back(detector_params::toMsg(d, msg->header));
     pub_place_.publish(msg);

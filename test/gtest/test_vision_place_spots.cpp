@@ -217,3 +217,53 @@ TEST(PlacePipeline, NoWallAtTheWorldOrigin)
   }
   EXPECT_GT(with_wall, 10) << with_wall;  // the channel was seen
 }
+
+// Full trial seed 2 (session 12), uav1 over channel 0: its first brick (GREEN) lay 0.13 m after
+// the channel's start, three more after it up to 2.57 m.  Carrying RED 1.55 m above the layer
+// from 0.6 m before the start to 1 m into the channel, the view holds the start and bricks up to
+// its far edge: no free stretch (the nodelet then publishes the wall's leftmost point with weight
+// 0, which the mission must not take for a free wall's left end behind it), and never a spot
+// before the row's end.
+TEST(PlacePipeline, NoSpotBeforeARowThatRunsBeyondTheView)
+{
+  const double h = 0.0, surface = 1.7, row_end = 2.57;
+  const Eigen::Vector2d start(0.0, 0.0);
+  std::vector<rd::Body> wall = { block("this", start, h) };
+  wall.push_back(brick(rd::BodyType::BRICK_GREEN, { 0.43, 0.0, 1.8 }, h));
+  wall.push_back(brick(rd::BodyType::BRICK_RED, { 0.92, 0.0, 1.8 }, h));
+  wall.push_back(brick(rd::BodyType::BRICK_RED, { 1.22, 0.0, 1.8 }, h));
+  wall.push_back(brick(rd::BodyType::BRICK_BLUE, { 1.97, 0.0, 1.8 }, h));
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  for (double xb : { -0.6, -0.3, 0.0, 0.3, 0.6, 1.0, 1.5 })
+  {
+    const double zb = surface + 1.55;
+    const Eigen::Vector2d cam = Eigen::Vector2d(0.23, -0.23);
+    rd::DepthCameraSim sim(d435(), np, 0.0, 7);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    vn::ModeRequest m = placeRequest(true, h);
+    m.carried = vn::TYPE_RED;
+    pipe.setMode(m);
+    cv::Mat mm(480, 848, CV_16UC1);
+    for (int i = 0; i < 10; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { xb, 0.0, zb - 0.426 }, h));
+      Eigen::Isometry3d T = downCamera(Eigen::Vector3d(xb + cam.x(), cam.y(), zb - 0.08), h);
+      T.linear() = T.linear() * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5)
+        continue;  // (the automatic mask is built from the first frames)
+      ASSERT_TRUE(p.wall) << "body at " << xb;
+      if (p.spot)
+      {
+        EXPECT_GT(p.position.x(), row_end + 0.1) << "body at " << xb << (p.complete ? " complete" : "");
+      }
+      if (xb <= 0.6)
+      {
+        EXPECT_FALSE(p.spot) << "body at " << xb << ": a spot at " << p.position.x();
+      }
+    }
+  }
+}

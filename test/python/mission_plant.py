@@ -41,7 +41,9 @@ seed 31, session 6, uav3 on the empty channel 2, DESCEND: 0.18-0.60 m for a 0.20
 above the wall across the channel), ``edge_view`` (the wall is at the image's edge when the body is more than EDGE_VIEW x the camera's
 height above it across the channel: incomplete spots on the wall's axis only),
 ``spot_outliers`` (share of complete place spots 0.2-0.7 m beyond the right one along the channel:
-the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40).
+the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40),
+``start_when_full`` (no free wall in view but the channel's start: an incomplete spot there with
+``free`` False, the wall's leftmost visible point, as the detector nodelet publishes it).
 """
 import math
 
@@ -118,6 +120,7 @@ class SimPort(MissionPort):
         self.low_spot_creep = None
         self.edge_view = False
         self.out_of_view = False
+        self.start_when_full = False
         self.released_centres = {}
         self.published = []
         self.commands = []
@@ -341,6 +344,11 @@ class SimPort(MissionPort):
             # no free wall of the layer in view (beyond the view it is taken for free, as the
             # detector does with place.strict_unseen false)
             self._spot = None
+            if self.start_when_full and view_lo <= 0.0 <= view_hi:
+                off, _ = self._gps_offset()
+                x, y = ch.point(-ch.half, self.rng.normal(0.0, 0.5 * SIGMA_POS))
+                self._spot = PlaceSpot((x + off[0], y + off[1], ch.floor_z + K.BRICK_HEIGHT * (layer - 1)),
+                                       ch.heading, False, self.world.t, free=False)
             return
         off, _ = self._gps_offset()
         z = ch.floor_z + K.BRICK_HEIGHT * (layer - 1)

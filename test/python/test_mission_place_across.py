@@ -1,4 +1,4 @@
-"""ALIGN when the map lies across the channel from the wall (the scan's GPS frame has drifted):
+"""ALIGN when the map is off the wall (the scan's GPS frame has drifted): across the channel
 it centres over the detected wall, and it looks across when no wall is in view at all."""
 import dataclasses
 import math
@@ -65,3 +65,40 @@ def test_align_looks_along_the_channel_when_looking_across_found_nothing(arena, 
     port, lat = place_with_map_off_across(arena, seed, 0.3, off_along=-1.1, out_of_view=True)
     assert abs(lat) < 0.12
     assert any('along the channel' in t for _, _, t in port.log)
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_align_is_not_drawn_back_to_the_channels_start_when_the_row_runs_beyond_the_view(arena, seed):
+    """Full trial seed 2 (session 12): four bricks on channel 0 up to 2.6 m, uav1 with the next RED
+    and its map 1 m short: no free wall in view, the detector published the wall's leftmost
+    visible point, the channel's start, as an incomplete spot, ALIGN took it for the free wall's
+    left end behind the body (move left) and flew back to it; twice the brick was let go there,
+    onto the first brick.  With no free stretch in view the search looks farther on."""
+    from wall_building.sim.world import World
+    ctx0 = with_plan(make_context(SimPort(arena, 'uav1', seed=seed)))
+    row = sorted((o for o in ctx0.plan.items if o.channel == ctx0.item.channel and o.layer == 1),
+                 key=lambda o: o.slot)
+    ch0 = ctx0.port.env.channels[ctx0.item.channel]
+    ids = {'RED': iter(['uav_R_23', 'uav_R_22']), 'GREEN': iter(['uav_G_11']), 'BLUE': iter(['uav_B_05'])}
+    wall = [{'id': next(ids[o.colour]), 'channel': ch0.index, 'layer': 1,
+             'along': ch0.local(*o.place[:2])[0] + ch0.half} for o in row[:4]]
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0,
+                   world=World(arena, ['uav1'], seed=seed, wall_bricks=wall))
+    port.start_when_full = True
+    ctx = with_plan(make_context(port))
+    for o in row[:4]:
+        ctx.plan_state.report_place(o.id, True)
+    ctx.item = ctx.plan_state.next_item(port.now())
+    assert ctx.item.id == row[4].id
+    it = ctx.item
+    u = (math.cos(it.place_heading), math.sin(it.place_heading))
+    ctx.item = dataclasses.replace(it, place=(it.place[0] - 1.0 * u[0], it.place[1] - 1.0 * u[1], it.place[2]))
+    airborne(port)
+    assert grasping_machine(ctx).execute() == 'grasped'
+    bid = held_brick(port)
+    out = placing_machine(ctx).execute()
+    assert 'S12_PLACING/DISCARD' not in visited(ctx)
+    assert_placed_or_rightly_judged(port, ctx, bid, out)
+    along = released_at(port, ctx, bid)[0]
+    own = ch0.local(*it.place[:2])[0] + ch0.half
+    assert along == pytest.approx(own - 0.03, abs=0.1)     # its slot (aim_gap), not the start

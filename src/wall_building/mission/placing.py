@@ -113,6 +113,7 @@ class AlignPlace(_PlaceState):
         z, h = ctx.place['align_z'], ctx.place['heading']
         fw = ctx.place['frame']
         t0 = t_complete = t_any = port.now()
+        t_free = -math.inf                          # the last spot with a free stretch in view
         last, turns, wrong0, retries, t_seen = None, 0, 0, 0, -math.inf
         steps, t_step, first, blocked, partial = 0, t0, 1.0, None, None
         seen, across, step_goal = False, False, None  # any place detection; searching across
@@ -138,6 +139,8 @@ class AlignPlace(_PlaceState):
             new = s is not None and now - s.stamp < 1.0 and s.stamp > t_seen
             if new:
                 t_seen = t_any = s.stamp
+                if s.complete or s.free:
+                    t_free = s.stamp
                 seen = True
                 axis.add(fw.to_placing(s.position[:2]))
             wrong = len(ctx.place.get('rejected', {}).get('heading', ()))
@@ -167,12 +170,15 @@ class AlignPlace(_PlaceState):
                     ctx.info('S12: aligned on the spot (%.3f, %.3f) (GPS now; %d complete spots)'
                              % (g[0], g[1], len(recent)))
                     return 'aligned'
-            elif new and not s.complete and spot is None and \
+            elif new and not s.complete and s.free and spot is None and \
                     along(h, od.position, s.position) > pp.incomplete_behind:
                 # the leftmost visible wall point well behind the body: the free wall's left end
                 # is farther back (Sec. 7.1 "move left").  Incomplete spots near the body are not
                 # flown to: with unseen bins taken as free they lie wherever the carried brick's
-                # shadow ends (ROS trial seed 31, session 6)
+                # shadow ends (ROS trial seed 31, session 6).  Nor is the wall's left end when no free
+                # stretch is in view (``free`` False): the bricks run on beyond the view (full trial
+                # seed 2, session 12: uav1 drawn back 2.8 m to channel 0's start, twice a RED brick
+                # let go there onto the first GREEN)
                 base = view_point(fw.to_placing(s.position[:2]), it.length, h, it.place_heading, pp)
                 goal, t_step, base_lat = search(base), now, axis.lateral
             elif spot is None and now - max(t_complete, t_step) > pp.search_dwell and \
@@ -186,7 +192,7 @@ class AlignPlace(_PlaceState):
                 # view: Sec. 7.1 "move left"), else farther on (no free wall in view: the row ends
                 # beyond the view, the map's GPS frame has moved since the scan)
                 if steps == 0:
-                    first = -1.0 if now - t_any < pp.search_dwell else 1.0
+                    first = -1.0 if now - t_free < pp.search_dwell else 1.0
                     # no wall seen at all in this alignment: the channel lies beside the view
                     # across it (the D435's 58 deg axis; the map's GPS frame 0.5-1.1 m off across,
                     # a BLUE brick's shadow: full trial seed 1, session 11, uav1 twice 0 place

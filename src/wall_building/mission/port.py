@@ -59,12 +59,15 @@ class BrickSeen:
 @dataclass
 class PlaceSpot:
     """The latest place detection: position (3,) [m] world of the free spot's centre when
-    ``complete`` (the channel's left end is in view), else the leftmost visible wall point (move
-    left); heading [rad] of the channel; stamp [s]."""
+    ``complete`` (the channel's left end is in view), else the leftmost visible wall point;
+    heading [rad] of the channel; stamp [s].  ``free`` (incomplete ones): a free stretch was seen
+    whose left border is not (move left, Sec. 7.1); False: no free stretch in view at all, the
+    bricks run on beyond the view (the free wall lies farther on, not behind)."""
     position: Tuple[float, float, float]
     heading: float
     complete: bool
     stamp: float
+    free: bool = True
 
 
 @dataclass

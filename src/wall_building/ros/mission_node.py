@@ -163,8 +163,10 @@ class RosPort(P.MissionPort):
         if not _finite(p.x, p.y, p.z, d.heading):
             rospy.logwarn_throttle(5.0, '%s: non-finite place detection ignored' % self.name)
             return
+        # weight: 1 complete, 0.25 a free stretch whose left border is unseen, 0 no free stretch
+        # in view (detector_nodelet publishPlace)
         self._store(P.PlaceSpot((p.x, p.y, p.z), d.heading, d.weight >= 0.5,
-                                msg.header.stamp.to_sec()), 'place')
+                                msg.header.stamp.to_sec(), free=d.weight > 0.1), 'place')
 
     def _on_map(self, msg, source):
         try:
