@@ -26,13 +26,19 @@ def place_with_map_off_across(arena, seed, off, off_along=0.0, **faults):
     ctx.item = dataclasses.replace(it, place=(it.place[0] + off * n[0] + off_along * u[0],
                                               it.place[1] + off * n[1] + off_along * u[1],
                                               it.place[2]))
+    return port, grasp_and_place(port, ctx)[1]
+
+
+def grasp_and_place(port, ctx):
+    """One grasp and the placing of ctx.item: (along, lateral) [m] of the released brick; no
+    DISCARD, the release check right."""
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'
     bid = held_brick(port)
     out = placing_machine(ctx).execute()
     assert 'S12_PLACING/DISCARD' not in visited(ctx)
     assert_placed_or_rightly_judged(port, ctx, bid, out)
-    return port, released_at(port, ctx, bid)[1]
+    return released_at(port, ctx, bid)
 
 
 @pytest.mark.parametrize('seed', [11, 12])
@@ -93,12 +99,6 @@ def test_align_is_not_drawn_back_to_the_channels_start_when_the_row_runs_beyond_
     it = ctx.item
     u = (math.cos(it.place_heading), math.sin(it.place_heading))
     ctx.item = dataclasses.replace(it, place=(it.place[0] - 1.0 * u[0], it.place[1] - 1.0 * u[1], it.place[2]))
-    airborne(port)
-    assert grasping_machine(ctx).execute() == 'grasped'
-    bid = held_brick(port)
-    out = placing_machine(ctx).execute()
-    assert 'S12_PLACING/DISCARD' not in visited(ctx)
-    assert_placed_or_rightly_judged(port, ctx, bid, out)
-    along = released_at(port, ctx, bid)[0]
+    along = grasp_and_place(port, ctx)[0]
     own = ch0.local(*it.place[:2])[0] + ch0.half
     assert along == pytest.approx(own - 0.03, abs=0.1)     # its slot (aim_gap), not the start
