@@ -128,3 +128,15 @@ def test_plots_written(arena, tmp_path):
         assert os.path.getsize(p) > 10000
     empty = TrialRecord(['uav1'])                          # nothing happened: still drawn
     assert len(write_plots(empty, arena, str(tmp_path / 'empty'))) == 3
+
+
+def test_a_recorded_map_is_evaluated_despite_its_received_stamp(arena):
+    """Full trial seed 2 (session 12): every report's map_error said 'malformed map: received:
+    unknown key' (the record stamps the map with when it came, report.py passed that on)."""
+    from wall_building.evaluation.record import TrialRecord
+    from wall_building.evaluation.report import build_report
+    rec = TrialRecord(['uav1'])
+    rec.set_map('uav1', 186.0, _perfect_map(arena))
+    e = build_report(rec, arena)['map_error']['uav1']
+    assert e['map_ok'], e.get('failure')
+    assert max(e['channel_center_error_m']) < 1e-6

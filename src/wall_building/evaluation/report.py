@@ -286,7 +286,9 @@ def build_report(rec, arena, meta=None):
                            if str(rec.mission_state(u) or '').startswith('S10')))},
         'per_uav': per_uav,
         'events': _events(rec),
-        'map_error': {u: map_error(m, arena) for u, m in sorted(rec.maps.items())} or None,
+        # (the record stamps each map with when it was received: not a map key)
+        'map_error': {u: map_error({k: v for k, v in m.items() if k != 'received'}, arena)
+                      for u, m in sorted(rec.maps.items())} or None,
         'layers_reached': {str(ch.index): max((s.layer for s in result.slots
                                                if s.channel == ch.index and s.status == 'correct'),
                                               default=0) for ch in arena.channels},
