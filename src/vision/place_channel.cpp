@@ -50,7 +50,7 @@ double bestWindow(const std::vector<Eigen::Vector2d>& xy, const Eigen::Vector2d&
 }  // namespace
 
 bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double centre, double half_range, double step,
-               double& axis, double& offset, const std::vector<uint8_t>* unseen_next)
+               double& axis, double& offset, const std::vector<uint8_t>* unseen_next, double edge_inset)
 {
   if (xy.size() < 5 || !(width > 0) || !(step > 0))
     return false;
@@ -122,6 +122,21 @@ bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double cent
         bs.push_back(s_lo + (b + 0.5) * bin);
         bm.push_back(0.5 * (lo[b] + hi[b]));
       }
+    // And the bins showing one edge, the other hidden (next to the carried brick's shadow): the
+    // mid-line at half the width from the seen edge.  (A long brick held off the body's axis
+    // toward the camera shadows the far edge across the whole view: no bin showed both edges and
+    // the strip kept the search's best window, tilted by the shadow's perspective: full ROS trial
+    // seed 3, BLUE spots -0.05..-0.09 m across, 5 of 6 BLUE bricks bounced off the channel.)
+    if (edge_inset >= 0)
+    {
+      const double half_seen = 0.5 * width - edge_inset;
+      for (int b = 0; b < nb; ++b)
+        if (hi[b] - lo[b] >= 0.25 * width && hi[b] - lo[b] <= width + 0.1 && lo_cut[b] != hi_cut[b] && !crossed[b])
+        {
+          bs.push_back(s_lo + (b + 0.5) * bin);
+          bm.push_back(lo_cut[b] ? hi[b] - half_seen : lo[b] + half_seen);
+        }
+    }
     double sw = 0, ss = 0, sm = 0, sss = 0, ssm = 0;
     for (int pass = 0; pass < 2; ++pass)
     {

@@ -224,8 +224,11 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   const double centre = !ctx ? 0.5 * M_PI : ctx->has_heading ? ctx->heading : ctx->has_previous ? ctx->previous : 0.5 * M_PI;
   double axis = 0, offset = 0;
   const double range = !narrow ? 0.5 * M_PI : ctx->has_heading ? p.mapped_search_angle : p.search_angle;
+  // Footprint of one reduced pixel at the channel [m]; the erosion takes (erode_px - 1) / 2 of them
+  // off each edge of the top.
+  const double pix = std::max(0.1, f.world_T_cam.translation().z() - floor0) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
   if (!findStrip(wall_xy, p.wall_width, centre, range, narrow ? std::min(0.01, range / 5) : 0.02, axis,
-                 offset, &wall_cut))
+                 offset, &wall_cut, 0.5 * (p.erode_px - 1) * pix))
     return res;
   Eigen::Vector2d u(std::cos(axis), std::sin(axis)), n(-u.y(), u.x());
   // Orientation (place_detector.h): away from the channel's start end.
@@ -399,8 +402,6 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       wall_start = c[c.size() / 2];
     }
   }
-  // Footprint of one reduced pixel at the channel [m].
-  const double pix = std::max(0.1, f.world_T_cam.translation().z() - floor0) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
   const double s0 = wall_start - (cross_lo >= 0 ? 0.0 : 0.5 * (p.erode_px - 1) * pix);
   bool edge = false;
   for (const StripPoint& q : pts)

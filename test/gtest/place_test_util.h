@@ -40,6 +40,23 @@ inline Eigen::Vector2d dirOf(double h)
   return Eigen::Vector2d(std::cos(h), std::sin(h));
 }
 
+/// The D435's optical frame in the world for the body at `body` [m] facing `yaw` [rad], level:
+/// the mount of config/uav_frames.yaml (rgbd: xyz [0.23, -0.23, -0.08], rpy [-3.0175508,
+/// 0.1230985, 0.0076542], R = Rz Ry Rx), which tilts the camera toward the body centre both
+/// along and across body x.
+inline Eigen::Isometry3d d435OnBody(const Eigen::Vector3d& body, double yaw)
+{
+  Eigen::Isometry3d B = Eigen::Isometry3d::Identity(), M = Eigen::Isometry3d::Identity();
+  B.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  B.translation() = body;
+  M.linear() = (Eigen::AngleAxisd(0.0076542, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(0.1230985, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(-3.0175508, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  M.translation() = Eigen::Vector3d(0.23, -0.23, -0.08);
+  return B * M;
+}
+
 /// A channel's base block (4 m x 0.3 m x 1.7 m) starting at `start` with heading `h`.
 inline rd::Body block(const std::string& name, const Eigen::Vector2d& start, double h)
 {

@@ -163,8 +163,12 @@ struct StripPoint
 /// [centre - half_range, centre + half_range] by `step` [rad], refined on the strip's mid-line.
 /// Returns false when fewer than 5 points.  `offset`: lateral position of the strip's centre.
 /// `unseen_next` (optional, per point): next to unseen depth, so not an edge of the wall.
+/// `edge_inset` [m] (>= 0 to use it): how far the points' outermost lie inside the wall's edges (the
+/// erosion): the mid-line is fitted on the bins showing both edges and also on those showing one
+/// edge with the other next to unseen depth, at `width` / 2 - `edge_inset` from the seen one.
 bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double centre, double half_range, double step,
-               double& axis, double& offset, const std::vector<uint8_t>* unseen_next = nullptr);
+               double& axis, double& offset, const std::vector<uint8_t>* unseen_next = nullptr,
+               double edge_inset = -1.0);
 
 }  // namespace vision
 }  // namespace wall_building
