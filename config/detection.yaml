@@ -101,6 +101,13 @@ place:
                              #     fit (full trial seed 31: rows stopped at their first GREEN slot); with the
                              #     87 deg axis along the channel the view reaches 1.29 m ahead.  Chosen: a
                              #     RED brick's near part; 0 = off
+  after_last_run: true       # [-] true: the spot is after the last brick run in view (a free stretch before it,
+                             #     the gap of an abandoned slot, is passed; the mission skips abandoned slots,
+                             #     PlanState.skipped_before); false: the paper's leftmost free spot (Sec. 7.1).
+                             #     Full ROS trial seed 3 (session 12, leftmost): uav1 saw the spot after the RED
+                             #     placed beyond channel 0's abandoned BLUE slot as often as the gap, and a RED
+                             #     aimed past the gap from it landed 1.4 m off; the release check could not
+                             #     judge any brick after a gap (the gap came first); docs/detectors.md
   memory: 4.0                # [s] a stretch of the channel unseen now (the leg's and the carried brick's
                              #     shadow lie right under the UAV, over the spot) takes the state an earlier
                              #     frame of the request saw there, at most this old; an unseen stretch never

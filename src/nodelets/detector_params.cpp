@@ -78,6 +78,7 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.place.memory = params::range(pc, "memory", 0, 60);
   p.place.strict_unseen = params::get<bool>(pc, "strict_unseen", false);
   p.place.open_end = params::range(pc, "open_end", 0, 2);
+  p.place.after_last_run = params::get<bool>(pc, "after_last_run", true);
   p.place.wall_width = params::range(pc, "wall_width", 0.05, 2);
   p.place.floor_width = params::range(pc, "floor_width", 0.05, p.place.wall_width);
   p.place.search_angle = params::range(pc, "search_angle", 0.01, 1.5);

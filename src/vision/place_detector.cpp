@@ -419,6 +419,8 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   Occ prev = Occ::FREE;
   bool end_remembered = false;  // the last occupied bin is remembered, not seen now
   int unseen_bins = 0;  // unknown bins in a row since the free stretch's last free bin
+  double spot_start = start;      // the spot's free stretch begins here ...
+  bool spot_anchored = anchored;  // ... and its left border is seen
   // Each bin of the run: free (median level = the layer's base), occupied (on the layer or above)
   // or unknown (too few pixels seen).  Shorter runs of occupied bins than min_brick_bins are noise
   // (the 8 x 8 minimum of the stereo error lifts a few pixels): a brick is >= 0.3 m long.
@@ -478,6 +480,11 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     const double b_lo = s_lo + b * p.bin, b_hi = b_lo + p.bin;
     if (o == Occ::OCCUPIED)
     {
+      // (after_last_run: a brick after a free stretch that held the spot takes it on beyond,
+      // unless another wall crosses there: the W neighbour's bricks at the channel's far end)
+      if (res.spot && bn.crossing > 0)
+        break;
+      res.spot = false;
       // (a remembered bin has no pixels now: the brick reaches its end)
       const bool from_memory = remembered[b] == Occ::OCCUPIED;
       start = std::max(start, from_memory ? b_hi : std::min(b_hi, bn.rowEnd()));
@@ -523,11 +530,19 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       prev = o;
     else if (pending)
       prev = Occ::UNKNOWN;
-    if (!pending && (o == Occ::FREE || !p.strict_unseen) && b_hi - start >= length + p.end_gap)
+    if (!res.spot && !pending && (o == Occ::FREE || !p.strict_unseen) && b_hi - start >= length + p.end_gap)
     {
       res.spot = true;
-      break;
+      spot_start = start;
+      spot_anchored = anchored;
+      if (!p.after_last_run)
+        break;
     }
+  }
+  if (res.spot)
+  {
+    start = spot_start;
+    anchored = spot_anchored;
   }
   if (!res.spot && p.open_end > 0 && !pending && best_last >= 0)
   {

@@ -266,3 +266,46 @@ TEST(PlacePipeline, NoSpotBeforeARowThatRunsBeyondTheView)
     }
   }
 }
+
+// A row with the gap an abandoned slot left (full ROS trial seed 3, channel 0: GREEN in slot 0,
+// slot 1's BLUE abandoned, slot 2's RED placed 1.25 m on): the next RED's spot is after the last
+// brick in view, not in the gap (the mission skips abandoned slots: the gap's own slot is never
+// filled).  The mission aimed the gap spot past the gap's length; seen after the RED instead, the
+// brick was let go 1.4 m beyond its slot.  The paper's leftmost free spot
+// (`place.after_last_run` false) still finds the gap.
+TEST(PlacePipeline, SpotAfterTheLastBrickRunPassesAnAbandonedSlotsGap)
+{
+  const double h = 0.0, zb = 1.7 + 1.5;
+  const Eigen::Vector2d start(0.0, 0.0);
+  std::vector<rd::Body> wall = { block("this", start, h), brick(rd::BodyType::BRICK_GREEN, { 0.35, 0.0, 1.8 }, h),
+                                 placed(start, h, 2.1) };
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  for (bool after_last : { true, false })
+  {
+    rd::DepthCameraSim sim(d435(), np, 0.0, 5);
+    vn::PipelineParams pp;
+    pp.place.after_last_run = after_last;
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), pp);
+    pipe.setMode(placeRequest(true, h));  // a RED carried
+    cv::Mat mm(480, 848, CV_16UC1);
+    int complete = 0;
+    for (int i = 0; i < 16; ++i)
+    {
+      const double x = 1.6 + 0.02 * i;  // the body 0.85-0.55 m before the next slot's centre
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { x, 0.0, zb - 0.426 }, h));
+      const Eigen::Isometry3d T = d435OnBody(Eigen::Vector3d(x, 0.0, zb), h);
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5 || !p.spot || !p.complete)
+        continue;
+      ++complete;
+      if (after_last)
+        EXPECT_NEAR(p.position.x(), 2.45, 0.06) << "body at " << x;
+      else
+        EXPECT_LT(p.position.x(), 1.9) << "body at " << x << ": the gap holds the leftmost free spot";
+    }
+    EXPECT_GE(complete, 5) << (after_last ? "after the last run" : "leftmost");
+  }
+}

@@ -436,10 +436,15 @@ def test_the_blind_part_can_fly_on_the_optic_flow_and_the_check_is_back_in_gps(a
     assert along == pytest.approx(0.5 * ctx.item.length + 0.05, abs=0.1) and abs(lat) < 0.12
 
 
-def test_after_an_abandoned_slot_the_brick_goes_to_its_own_slot(arena):
+@pytest.mark.parametrize('bounce', [False, True])
+def test_after_an_abandoned_slot_the_brick_goes_to_its_own_slot(arena, bounce):
     # Full trial seed 31 (session 8): slot 0 of a row was abandoned (its BLUE brick could not be
     # placed) and the next brick was let go at the row's leftmost free spot, slot 0's place.
+    # And the release check judges it (full trial seed 3, session 12: with the detector's leftmost
+    # free spot the gap hid it, every brick after a gap was "taken as placed, unconfirmed").
     port = SimPort(arena, 'uav1', seed=12, time_limit=300.0)
+    if bounce:
+        port.spot_lateral_bias = 0.25          # the brick comes down on the channel's edge
     ctx = with_plan(make_context(port))
     st = ctx.plan_state
     first = ctx.item
@@ -456,8 +461,9 @@ def test_after_an_abandoned_slot_the_brick_goes_to_its_own_slot(arena):
     gap = ch.local(*first.place[:2])[0] + ch.half
     along, lat = released_at(port, ctx, bid)
     assert abs(along - own) < 0.1, (along, own, gap)
-    assert outcome == 'placed'            # the check cannot see past the gap: taken as placed
-    assert any('abandoned slots before' in text for _, _, text in port.log)
+    assert len(ctx.place['check']) >= 3, ctx.place['check']      # the check voted
+    assert outcome == ('bad_place' if bounce else 'placed')
+    assert (port.env.brick(bid).state == 'ON_WALL') == (not bounce)
 
 
 def test_the_brick_is_aimed_aim_gap_after_its_neighbour_and_checked_on_the_detectors_gap(arena):

@@ -271,13 +271,16 @@ def test_abandoned_slots_leave_their_length_before_the_next_brick(team):
     assert st.skipped_before(row[3]) == pytest.approx(start(row[3]) - start(row[1]))
     assert st.skipped_before(row[3]) > row[1].length + row[2].length   # the gaps between them too
     st.report_place(row[3].id, True)
-    # a brick placed after the gap does not end it: the detector still finds the gap first (full
-    # trial seed 2, session 12: the next GREEN, let go with no skip, landed in the BLUE's slot 0)
-    assert st.skipped_before(row[4]) == pytest.approx(start(row[4]) - start(row[1]))
+    # a brick placed after the gap ends it: the place detector's spot is after the last brick run
+    # in view (detection.yaml place.after_last_run), so the brick after a placed one is aimed at
+    # no skip (full trial seed 3, session 12: skipped past the gap from a spot seen after the
+    # placed RED, uav1's next RED was let go 1.4 m beyond its slot)
+    assert st.skipped_before(row[4]) == 0.0
     fresh = PlanState(team.uavs['uav1'], max_attempts=1)
     for it in row[:3]:
         fresh.report_place(it.id, True)
     assert fresh.skipped_before(row[3]) == 0.0                # placed slots alone leave no gap
     fresh.report_grasp(row[3].id, False, 0.0, 0)
+    assert fresh.skipped_before(row[4]) == pytest.approx(start(row[4]) - start(row[3]))
     fresh.report_place(row[4].id, True)
-    assert fresh.skipped_before(row[5]) == pytest.approx(start(row[5]) - start(row[3]))
+    assert fresh.skipped_before(row[5]) == 0.0

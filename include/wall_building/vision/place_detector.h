@@ -4,7 +4,8 @@
  *        carried brick and the UAV leg, the wall is thresholded, closed against the tiled top and
  *        eroded to remove the acrylic wings; the place is the leftmost free spot of the active
  *        layer at the carried brick's length, measured from the leftmost border of the wall
- *        region.
+ *        region (beyond the paper, by default: the free spot after the last brick run in view,
+ *        PlaceParams::after_last_run).
  *
  * Beyond the paper (docs/detectors.md "Place detection"): the channel is the strip of the wall
  * width holding the most wall pixels (near the mapped channel direction when it is given), so a
@@ -67,6 +68,10 @@ struct PlaceParams
   /// brick: the channel is filled from its start, so the wall after the row's end is free (a
   /// GREEN or BLUE spot never fits the D435's view along the channel); 0 = off
   double open_end = 0.25;
+  /// true: the spot is after the last brick run in view (a free stretch before it, e.g. the gap
+  /// an abandoned slot leaves, is passed); false: the paper's leftmost free spot.  The mission
+  /// fills a row from its start and skips abandoned slots (docs/detectors.md "After the last run").
+  bool after_last_run = true;
 };
 
 /// One along-channel bin a frame saw free or occupied (the detector's memory of the request).

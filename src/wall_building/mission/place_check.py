@@ -44,15 +44,13 @@ class CheckPlace(_PlaceState):
                       None)
         if r:
             return r
-        gap = self.skipped()
-        if gap <= 0.0:                                # (with a gap there is nothing to look at)
-            v = check_viewpoint(rel, it.length, h, pp)
-            goal = fw.to_gps((v[0], v[1], up[2]))
-            ctx.goto(goal, ctx.place['heading'])
-            r = self.wait(lambda: dist2(port.odometry().position, goal) < 0.05,
-                          ctx.flight_timeout(goal), None)
-            if r:
-                return r
+        v = check_viewpoint(rel, it.length, h, pp)
+        goal = fw.to_gps((v[0], v[1], up[2]))
+        ctx.goto(goal, ctx.place['heading'])
+        r = self.wait(lambda: dist2(port.odometry().position, goal) < 0.05,
+                      ctx.flight_timeout(goal), None)
+        if r:
+            return r
         t_last = port.now()
         votes = []
 
@@ -65,15 +63,11 @@ class CheckPlace(_PlaceState):
                     votes.append(along(h, fw.to_placing(s.position[:2]), rel) - pp.spot_gap -
                                  0.5 * check_len)
             return len(votes) >= pp.check_frames
-        if gap > 0.0:
-            # the leftmost free spot is the abandoned slots' gap before this brick whether it
-            # stayed or not: no vote (taken as placed, unconfirmed)
-            ctx.info('S12: %.2f m of abandoned slots before %s: the release check cannot tell '
-                     'whether it stayed' % (gap, it.id))
-        else:
-            r = self.wait(enough, pp.check_timeout, 'timeout')
-            if r in (PREEMPTED, HARD):
-                return r
+        # (the spot is after the last brick in view, detection.yaml place.after_last_run: an
+        # abandoned slots' gap before this brick does not hide where the free wall begins)
+        r = self.wait(enough, pp.check_timeout, 'timeout')
+        if r in (PREEMPTED, HARD):
+            return r
         verdict = check_verdict(votes, pp.stay_margin, pp.check_dead_zone, pp.check_min_bounced)
         stayed = verdict != 'bounced'
         ctx.place['check'] = votes

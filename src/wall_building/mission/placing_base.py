@@ -45,8 +45,8 @@ class _PlaceState(MissionState):
         it, pp = ctx.item, ctx.p.place
         skip = self.skipped() + pp.aim_gap - pp.spot_gap if aim else 0.0
         if skip != 0.0 and s.complete:
-            # aim_gap, and the row's leftmost free spot is the gap of abandoned slots before this
-            # brick's own
+            # aim_gap, and the free spot after the row's last brick is the gap of abandoned slots
+            # before this brick's own (PlanState.skipped_before)
             s = PlaceSpot((s.position[0] + skip * math.cos(it.place_heading),
                            s.position[1] + skip * math.sin(it.place_heading), s.position[2]),
                           s.heading, s.complete, s.stamp)

@@ -99,22 +99,21 @@ class PlanState:
         return set(item.after_channels) <= finished
 
     def skipped_before(self, item):
-        """[m] along the channel from the start of the leftmost abandoned slot before ``item`` in
-        its row (same channel and layer) that only abandoned or placed slots separate from it, to
-        item's start; 0.0 without one.  The place detector finds the row's leftmost free spot,
-        which is then that many metres before item's slot (the gap an abandoned brick leaves).
-        A brick placed after the gap does not end it: the detector still sees the gap first (full
-        trial seed 2, session 12: after channel 2's abandoned BLUE slot 0 the GREEN of slot 1 was
-        placed 1.24 m on, and the next GREEN, with no skip, was let go at the channel's start, in
-        the BLUE's slot)."""
+        """[m] along the channel from the start of the leftmost of the abandoned slots right
+        before ``item`` in its row (same channel and layer), to item's start; 0.0 when the slot
+        before it is placed or pending (or there is none).  The place detector finds the free spot
+        after the last brick in view (detection.yaml ``place.after_last_run``), which is then that
+        many metres before item's slot (the gap abandoned bricks leave).  A brick placed after the
+        gap ends it: the spot after it is the next brick's own.  (Session 12 let a placed brick
+        continue the gap, for the leftmost free spot the detector gave then; full trial seed 3:
+        the detector saw the spot after the placed brick, the brick went 1.4 m past its slot.)"""
         row = sorted((o for o in self.plan.items if o.channel == item.channel and o.layer == item.layer),
                      key=lambda o: o.slot)
         first = None
         for o in reversed([o for o in row if o.slot < item.slot]):
-            if self.status[o.id] == ABANDONED:
-                first = o
-            elif self.status[o.id] != PLACED:
+            if self.status[o.id] != ABANDONED:
                 break
+            first = o
         if first is None:
             return 0.0
         u = (math.cos(item.place_heading), math.sin(item.place_heading))
