@@ -299,7 +299,8 @@ place:                       # S12, Fig. 19, Sec. 7.2
   stay_margin: 0.0           # [m] the brick stayed when the free wall begins more than this ahead of
                              # where it was let go along the channel (L/2 ahead after a good
                              # placement, L/2 behind after a bounce: the middle); chosen
-  check_min_bounced: 3       # [-] votes a 'bounced' verdict needs (fewer: unconfirmed, taken as placed): ROS
+  check_min_bounced: 3       # [-] votes a 'bounced' verdict needs (fewer: unconfirmed, taken as placed, unless 2 lie
+                             # a quarter of the brick's length behind: place_rules.check_verdict): ROS
                              # trial seed 31 (session 6, one UAV): one vote of -0.32 m judged a brick that
                              # stayed bounced, and the same slot's next brick found no spot; chosen
   check_dead_zone: 0.02      # [m] a median vote within this of stay_margin is "unconfirmed" (taken as

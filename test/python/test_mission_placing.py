@@ -311,6 +311,11 @@ def test_the_check_verdict_leaves_the_middle_unconfirmed():
     assert check_verdict([-0.32], 0.0, 0.08, 3) == 'unconfirmed'
     assert check_verdict([-0.32, -0.3, -0.28], 0.0, 0.08, 3) == 'bounced'
     assert check_verdict([0.32], 0.0, 0.08, 3) == 'placed'
+    # two votes well behind (a quarter of the brick's length) are a bounce: full trial seed 3, a
+    # BLUE read -0.68, -0.39 m, was taken as placed and the next brick went into its slot
+    assert check_verdict([-0.68, -0.39], 0.0, 0.02, 3, 1.2) == 'bounced'
+    assert check_verdict([-0.68, -0.2], 0.0, 0.02, 3, 1.2) == 'unconfirmed'   # one is not far
+    assert check_verdict([-0.32], 0.0, 0.02, 3, 0.3) == 'unconfirmed'         # one is a stray
 
 
 def test_the_configured_check_takes_the_nearer_side():

@@ -68,7 +68,8 @@ class CheckPlace(_PlaceState):
         r = self.wait(enough, pp.check_timeout, 'timeout')
         if r in (PREEMPTED, HARD):
             return r
-        verdict = check_verdict(votes, pp.stay_margin, pp.check_dead_zone, pp.check_min_bounced)
+        verdict = check_verdict(votes, pp.stay_margin, pp.check_dead_zone, pp.check_min_bounced,
+                                it.length)
         stayed = verdict != 'bounced'
         ctx.place['check'] = votes
         od = port.odometry()

@@ -324,14 +324,26 @@ def realign_reason(e_along, e_lat, pp):
     return None
 
 
-def check_verdict(votes, margin, dead_zone, min_bounced=1):
+def check_verdict(votes, margin, dead_zone, min_bounced=1, length=0.0):
     """'placed', 'bounced' or 'unconfirmed' from the release check's votes [m] (where the free wall
     begins, from where the brick was let go, along the channel): the median beyond ``margin`` +-
     ``dead_zone``; within it (the GPS frame moved between the release and the check) or without
     votes: 'unconfirmed' (the brick is taken as placed).  'bounced' needs at least ``min_bounced``
-    votes: one stray spot must not send the next brick onto a placed one."""
+    votes: one stray spot must not send the next brick onto a placed one; or two when every vote
+    lies at least a quarter of the brick's ``length`` [m] behind the margin (half-way to where a
+    bounced brick puts the free wall: full trial seed 3, a BLUE that bounced read -0.68 and -0.39 m
+    in the 3 s of the check, was taken as placed, and the next brick went into its slot)."""
     if not votes:
         return 'unconfirmed'
+    m = sorted(votes)[len(votes) // 2]
+    if m > margin + dead_zone:
+        return 'placed'
+    if m < margin - dead_zone:
+        if len(votes) >= min_bounced:
+            return 'bounced'
+        if len(votes) >= 2 and max(votes) < margin - max(dead_zone, 0.25 * length):
+            return 'bounced'
+    return 'unconfirmed'
     m = sorted(votes)[len(votes) // 2]
     if m > margin + dead_zone:
         return 'placed'
