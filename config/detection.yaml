@@ -68,6 +68,12 @@ place:
   close_px: 5                # [px] Sec. 7.1: closing against the tiled top
   erode_px: 3                # [px] Sec. 7.1: erosion removes the acrylic wings
   wall_height: 1.7           # [m] channel floor (arena constants)
+  range_bias: 0.05           # [m/m] the reduction's 8 x 8 minimum lifts a surface by about this per metre of
+                             #     range (the stereo noise spreads more with range): the ground estimate, 1.7 m
+                             #     farther than the wall's top, is lifted more, and the expected floor is
+                             #     wall_height x (1 - range_bias) above it.  Measured on the rendered D435 noise
+                             #     (cameras.yaml, datasheet): ground +0.13 m at 3.2 m, the wall's top +0.045 m at
+                             #     1.5 m (gtest NoSpotBeforeARowThatRunsBeyondTheView, docs/detectors.md)
   end_gap: 0.05              # [m] arena slot layout: gap at the channel end and between bricks
   mask_range: 0.8            # [m] Sec. 7.1 automatic mask: depth nearer than this after the grasp
   mask_frames: 5             # [-]

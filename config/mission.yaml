@@ -316,10 +316,16 @@ place:                       # S12, Fig. 19, Sec. 7.2
   # channel, at the alignment height or, for a longer brick, high enough that the depth camera's
   # view along the channel holds the neighbour's end (check_view_behind before the slot) and a RED
   # spot after the brick (check_view_ahead), at most altitudes.place_height
-  check_back: 0.25           # [m] the front leg's shadow (from beside the camera toward the body's
-                             # centre, uav_frames.yaml landing_gear, cameras.yaml uav_model) crosses
-                             # the wall ~+-0.07 m around the body: 0.25 puts it before the neighbour's
-                             # end / the channel's start with a 0.1 m clearance; chosen
+  check_back: 0.40           # [m] the front leg's shadow (from beside the camera toward the body's
+                             # centre, uav_frames.yaml landing_gear, cameras.yaml uav_model) hides the
+                             # wall from ~1 m behind the camera to ~0.03 m behind it (1.5 m above the
+                             # layer): the neighbour's end, 0.05 m before the slot, must lie ahead of
+                             # the camera (0.23 m ahead of the body) to be seen when the brick bounced.
+                             # Full ROS trial seed 3 replayed (scripts/analysis/replay_place_view.py
+                             # TRIAL uav3 652 --channel 2 --at ALONG -0.07 1.47): the neighbour's end
+                             # 0.17 m behind the camera -> incomplete spots only (a bounced GREEN taken
+                             # as placed); 0.06 m and more ahead -> complete.  0.40 leaves 0.12 m for
+                             # the placing frame's error (0.2 m there); was 0.25 (-0.03 m: the edge)
   check_view_ahead: 0.35     # [m] a RED spot after the brick's far end: 0.05 gap + 0.30 brick
   check_view_behind: 0.10    # [m] the neighbour's end before the slot: 0.05 gap + 0.05
   check_view_tan_forward: 0.744   # [-] the D435 depth view along its image x axis (87 deg, paper Sec. 2),

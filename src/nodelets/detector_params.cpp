@@ -71,6 +71,7 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.place.close_px = int(params::range(pc, "close_px", 1, 31));
   p.place.erode_px = int(params::range(pc, "erode_px", 1, 31));
   p.place.wall_height = params::range(pc, "wall_height", 0, 10);
+  p.place.range_bias = params::range(pc, "range_bias", 0, 0.5);
   p.place.end_gap = params::range(pc, "end_gap", 0, 1);
   p.place.mask_range = params::range(pc, "mask_range", 0, 5);
   p.place.mask_frames = int(params::range(pc, "mask_frames", 1, 1000));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -103,6 +104,47 @@ struct Bin
   }
 };
 
+/// The highest level a top can have in view (layer 2 bricks' tops).
+constexpr int kMaxTopLevel = 2;
+
+/// [m] the altitude of the lowest level surface among `zs` within [lo, hi]: the lowest peak of
+/// their histogram (0.01 m bins summed over 0.05 m) holding at least a quarter of the highest
+/// one's count (a side face spreads over a metre, a top's pixels lie within centimetres), refined
+/// to the median of the altitudes within 0.03 m of it; NaN when none lies in the range.
+double levelPeak(const std::vector<float>& zs, double lo, double hi)
+{
+  const double res = 0.01;
+  const int nb = std::max(1, int((hi - lo) / res) + 1), half = 2;
+  std::vector<int> h(size_t(nb), 0), n(size_t(nb), 0);
+  for (float z : zs)
+    if (z >= lo && z < hi)
+      ++h[size_t(std::min(nb - 1, int((z - lo) / res)))];
+  int top = 0;
+  for (int i = 0; i < nb; ++i)
+  {
+    for (int j = std::max(0, i - half); j <= std::min(nb - 1, i + half); ++j)
+      n[size_t(i)] += h[size_t(j)];
+    top = std::max(top, n[size_t(i)]);
+  }
+  int best = -1;
+  for (int i = 0; i < nb && best < 0 && top > 0; ++i)
+    if (4 * n[size_t(i)] >= top)
+    {
+      best = i;
+      while (best + 1 < nb && n[size_t(best + 1)] >= n[size_t(best)])
+        ++best;  // up to the peak's top
+    }
+  if (best < 0)
+    return std::numeric_limits<double>::quiet_NaN();
+  const double c = lo + (best + 0.5) * res;
+  std::vector<float> near;
+  for (float z : zs)
+    if (std::abs(z - c) <= 0.03)
+      near.push_back(z);
+  std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+  return near[near.size() / 2];
+}
+
 enum class Occ
 {
   UNKNOWN,
@@ -134,9 +176,13 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   }
   bin &= ~nan_mask;  // the closing must not invent wall where the depth is invalid or masked
   // The surface levels from the wall itself: the ground estimate carries the bias of the 8 x 8
-  // minimum at the ground's range, the wall is nearer.  The lowest surface of the wall (the lower
-  // quantile of its altitudes) is the channel floor or, when layer 1 is full in view, the top of
-  // its bricks: the expected height tells which.
+  // minimum at the ground's range, the wall is nearer.  The wall's tops are level: its altitudes
+  // peak there, while its side faces, seen beside the wall by the offset camera and above the
+  // threshold, spread over a metre below the floor.  The lowest clear peak is the channel floor or
+  // a layer's top (layer 1 full in view): the expected height tells which.  (The lower 20 % quantile
+  // of the altitudes, used before, fell on the side face when bricks covered most of the floor in
+  // view: full ROS trial seed 3, uav3's release check 1.5 m over channel 2, the floor 0.18 m too
+  // low, the whole wall "occupied", no spot: a bounced GREEN taken as placed.)
   std::vector<float> zs;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
@@ -144,10 +190,15 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
         zs.push_back(f.z.at<float>(y, x));
   if (zs.size() < 5)
     return res;
-  const size_t k = size_t(p.floor_quantile * (zs.size() - 1));
-  std::nth_element(zs.begin(), zs.begin() + k, zs.end());
-  const double low = zs[k], floor_expected = f.ground.ground_z + p.wall_height;
-  const int low_level = std::abs(low - (floor_expected + p.layer_height)) < std::abs(low - floor_expected) ? 1 : 0;
+  // (the ground lies wall_height farther than the wall's top: the 8 x 8 minimum lifts it more)
+  const double floor_expected = f.ground.ground_z + p.wall_height * (1.0 - p.range_bias);
+  // (searched from the wall threshold up: the ground estimate, from the image's farthest pixels,
+  // was 0.25 m high over a wall whose bricks filled the view, gtest NoSpotBeforeARowThatRunsBeyondTheView)
+  const double low = levelPeak(zs, thr, floor_expected + (kMaxTopLevel + 0.5) * p.layer_height + 0.3);
+
+  if (!std::isfinite(low))
+    return res;
+  const int low_level = std::clamp(int(std::lround((low - floor_expected) / p.layer_height)), 0, kMaxTopLevel);
   const double floor0 = low - p.layer_height * low_level;  // channel floor (level 0)
   const double base_z = floor0 + p.layer_height * (layer - 1);
   // The erosion again, on the tops alone: a wall's side face, seen from a camera beside it, is
@@ -473,6 +524,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
       if (occ[b] == Occ::UNKNOWN)
         occ[b] = remembered[b];
   }
+
   for (int b = std::max(0, binOf(s0)); b <= best_last; ++b)
   {
     const Bin& bn = bins[b];

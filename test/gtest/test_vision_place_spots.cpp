@@ -309,3 +309,51 @@ TEST(PlacePipeline, SpotAfterTheLastBrickRunPassesAnAbandonedSlotsGap)
     EXPECT_GE(complete, 5) << (after_last ? "after the last run" : "leftmost");
   }
 }
+
+// The release check after a bounced brick (full ROS trial seed 3, uav3 at 652 s, replayed with
+// scripts/analysis/replay_place_view.py): channel 2, its W neighbour ending at its start on the
+// camera's side, held a GREEN (0.04-0.64 m) and a BLUE
+// (0.64-1.84 m, 0.07 m off the axis), the GREEN let go after them had bounced off; the body 1.47 m
+// above the floor 0.07 m right of the axis, behind the slot, a RED requested.  The bricks cover most of the wall in view,
+// and the 20 % lower quantile of the wall's altitudes (the old floor estimate) fell on its side
+// face, 0.18 m below the floor: every bin read occupied, no spot, and the bounced brick was taken
+// as placed.  The floor is the lowest level peak of the altitudes now: the spot after the BLUE.
+TEST(PlacePipeline, ReleaseCheckFindsTheFloorUnderAMostlyFullRow)
+{
+  const double h = 0.0, zb = 1.7 + 1.47, spot = 1.84 + 0.05 + 0.15;
+  const Eigen::Vector2d start(0.0, 0.0);
+  const double h_prev = h + 0.5 * M_PI;  // channel 1 ends at channel 2's start, on the camera's side
+  const std::vector<rd::Body> wall = { block("prev", start - 4.0 * dirOf(h_prev), h_prev), block("this", start, h),
+                                       brick(rd::BodyType::BRICK_GREEN, { 0.34, 0.0, 1.8 }, h),
+                                       brick(rd::BodyType::BRICK_BLUE, { 1.24, -0.07, 1.8 }, h) };
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  for (double x : { 1.45, 1.55 })
+  {
+    rd::DepthCameraSim sim(d435(), np, 0.0, 3);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    pipe.setMode(placeRequest(true, h));
+    cv::Mat mm(480, 848, CV_16UC1);
+    std::vector<double> along;
+    for (int i = 0; i < 14; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      if (i < 5)  // the automatic mask: the GREEN still carried
+        bodies.push_back(brick(rd::BodyType::BRICK_GREEN, { x, -0.07, zb - 0.426 }, h));
+      const Eigen::Isometry3d T = d435OnBody(Eigen::Vector3d(x, -0.07, zb), h);  // (as in the trial)
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 6)
+        continue;
+      ASSERT_TRUE(p.spot) << "body at " << x << ", frame " << i;
+      if (!p.complete)
+        continue;
+      along.push_back(p.position.x());
+      EXPECT_NEAR(p.position.x(), spot, 0.1) << "body at " << x << ", frame " << i;
+      EXPECT_NEAR(p.position.z(), 1.7, 0.08) << "body at " << x << ", frame " << i << ": the layer's base";
+    }
+    ASSERT_GE(along.size(), 6u) << "body at " << x;
+    std::sort(along.begin(), along.end());
+    EXPECT_NEAR(along[along.size() / 2], spot, 0.05) << "body at " << x;
+  }
+}

@@ -37,9 +37,12 @@ struct PlaceParams
   int close_px = 5;           ///< [px] closing against the tiled top
   int erode_px = 3;           ///< [px] erosion removing the wings
   double wall_height = 1.7;   ///< [m] channel floor above ground (layer 1 base)
+  /// [m/m] the 8 x 8 minimum lifts a surface by about this per metre of range (the stereo noise
+  /// spreads more with range): the ground, wall_height farther than the wall's top, more than the
+  /// top, so the expected floor is wall_height x (1 - this) above the ground estimate
+  double range_bias = 0.05;
   double layer_height = 0.2;  ///< [m] brick height (layer 2 base = wall_height + this)
   double occupied_margin = 0.1;  ///< [m] surface this far above the layer base is a brick
-  double floor_quantile = 0.2;   ///< lower quantile of the wall's altitudes: its lowest surface
   double end_gap = 0.05;      ///< [m] gap left at the channel end and between bricks (arena slots)
   double bin = 0.05;          ///< [m] along-channel bins
   double wall_width = 0.30;   ///< [m] width of the wall block top (arena constants)
