@@ -337,13 +337,17 @@ place:                       # S12, Fig. 19, Sec. 7.2
   check_camera_below: 0.08   # [m] ... and below it (uav_frames.yaml rgbd)
   spot_gap: 0.05             # [m] the place spot's gap after its left neighbour: must equal
                              # detection.yaml place.end_gap (test_mission_placing checks)
-  aim_gap: 0.02              # [m] the gap after the left neighbour that ALIGN and DESCEND aim the brick at
+  aim_gap: 0.04              # [m] the gap after the left neighbour that ALIGN and DESCEND aim the brick at
                              # (the spot moved back by spot_gap - aim_gap; the release check keeps spot_gap).
                              # Each brick's place is measured from its neighbour, so errors add up along a
                              # row: full trial seed 31 (session 8), 14 bricks let go +0.02 m (mean; -0.08 ..
                              # +0.13) from their neighbour's end + spot_gap, rows crept 0.2 m and the last
                              # slots had no room (6 discards).  The sim lands a brick that overlaps its
-                             # neighbour against it (sim/bricks.py)
+                             # neighbour against it (sim/bricks.py).  Was 0.02 until session 13: the gaps
+                             # between neighbours in the full trials (wall_bricks.yaml) then had a median of
+                             # 0.012 m (seed 3, 18 gaps, 8 of them abutting) and 0.045 m (seed 2, 12 gaps)
+                             # against the pattern's 0.05: seed 3's rows crept back 0.03 m per brick and 4
+                             # bricks left their slot's tolerance (0.15 m).  0.04: the mean of both biases
 
 team:                        # sharing the arena (mission/coordination.py, docs/mission.md "Sharing the arena")
   lock_radius: 3.0           # [m] R: horizontal radius of a UAV's claimed column and of the area

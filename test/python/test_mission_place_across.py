@@ -101,4 +101,4 @@ def test_align_is_not_drawn_back_to_the_channels_start_when_the_row_runs_beyond_
     ctx.item = dataclasses.replace(it, place=(it.place[0] - 1.0 * u[0], it.place[1] - 1.0 * u[1], it.place[2]))
     along = grasp_and_place(port, ctx)[0]
     own = ch0.local(*it.place[:2])[0] + ch0.half
-    assert along == pytest.approx(own - 0.03, abs=0.1)     # its slot (aim_gap), not the start
+    assert along == pytest.approx(own - 0.01, abs=0.1)     # its slot (aim_gap 0.04), not the start
