@@ -5,7 +5,7 @@
 add_library(${PROJECT_NAME}_vision
   src/vision/brick_colour.cpp src/vision/brick_relative_pose.cpp src/vision/depth.cpp
   src/vision/depth_brick_detector.cpp src/vision/fusion.cpp src/vision/pipeline.cpp
-  src/vision/place_channel.cpp src/vision/place_detector.cpp src/vision/plate_detector.cpp src/vision/plate_layer.cpp src/vision/plate_orange.cpp
+  src/vision/place_channel.cpp src/vision/place_detector.cpp src/vision/place_memory.cpp src/vision/plate_detector.cpp src/vision/plate_layer.cpp src/vision/plate_orange.cpp
   src/vision/shapes.cpp
   src/vision/types.cpp src/vision/wall_detector.cpp)
 # include/, Eigen and OpenCV come from CMakeLists.txt's include_directories() (catkin_package
