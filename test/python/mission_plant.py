@@ -43,7 +43,9 @@ height above it across the channel: incomplete spots on the wall's axis only),
 ``spot_outliers`` (share of complete place spots 0.2-0.7 m beyond the right one along the channel:
 the free stretch's start misread, ROS trial seed 31, uav3 at 600-608 s: 8 of 40),
 ``start_when_full`` (no free wall in view but the channel's start: an incomplete spot there with
-``free`` False, the wall's leftmost visible point, as the detector nodelet publishes it).
+``free`` False, the wall's leftmost visible point, as the detector nodelet publishes it),
+``aside_creep`` [m] (complete place spots seen with the body more than ASIDE across the channel lie
+this much too far along it).
 """
 import math
 
@@ -72,6 +74,9 @@ EDGE_VIEW = 0.2         # [m/m] ``edge_view``: the body this far across the chan
                         # camera's height above the wall puts the wall at the image's edge (ROS trial
                         # seed 31, session 7: 0.4 m off at 1.3 m, only incomplete spots; complete at
                         # <= 0.15 m; the 58 deg axis across the channel, the camera 0.23 m to the right)
+ASIDE = 0.2             # [m] ``aside_creep``: complete place spots seen with the body farther than this
+                        # across the channel lie ``aside_creep`` [m] too far along it (full trial seed 4,
+                        # session 13, replayed: 0.28 m aside, 0.29 m too far)
 OUT_OF_VIEW = 0.55      # [m/m] ``out_of_view``: the body this far across the channel per metre of the
                         # camera's height above the wall puts the wall outside the depth image (the
                         # D435's 58 deg axis across the channel: tan 29 deg = 0.55; full trial seed 1,
@@ -121,6 +126,7 @@ class SimPort(MissionPort):
         self.edge_view = False
         self.out_of_view = False
         self.start_when_full = False
+        self.aside_creep = 0.0
         self.released_centres = {}
         self.published = []
         self.commands = []
@@ -360,6 +366,8 @@ class SimPort(MissionPort):
             return
         if free >= view_lo:                    # the free wall's left border is in view
             a = free + 0.5 * length + SPOT_GAP + self.rng.normal(0.0, SIGMA_POS)
+            if abs(lat_uav) > ASIDE:
+                a += self.aside_creep
             lat = self.rng.normal(0.0, 0.5 * SIGMA_POS)
             complete = True
         else:                                 # free wall beyond the view's left edge: move left

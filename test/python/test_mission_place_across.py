@@ -51,7 +51,7 @@ def test_align_centres_over_the_detected_wall_when_the_map_is_off_across_it(aren
     assert abs(lat) < 0.12          # over the channel's axis, not 0.45 m off (bench_placing: max 0.11 m)
 
 
-@pytest.mark.parametrize('seed', [11, 12])
+@pytest.mark.parametrize('seed', [11, 13])   # (seed 12's GPS error brings the wall into view)
 def test_align_looks_across_the_channel_when_no_wall_is_in_view(arena, seed):
     """Full trial seed 1 (session 11): the map 0.5-1.1 m across the channel from where the wall
     now was (uav1's GPS frame had drifted since its scan); with the wall beside the depth image no
@@ -59,7 +59,8 @@ def test_align_looks_across_the_channel_when_no_wall_is_in_view(arena, seed):
     let go beside the wall.  With no place detection at all, the search looks across first."""
     port, lat = place_with_map_off_across(arena, seed, 1.0, edge_view=True, out_of_view=True)
     assert abs(lat) < 0.12
-    assert any('across the channel' in t for _, _, t in port.log)
+    # (the search's own line: 'across the channel' alone also matched the release's log line)
+    assert any('across the channel from the planned place' in t for _, _, t in port.log)
 
 
 @pytest.mark.parametrize('seed', [11, 12])
@@ -102,3 +103,23 @@ def test_align_is_not_drawn_back_to_the_channels_start_when_the_row_runs_beyond_
     along = grasp_and_place(port, ctx)[0]
     own = ch0.local(*it.place[:2])[0] + ch0.half
     assert along == pytest.approx(own - 0.01, abs=0.1)     # its slot (aim_gap 0.04), not the start
+
+
+@pytest.mark.parametrize('seed', [11, 12])
+def test_complete_spots_seen_from_aside_do_not_set_the_place_along(arena, seed):
+    """Full trial seed 4 (session 13, replayed with replay_place_view.py): uav3, 0.28 m beside
+    channel 2 while ALIGN brought it over the axis, saw complete spots 0.29 m too far along (the row
+    and the carried brick shadow the cross-sections); ALIGN settled on them, the RED landed 0.23 m
+    past its slot and the rest of the row followed it.  Complete spots count along only with the
+    body over their axis (place.spot_body_gate)."""
+    port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
+    port.aside_creep = 0.3
+    ctx = with_plan(make_context(port))
+    it = ctx.item
+    n = (-math.sin(it.place_heading), math.cos(it.place_heading))
+    ctx.item = dataclasses.replace(it, place=(it.place[0] + 0.4 * n[0], it.place[1] + 0.4 * n[1], it.place[2]))
+    ch = port.env.channels[it.channel]
+    own = ch.local(*it.place[:2])[0] + ch.half
+    along, lat = grasp_and_place(port, ctx)
+    assert abs(along - own) < 0.1, (along, own)
+    assert abs(lat) < 0.12

@@ -61,6 +61,9 @@ def assert_placed_or_rightly_judged(port, ctx, bid, outcome):
 
 def test_full_placing_puts_the_brick_at_its_pattern_position(arena):
     port = SimPort(arena, 'uav1', seed=11, time_limit=250.0)
+    # (the bounce model's draw is not this test's: an entry within the capture width stays; it
+    # drew a bounce at p 0.12 once the aim moved by a few mm, session 13)
+    port.env.field.e0 = 1e6
     ctx = with_plan(make_context(port))
     airborne(port)
     assert grasping_machine(ctx).execute() == 'grasped'

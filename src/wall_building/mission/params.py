@@ -40,7 +40,7 @@ SCHEMA = {
               'ascend_height': POS, 'hall_confirm_time': NONNEG, 'axis_gate': POS,
               'descend_break_distance': POS, 'gps_min_height': POS, 'brick_estimator': BOOL,
               'abort_hall_grace': NONNEG},
-    'place': {'align_tolerance': POS, 'spot_gate': POS, 'spot_lateral_gate': POS, 'turn_after': COUNT,
+    'place': {'align_tolerance': POS, 'spot_gate': POS, 'spot_lateral_gate': POS, 'spot_body_gate': POS, 'turn_after': COUNT,
               'spot_timeout': POS, 'spot_retries': COUNT0, 'align_timeout': POS, 'release_gap': NONNEG,
               'carried_drop': POS, 'release_tolerance': POS,
               'release_lateral_tolerance': POS,

@@ -59,6 +59,9 @@ class CheckPlace(_PlaceState):
             s = self.spot(aim=False)
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
+                # (every complete spot: the check does not align across, the body stands up to
+                # ~0.2 m beside the axis as the placing frame moved; place.spot_body_gate would
+                # leave a bounced brick without votes, taken as placed)
                 if s.complete:
                     votes.append(along(h, fw.to_placing(s.position[:2]), rel) - pp.spot_gap -
                                  0.5 * check_len)

@@ -157,7 +157,7 @@ class AlignPlace(_PlaceState):
                 g = last or (od.position[0], od.position[1], z)
                 ctx.goto(g, h)
                 last = g
-            if new and s.complete:
+            if new and self.along_ok(s, od):
                 t_complete = now
                 recent.append((s.stamp, fw.to_placing(s.position[:2])))
             recent = [(t, p) for t, p in recent if now - t <= pp.align_window]
@@ -320,7 +320,8 @@ class DescendPlace(_PlaceState):
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 p = fw.to_placing(s.position[:2])
-                mean = est.add(s.stamp, p, s.complete, along_ok=pp.descend_along and not lateral_only)
+                mean = est.add(s.stamp, p, s.complete, along_ok=pp.descend_along and not lateral_only and
+                               self.along_ok(s, od))
                 ctx.place['spot'] = (mean[0], mean[1])
             # the body in the placing frame (None: not measurable, the GPS frame is all there is)
             here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None

@@ -62,6 +62,14 @@ class _PlaceState(MissionState):
             return None
         return s
 
+    def along_ok(self, s, od):
+        """Whether complete place spot ``s`` measures along the channel: the body (odometry ``od``,
+        the GPS frame like the spot) stands within ``spot_body_gate`` across its axis.  Seen from
+        farther aside the row and the carried brick shadow the cross-sections the channel's start
+        and the row's end are found from (full trial seed 4: 0.28 m aside, spots 0.29 m too far)."""
+        return s.complete and abs(along(s.heading + 0.5 * math.pi, od.position, s.position)) <= \
+            self.ctx.p.place.spot_body_gate
+
     def skipped(self):
         """[m] the abandoned slots' length right before this brick in its row
         (PlanState.skipped_before), 0 without a plan state."""
