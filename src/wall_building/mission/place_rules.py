@@ -203,14 +203,19 @@ class AxisWatch:
         return on_axis(point, self.origin, self.heading, self.lateral)
 
 
+def median(values):
+    """The median of a non-empty sequence of numbers (the mean of the middle two for an even count)."""
+    v = sorted(values)
+    n = len(v)
+    return 0.5 * (v[(n - 1) // 2] + v[n // 2])
+
+
 def robust_spot(spots, spread, min_spots):
     """The median (x, y) [m] of ``spots`` [(x, y)] and whether at least ``min_spots`` lie within
     ``spread`` of it (a stray spot, the free stretch's start misread, does not move it)."""
     if not spots:
         return None, False
-    xs, ys = sorted(p[0] for p in spots), sorted(p[1] for p in spots)
-    n = len(spots)
-    m = (0.5 * (xs[(n - 1) // 2] + xs[n // 2]), 0.5 * (ys[(n - 1) // 2] + ys[n // 2]))
+    m = (median(p[0] for p in spots), median(p[1] for p in spots))
     near = sum(1 for p in spots if math.hypot(p[0] - m[0], p[1] - m[1]) <= spread)
     return m, near >= min_spots
 
@@ -250,9 +255,7 @@ class DescendSpot:
         self.recent.append((stamp, tuple(p[:2])))
         self.recent = [(t, q) for t, q in self.recent if stamp - t <= self.window]
         if len(self.recent) >= self.min_spots:
-            d = sorted(along(self.heading, q, self.mean) for _, q in self.recent)
-            n = len(d)
-            m = 0.5 * (d[(n - 1) // 2] + d[n // 2])
+            m = median(along(self.heading, q, self.mean) for _, q in self.recent)
             self.mean = [self.mean[0] + m * math.cos(self.heading), self.mean[1] + m * math.sin(self.heading)]
         return tuple(self.mean)
 
