@@ -320,8 +320,9 @@ class DescendPlace(_PlaceState):
             if s is not None and s.stamp > t_last:
                 t_last = s.stamp
                 p = fw.to_placing(s.position[:2])
-                mean = est.add(s.stamp, p, s.complete, along_ok=pp.descend_along and not lateral_only and
-                               self.along_ok(s, od))
+                # (not gated by place.spot_body_gate: DESCEND flies the body onto the spot, and the
+                # placing bench's along error went -0.021 -> -0.050 m with the gate here, not understood)
+                mean = est.add(s.stamp, p, s.complete, along_ok=pp.descend_along and not lateral_only)
                 ctx.place['spot'] = (mean[0], mean[1])
             # the body in the placing frame (None: not measurable, the GPS frame is all there is)
             here = fw.from_active(od.position) if fw.active == OPTFLOW or fw.measured() else None
