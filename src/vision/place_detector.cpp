@@ -138,7 +138,6 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   // (searched from the wall threshold up: the ground estimate, from the image's farthest pixels,
   // was 0.25 m high over a wall whose bricks filled the view, gtest NoSpotBeforeARowThatRunsBeyondTheView)
   const double low = levelPeak(zs, thr, floor_expected + (kMaxTopLevel + 0.5) * p.layer_height + 0.3);
-
   if (!std::isfinite(low))
     return res;
   const int low_level = std::clamp(int(std::lround((low - floor_expected) / p.layer_height)), 0, kMaxTopLevel);

@@ -347,9 +347,3 @@ def check_verdict(votes, margin, dead_zone, min_bounced=1, length=0.0):
         if len(votes) >= 2 and max(votes) < margin - max(dead_zone, 0.25 * length):
             return 'bounced'
     return 'unconfirmed'
-    m = sorted(votes)[len(votes) // 2]
-    if m > margin + dead_zone:
-        return 'placed'
-    if m < margin - dead_zone and len(votes) >= min_bounced:
-        return 'bounced'
-    return 'unconfirmed'
