@@ -113,15 +113,16 @@ place:                       # S12, Fig. 19, Sec. 7.2
                              # planned place (beyond [-gate, length + gate]) is ignored: the map is in
                              # the GPS frame of the scan, and the GPS error changes by up to ~2 m over
                              # minutes (sim GPS model: 0.7 m Gauss-Markov, control.yaml); chosen
-  spot_body_gate: 10.0       # [m] a complete place spot counts along the channel in ALIGN (not DESCEND, not the
+  spot_body_gate: 0.15       # [m] a complete place spot counts along the channel in ALIGN (not DESCEND, not the
                              # release check) only with the body within this across the spot's axis: seen from
                              # farther aside the row and the carried brick shadow the cross-sections the channel's
                              # start and the row's end are found from.  Full ROS trial seed 4 (session 13,
                              # replay_place_view.py): uav3 0.28 m aside over channel 2 saw complete spots 0.29 m
                              # too far along, ALIGN settled on them, a RED and 3 bricks after it left their
-                             # slots.  0.15 fixes that (test_complete_spots_seen_from_aside_...), but the placing
-                             # bench (plant) then gave along -0.050 m instead of -0.021 (not understood yet):
-                             # off (10 m) by default until it is
+                             # slots; 0.15 fixes that (test_complete_spots_seen_from_aside_...).  Placing bench
+                             # (plant), seeds 21-50, gate 10 m / 0.15 m: 26/30 stayed both, along median
+                             # -0.006 / +0.008 m (session 13's -0.021 / -0.050 over seeds 11-20 was the draw:
+                             # half the first bricks there slide against the channel's end, -0.050 either way)
   spot_lateral_gate: 2.5     # [m] ... or farther than this from the mapped channel line (the parallel
                              # channel 0 / 2 of the W is > 5 m away; the perpendicular ones are
                              # rejected by their heading); chosen

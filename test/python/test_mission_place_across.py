@@ -114,7 +114,7 @@ def test_complete_spots_seen_from_aside_do_not_set_the_place_along(arena, seed):
     body over their axis (place.spot_body_gate)."""
     port = SimPort(arena, 'uav1', seed=seed, time_limit=300.0)
     port.aside_creep = 0.3
-    ctx = with_plan(make_context(port, overrides={'place': {'spot_body_gate': 0.15}}))   # (off by default)
+    ctx = with_plan(make_context(port))
     it = ctx.item
     n = (-math.sin(it.place_heading), math.cos(it.place_heading))
     ctx.item = dataclasses.replace(it, place=(it.place[0] + 0.4 * n[0], it.place[1] + 0.4 * n[1], it.place[2]))
