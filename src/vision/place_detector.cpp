@@ -261,6 +261,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     q.s = u.dot(wall_xy[i]);
     q.level = wall_level[i];
     q.edge = wall_edge[i];
+    q.cut = wall_cut[i];
     s_lo = std::min(s_lo, q.s);
     s_hi = std::max(s_hi, q.s);
     pts.push_back(q);
@@ -396,9 +397,28 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     }
   }
   const double s0 = wall_start - (cross_lo >= 0 ? 0.0 : 0.5 * (p.erode_px - 1) * pix);
-  bool edge = false;
+  // Next to masked depth too, whatever strict_unseen says, unless the floor is seen just before the
+  // start within the strip (rays reaching the ground there) or the W neighbour crosses there: the
+  // wall under the carried brick's shadow may run on toward the start (seen from 0.28 m beside the
+  // channel the shadow covered its first 0.68 m and the spot was taken as complete there, full
+  // trial seed 4, session 13).
+  bool edge = false, cut = false;
   for (const StripPoint& q : pts)
-    edge = edge || (q.edge && q.s >= from && q.s < s0 + 2 * p.bin);
+    if (q.s >= from && q.s < s0 + 2 * p.bin)
+    {
+      edge = edge || q.edge;
+      cut = cut || q.cut;
+    }
+  if (cut && !edge && cross_lo < 0)
+  {
+    int before = 0;
+    for (const Eigen::Vector2d& xy : free_xy)
+    {
+      const double s = u.dot(xy);
+      before += s >= s0 - 2 * p.bin && s < s0 && std::abs(n.dot(xy) - offset) <= half - 0.03;
+    }
+    edge = before < p.min_bin_px;
+  }
   res.left_end_visible = !edge;
   const Eigen::Vector2d lateral = offset * n;
   res.left_end.head<2>() = lateral + s0 * u;

@@ -165,6 +165,7 @@ struct StripPoint
   double s = 0, l = 0;
   int level = 0;       ///< surface level: 0 channel floor, 1 layer-1 top, ...
   bool edge = false;   ///< next to the image border or to invalid/masked depth
+  bool cut = false;    ///< next to the image border or to masked/invalid depth whatever strict_unseen says
 };
 
 /// The straight strip of width `width` [m] holding most of `xy`: axis angle (mod pi) searched in

@@ -288,7 +288,10 @@ int main(int argc, char** argv)
       depth.render(scene, Td, mm);
       fish.render(scene, Tc, bgr);
       if (rep == 0 && getenv("VB_DUMP"))
+      {
         cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + ".png", bgr);
+        cv::imwrite(std::string(getenv("VB_DUMP")) + v.label + "_mm.png", mm);  // 16-bit depth [mm]
+      }
       const double t = rep * 0.05;
       const double t0 = cpuMs();
       cv::Mat dbg;
