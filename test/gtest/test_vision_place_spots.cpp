@@ -357,3 +357,53 @@ TEST(PlacePipeline, ReleaseCheckFindsTheFloorUnderAMostlyFullRow)
     EXPECT_NEAR(along[along.size() / 2], spot, 0.05) << "body at " << x;
   }
 }
+
+// Full ROS trial seed 4 (session 13, replayed with replay_place_view.py): uav3 carrying a RED brick
+// 0.28 m beside channel 2 (right of it), 1.4 m above its floor, the body 0.59 m along it, one RED
+// brick in the row.  The carried brick's shadow covered the channel's first 0.68 m; the detector took
+// the shadow's edge for the channel's start and gave complete spots 0.33 m beyond the true one;
+// ALIGN settled on them and the row went one slot off.  The start next to masked depth is seen only
+// with the floor seen before it (or the W neighbour crossing there): no complete spot more than
+// 0.1 m off from there, and still complete spots at the mission's view point over the axis (the
+// row's end 0.4 m ahead of the body, mission.yaml place.view_row_end).
+TEST(PlacePipeline, NoChannelStartAtTheCarriedBricksShadowSeenFromAside)
+{
+  const double h = 0.0, surface = 1.7, zb = surface + 1.4;
+  const Eigen::Vector2d start(0.0, 0.0);
+  const std::vector<rd::Body> wall = { block("this", start, h), placed(start, h, 0.2) };
+  const double spot = 0.35 + 0.05 + 0.15;  // after the RED brick (0.05-0.35 m), a RED carried
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  struct View
+  {
+    double along, across;
+    bool complete_expected;
+  };
+  for (const View& v : { View{ 0.59, -0.28, false }, View{ spot - 0.2 - 0.4, 0.0, true } })
+  {
+    rd::DepthCameraSim sim(d435(), np, 0.0, 5);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    vn::ModeRequest m = placeRequest(true, h);
+    m.carried = vn::TYPE_RED;
+    pipe.setMode(m);
+    cv::Mat mm(480, 848, CV_16UC1);
+    int complete = 0, off = 0;
+    for (int i = 0; i < 16; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { v.along, v.across, zb - 0.426 }, h));
+      const Eigen::Isometry3d T = d435OnBody(Eigen::Vector3d(v.along, v.across, zb), h);
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5 || !p.spot || !p.complete)
+        continue;  // (the automatic mask is built from the first frames)
+      ++complete;
+      off += std::abs(p.position.x() - spot) > 0.1;
+    }
+    EXPECT_EQ(off, 0) << "body " << v.along << " m along, " << v.across << " m across";
+    if (v.complete_expected)
+    {
+      EXPECT_GE(complete, 6) << "body " << v.along << " m along, " << v.across << " m across";
+    }
+  }
+}
