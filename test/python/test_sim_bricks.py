@@ -226,11 +226,9 @@ def test_fast_fall_from_high_above_is_still_captured_by_the_channel():
     assert b.box.cz == pytest.approx(1.8)
 
 
-@pytest.mark.parametrize('lat', [-0.01, 0.0, 0.01])
-def test_a_brick_at_the_start_of_the_next_channel_of_a_w_joint_stays_in_that_channel(lat):
-    # canonical W joint: the end of channel 0 is the start of channel 1, at 90 deg; a RED brick
-    # at slot 0 of channel 1 (centre 0.2 m from the joint) lies within channel 0's end rectangle
-    # too; it must enter channel 1 whichever side of channel 1's axis its centre is on
+def w_joint():
+    """The canonical W joint: the end of channel 0 is the start of channel 1, at 90 deg (channel 1
+    runs to channel 0's left).  (chans, grid, h0, h1)."""
     h0, h1 = -math.pi / 4, math.pi / 4
     joint = np.array([0.0, 0.0])
     c0 = joint - 2.0 * np.array([math.cos(h0), math.sin(h0)])
@@ -241,6 +239,14 @@ def test_a_brick_at_the_start_of_the_next_channel_of_a_w_joint_stays_in_that_cha
     for ch, c, h in zip(chans, (c0, c1), (h0, h1)):
         grid.insert(Box('wall_%d' % ch.index, 'uav_wall_block', (c[0], c[1], 0.85), h,
                         (4.0, 0.3, 1.7)))
+    return chans, grid, h0, h1
+
+
+@pytest.mark.parametrize('lat', [-0.01, 0.0, 0.01])
+def test_a_brick_at_the_start_of_the_next_channel_of_a_w_joint_stays_in_that_channel(lat):
+    # a RED brick at slot 0 of channel 1 (centre 0.2 m from the joint) lies within channel 0's
+    # end rectangle too; it must enter channel 1 whichever side of channel 1's axis its centre is on
+    chans, grid, h0, h1 = w_joint()
     x, y = chans[1].point(-2.0 + 0.2, lat)
     f = BrickField([BrickInit('b', 'RED', (x, y, 2.1), h1)], chans, grid, BP,
                    np.random.default_rng(0))
@@ -249,3 +255,23 @@ def test_a_brick_at_the_start_of_the_next_channel_of_a_w_joint_stays_in_that_cha
     b = f.by_id['b']
     assert (b.state, b.channel, b.layer) == ('ON_WALL', 1, 1), [e.text for e in ev]
     assert b.along == pytest.approx(0.2, abs=0.02)
+
+
+@pytest.mark.parametrize('lat', [0.06, 0.08])
+def test_a_brick_at_the_end_of_a_channel_is_judged_in_its_own_channel_at_a_w_joint(lat):
+    # full trial seed 5 (session 14): REDs let go at channel 1's last slot (3.8 m, 0.04-0.08 m
+    # toward channel 2, aligned with channel 1) were judged against channel 2, whose slot-0 brick
+    # raised its entry height: "centre 0.2 m off the axis", a certain bounce, three times.  A
+    # brick is judged in the channel it lies along before a perpendicular one.
+    chans, grid, h0, h1 = w_joint()
+    x1, y1 = chans[1].point(-2.0 + 0.2, 0.0)
+    x0, y0 = chans[0].point(2.0 - 0.2, lat)
+    f = BrickField([BrickInit('first', 'RED', (x1, y1, 2.1), h1),
+                    BrickInit('last', 'RED', (x0, y0, 2.1), h0 + 0.01)], chans, grid, BP,
+                   np.random.default_rng(0))
+    drop(f, 'first')
+    run(f)
+    assert (f.by_id['first'].state, f.by_id['first'].channel) == ('ON_WALL', 1)
+    drop(f, 'last')
+    ev = [e for e in run(f) if e.other == 'last' and e.kind in ('BRICK_ON_WALL', 'BRICK_BOUNCED')]
+    assert ev and ev[0].value == 0.0, [(e.kind, e.text) for e in ev]

@@ -295,14 +295,23 @@ class BrickField:
 
     def _channel_capture(self, b, prev_bottom, t, events):
         box = b.box
-        # nearest channel axis first: at a W joint (end_i = start_i+1) a brick at the start of
-        # channel i+1 also lies within channel i's end rectangle; in index order channel i took it
-        # and threw it off as 'too wide across the mouth' (slot 0 of channels 1-3 bounced whenever
-        # its centre was on channel i's side of the axis)
-        for ch in sorted(self.channels, key=lambda c: abs(c.local(box.cx, box.cy)[1])):
+        # the channels the brick lies along first, then the nearest axis: at a W joint (end_i =
+        # start_i+1) a brick at the start of channel i+1 also lies within channel i's end
+        # rectangle; in index order channel i took it and threw it off as 'too wide across the
+        # mouth' (slot 0 of channels 1-3 bounced whenever its centre was on channel i's side of
+        # the axis).  And a brick at the end of channel i, its centre a few cm toward channel
+        # i+1, was judged in channel i+1 (perpendicular to it), whose slot-0 brick raised the
+        # entry height there: a certain bounce (full trial seed 5, session 14: three times).
+        # (The joint's inner corner, where the two blocks overlap, is not modelled further.)
+        over = []
+        for ch in self.channels:
             along, lat = ch.local(box.cx, box.cy)
-            if abs(along) > ch.half or abs(lat) > 0.5 * ch.mouth_width + b.half_across(ch.heading):
-                continue
+            if abs(along) <= ch.half and abs(lat) <= 0.5 * ch.mouth_width + b.half_across(ch.heading):
+                over.append((line_angle(box.heading, ch.heading) > 0.25 * math.pi, abs(lat), ch))
+        if any(not across for across, _, _ in over):
+            over = [o for o in over if not o[0]]   # (a channel it lies along: not the crossing one)
+        for _, _, ch in sorted(over, key=lambda o: o[:2]):
+            along, lat = ch.local(box.cx, box.cy)
             below = [o for o in ch.layers[1] if abs(o.along - ch.half - along) < 0.5 * o.length]
             top2 = [o for o in ch.layers[2] if abs(o.along - ch.half - along) < 0.5 * o.length]
             layer = 3 if top2 else (2 if below else 1)
