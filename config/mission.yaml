@@ -62,6 +62,11 @@ grasp:                       # S10, Fig. 16, Sec. 6.4
   detection_timeout: 5.0     # [s] no brick of the wanted colour seen: the grasp fails (ban); chosen
   search_radius: 2.5         # [m] a detection counts when this close to the grasp position; chosen
                              # (a stack part is 8/3 m long, Sec. 4.2)
+  no_target_wait: 5.0        # [s] no grasp position for the colour (every candidate next to a landed
+                             # UAV, team rule 8): the UAV hovers this long, and the brick counts a
+                             # failure (abandoned after planning.max_attempts); full trial seed 1,
+                             # session 14: uav3 retried 211 times in a tight loop after uav1
+                             # emergency-landed in the stack; chosen
   brick_align_tolerance: 0.03   # [m] second (BRICK) alignment, initial criterion (Sec. 6.4)
   brick_align_relax: 0.01    # [m/s] the criterion grows with time (Sec. 6.4 "relaxes with time"); chosen
   brick_align_max: 0.10      # [m] ... up to this; chosen (half the 0.20 m brick width)

@@ -268,9 +268,19 @@ def test_no_grasp_next_to_a_uav_that_came_down_at_the_stack(arena):
     on = (cands[3][0], cands[3][1], 0.1)
     port2.team = lambda: {'uav2': Peer('uav2', True, position=on, landed=True)}
     airborne(port2)
+    t0 = port2.now()
     assert grasping_machine(ctx2).execute() == 'failed'
     assert any('clear of the UAV(s) landed' in t for _, _, t in port2.log)
     assert port2.uav.truth.position[2] > 1.5              # it never went down
+    # ... after a hover, and counted as a failure of the brick: abandoned after max_attempts, so
+    # the row goes on (full trial seed 1, session 14: 211 retries at once after uav1 elanded in
+    # the stack, uav3 stuck on its BLUE for 280 s)
+    assert port2.now() - t0 >= ctx2.p.grasp.no_target_wait
+    ps, item = ctx2.plan_state, ctx2.item
+    assert ps.attempts[item.id] == 1 and ps.current is None
+    for _ in range(ps.max_attempts - 1):
+        assert grasping_machine(ctx2).execute() == 'failed'
+    assert ps.status[item.id] == 'abandoned' and ps.next_item() is not item
 
 
 def test_the_grasp_does_not_follow_a_brick_into_the_area_of_a_working_peer(arena):

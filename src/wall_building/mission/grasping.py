@@ -135,9 +135,13 @@ class FlyToGrasp(_GraspState):
         t = ctx.grasp_target = ctx.plan_state.grasp_target(ctx.item, port.now(), down,
                                                            p.team.lock_radius)
         if t is None:
-            ctx.warn('no grasp position for %s%s' % (ctx.item.colour, ' clear of the UAV(s) landed '
-                     'at %s' % ', '.join('(%.1f, %.1f)' % d for d in down) if down else ''))
-            return 'failed'
+            # (a failure of the brick, after a hover: without them the UAV retried at once, 211
+            # times, full trial seed 1, session 14)
+            ctx.warn_throttled('no_grasp_position', 10.0, 'no grasp position for %s%s: waiting %.0f s' % (
+                ctx.item.colour, ' clear of the UAV(s) landed at %s' % ', '.join(
+                    '(%.1f, %.1f)' % d for d in down) if down else '', p.grasp.no_target_wait))
+            ctx.plan_state.report_no_target(ctx.item.id)
+            return self.wait(lambda: False, p.grasp.no_target_wait, 'failed')
         ctx.target = (t.x, t.y, 0.0)
         port.set_constraints(p.grasp.transfer_constraints)
         goal = (t.x, t.y, ctx.transit_altitude())

@@ -39,7 +39,7 @@ SCHEMA = {
               'grasp_tilt_abort': POS, 'bottom_timeout': POS, 'max_grasp_attempts': COUNT,
               'ascend_height': POS, 'hall_confirm_time': NONNEG, 'axis_gate': POS,
               'descend_break_distance': POS, 'gps_min_height': POS, 'brick_estimator': BOOL,
-              'abort_hall_grace': NONNEG},
+              'abort_hall_grace': NONNEG, 'no_target_wait': NONNEG},
     'place': {'align_tolerance': POS, 'spot_gate': POS, 'spot_lateral_gate': POS, 'spot_body_gate': POS, 'turn_after': COUNT,
               'spot_timeout': POS, 'spot_retries': COUNT0, 'align_timeout': POS, 'release_gap': NONNEG,
               'carried_drop': POS, 'release_tolerance': POS,

@@ -182,6 +182,16 @@ class PlanState:
             self._fail(item_id, 'grasp failed at %s #%d' % (item.colour, index))
         self.save()
 
+    def report_no_target(self, item_id):
+        """No grasp position for item's colour (e.g. every candidate next to a landed UAV): a
+        failure of the brick (abandoned after ``max_attempts`` like any other, so the row goes
+        on without it); no candidate is banned."""
+        item = self.plan.item(item_id)
+        self.current, self.holding = None, False
+        self.deferred.add(item_id)
+        self._fail(item_id, 'no grasp position for %s' % item.colour)
+        self.save()
+
     def report_place(self, item_id, ok):
         """Result of a placement: ok, or the brick was dropped / badly placed (the same brick is
         planned again)."""
