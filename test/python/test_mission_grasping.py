@@ -7,6 +7,7 @@ import pytest
 from mission_plant import SimPort, airborne, make_context, visited, with_plan
 from wall_building.arena import load_arena
 from wall_building.mission.grasping import grasping_machine
+from wall_building.mission.port import DET_OFF
 
 ARENA = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'arenas', 'default.yaml')
 
@@ -50,6 +51,13 @@ def test_successful_grasp_uses_visual_servoing_and_ends_on_gps(arena):
     assert (c['grasps_tried'], c['grasped'], c['grasp_aborts']) == (1, 1, 0)
     # the estimator was switched to BRICK for the final approach
     assert any(w == 'estimator BRICK' and ok for _, w, ok in port.commands)
+    # ... and the brick measurements stopped as the climb began, before the switch back to GPS:
+    # with the brick held the detector could only lock on a neighbour (full trial seed 1,
+    # session 14: the BRICK frame jumped to one, uav1 tilted 0.74 rad and elanded)
+    t_att = ev[0].stamp
+    off = [t for t, mode, _ in port.detector_requests if t >= t_att and mode[0] == DET_OFF]
+    gps = [t for t, w, _ in port.commands if t >= t_att and w == 'estimator GPS']
+    assert off and gps and off[0] <= gps[0]
 
 
 def test_magnet_that_does_not_attach_is_detected_and_the_grasp_retried(arena):

@@ -441,6 +441,11 @@ class Ascend(_GraspState):
         ctx = self.ctx
         port, g = ctx.port, ctx.p.grasp
         port.set_constraints(g.grasp_constraints)
+        # no brick measurements any more: with the brick held the detector can only lock on a
+        # neighbour of the same colour, and the BRICK frame jumps to it (full trial seed 1,
+        # session 14: uav1 0.5 m and 0.9 rad off 2 s into the climb, tilted 0.74 rad, elanded in
+        # the stack); the estimator falls back to the optic flow, then GPS below
+        port.set_detector(DET_OFF)
         od = port.odometry()
         if od.frame == BRICK:
             goal = (0.0, 0.0, g.ascend_height)
@@ -465,7 +470,6 @@ class Ascend(_GraspState):
             return 'failed'
         ctx.status.count('grasped')
         ctx.plan_state.report_grasp(ctx.item.id, True, port.now(), ctx.grasp_target.index)
-        port.set_detector(DET_OFF)
         ctx.info('S10: grasped %s' % ctx.item.id)
         return 'grasped'
 
