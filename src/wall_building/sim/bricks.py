@@ -303,15 +303,14 @@ class BrickField:
         # i+1, was judged in channel i+1 (perpendicular to it), whose slot-0 brick raised the
         # entry height there: a certain bounce (full trial seed 5, session 14: three times).
         # (The joint's inner corner, where the two blocks overlap, is not modelled further.)
-        over = []
+        over = []                                  # (crossing it, |lat|, along, lat, channel)
         for ch in self.channels:
             along, lat = ch.local(box.cx, box.cy)
             if abs(along) <= ch.half and abs(lat) <= 0.5 * ch.mouth_width + b.half_across(ch.heading):
-                over.append((line_angle(box.heading, ch.heading) > 0.25 * math.pi, abs(lat), ch))
-        if any(not across for across, _, _ in over):
+                over.append((line_angle(box.heading, ch.heading) > 0.25 * math.pi, abs(lat), along, lat, ch))
+        if any(not o[0] for o in over):
             over = [o for o in over if not o[0]]   # (a channel it lies along: not the crossing one)
-        for _, _, ch in sorted(over, key=lambda o: o[:2]):
-            along, lat = ch.local(box.cx, box.cy)
+        for _, _, along, lat, ch in sorted(over, key=lambda o: o[:2]):
             below = [o for o in ch.layers[1] if abs(o.along - ch.half - along) < 0.5 * o.length]
             top2 = [o for o in ch.layers[2] if abs(o.along - ch.half - along) < 0.5 * o.length]
             layer = 3 if top2 else (2 if below else 1)
