@@ -5,7 +5,7 @@
 add_library(${PROJECT_NAME}_vision
   src/vision/brick_colour.cpp src/vision/brick_relative_pose.cpp src/vision/depth.cpp
   src/vision/depth_brick_detector.cpp src/vision/fusion.cpp src/vision/pipeline.cpp
-  src/vision/place_channel.cpp src/vision/place_detector.cpp src/vision/place_memory.cpp src/vision/plate_detector.cpp src/vision/plate_layer.cpp src/vision/plate_orange.cpp
+  src/vision/place_channel.cpp src/vision/place_detector.cpp src/vision/place_levels.cpp src/vision/place_memory.cpp src/vision/plate_detector.cpp src/vision/plate_layer.cpp src/vision/plate_orange.cpp
   src/vision/shapes.cpp
   src/vision/types.cpp src/vision/wall_detector.cpp)
 # include/, Eigen and OpenCV come from CMakeLists.txt's include_directories() (catkin_package
@@ -37,7 +37,7 @@ install(FILES vision_nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 # gtests test_vision_* (built with the package so scripts/run_tests.sh finds them in devel/lib).
 if(CATKIN_ENABLE_TESTING)
-  foreach(T core rendered place place_spots layer ground)
+  foreach(T core rendered place place_spots place_levels layer ground)
     catkin_add_executable_with_gtest(test_vision_${T} test/gtest/test_vision_${T}.cpp)
     target_include_directories(test_vision_${T} PRIVATE test/gtest)
     target_link_libraries(test_vision_${T} ${PROJECT_NAME}_vision ${PROJECT_NAME}_render ${OpenCV_LIBS} gtest_main)

@@ -84,12 +84,21 @@ place:
   wall_width: 0.30           # [m] wall block top width (arena constants WALL_BLOCK_WIDTH): the channel strip
   floor_width: 0.24          # [m] channel floor width (arena constants CHANNEL_FLOOR_WIDTH): its middle holds
                              #     the layer's surface heights
+  brick_width: 0.20          # [m] brick width (arena constants BRICK_WIDTH, MBZIRC rules): the channel's
+                             #     cross-section over a row of placed bricks is their top (the lips beside
+                             #     them hide behind the bricks from the camera beside the body)
   search_angle: 0.35         # [rad] strip axis searched this far around the previous frame's direction (no
                              #     mapped heading); the W's neighbours meet at 90 +- 15 deg (arena constants W_ANGLE_TOL)
-  mapped_search_angle: 0.1   # [rad] ... around the mapped channel direction of the request (the refined axis
-                             #     stays within it too): mapped heading error <= 0.03 rad (issue 5 target,
-                             #     measured 0.012) + GPS heading drift 0.01 (control.yaml), x 2.5; the ROS
-                             #     trial's place detections 1.2-1.5 m above the wall jittered +-0.2 rad with 0.35
+  mapped_search_angle: 0.005 # [rad] ... around the mapped channel direction of the request (the refined axis
+                             #     stays within it too): the map's heading is the better one.  Mapped heading
+                             #     error <= 0.03 rad (issue 5 target; full trial seed 2: 0.006-0.013) + GPS
+                             #     heading drift 0.01 (control.yaml), while the strip's own axis over the 1-2 m
+                             #     in view, one end under the carried brick's shadow, tilted 0.05-0.09 rad
+                             #     (replays of seed 2 at 1.5 m over channel 0, layer 1 and 2: the spot's
+                             #     across error median -0.02..-0.07 m with 0.1, -0.00..-0.03 m with 0.005;
+                             #     scripts/analysis/replay_place_view.py, docs/detectors.md "The channel's
+                             #     axis").  0.1 before; the ROS trial's place detections 1.2-1.5 m above the
+                             #     wall jittered +-0.2 rad with 0.35
   min_bin_px: 2              # [px] central pixels a 0.05 m bin needs to be seen free/occupied (measured: 4-12
                              #     px per bin at 1.6 m, docs/detectors.md)
   strict_unseen: false       # [-] true: masked/invalid depth hides the channel's start end and ends a free

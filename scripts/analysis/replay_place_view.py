@@ -11,7 +11,7 @@ before T), the estimator's error is left out except its altitude (``--z-error``)
 
     scripts/ros_env.sh python3 scripts/analysis/replay_place_view.py TRIAL_DIR UAV T
         --channel I [--layer 1] [--carried RED] [--frames 12] [--z-error M] [--dump DIR]
-        [--at ALONG ACROSS HEIGHT]   (the UAV moved there: channel frame, height above its floor,
+        [--heading-error RAD] [--at ALONG ACROSS HEIGHT]   (the UAV moved there: channel frame, height above its floor,
                                       facing along the channel)
 """
 import argparse
@@ -88,6 +88,8 @@ def main():
     ap.add_argument('--carried', default='RED', choices=sorted(TYPE))
     ap.add_argument('--frames', type=int, default=12)
     ap.add_argument('--z-error', type=float, default=0.0, help='[m] the altitude estimate minus the truth')
+    ap.add_argument('--heading-error', type=float, default=0.0,
+                    help='[rad] the mapped channel heading sent with the request minus the truth')
     ap.add_argument('--dump', help='directory for the rendered depth images (vision_bench VB_DUMP)')
     ap.add_argument('--at', type=float, nargs=3, metavar=('ALONG', 'ACROSS', 'HEIGHT'),
                     help='[m] put the UAV (and what it carries) there, facing along the channel')
@@ -109,7 +111,7 @@ def main():
         move_uav(ws, args.uav, ch, *args.at)
     lines = [ln for ln in static_lines(arena) if not ln.startswith('body ')] + body_lines(ws)
     lines.append('view replay %s place 0 %d %d %d %r' % (args.uav, args.layer, TYPE[args.carried], args.frames,
-                                                         ch.heading))
+                                                         ch.heading + args.heading_error))
     env = dict(os.environ)
     if args.z_error:
         env['VB_Z_ERROR'] = repr(args.z_error)
@@ -121,6 +123,8 @@ def main():
         path = f.name
     res = subprocess.run([EXE, path], capture_output=True, text=True, env=env)
     os.unlink(path)
+    if os.environ.get('BENCH_STDERR'):   # the detectors' own diagnosis output
+        sys.stderr.write(res.stderr)
     if res.returncode != 0:
         print(res.stdout[-2000:] + res.stderr, file=sys.stderr)
         return 1

@@ -21,6 +21,8 @@ Usage: bench_detect.py [--quick] [--only PREFIX] [--list-fp] [--arena-seed N]
                  top / lower brick, UAV stack brick; the nearest wall and take-off rectangle) and missed brick,
                  and a count of the false positives by nearest object (diagnosis)
   BENCH_STDERR=1 (environment): print vision_bench's standard error per view (diagnosis)
+  BENCH_WRONG=1 (environment): print each complete place spot on a wrong slot (and every one of the
+                 view BENCH_LABEL=LABEL): label, frame, signed along error, the raw result (diagnosis)
 """
 import argparse
 import math
@@ -367,6 +369,8 @@ def main():
         pe.append(abs(float(np.dot(np.array([p[3], p[4]]) - gt, u))))
         le.append(float(np.dot(np.array([p[3], p[4]]) - gt, np.array([-u[1], u[0]]))))
         wrong += pe[-1] > 0.15
+        if (pe[-1] > 0.15 or label == os.environ.get('BENCH_LABEL')) and os.environ.get('BENCH_WRONG'):
+            print('wrong slot: %s frame %d, %+.3f m along, spot %s' % (label, r, float(np.dot(np.array([p[3], p[4]]) - gt, u)), p), file=sys.stderr)
         for key, e in split.items():
             if key in label:
                 e.append(pe[-1])

@@ -82,6 +82,7 @@ vision::PipelineParams load(const ros::NodeHandle& pnh)
   p.place.after_last_run = params::get<bool>(pc, "after_last_run", true);
   p.place.wall_width = params::range(pc, "wall_width", 0.05, 2);
   p.place.floor_width = params::range(pc, "floor_width", 0.05, p.place.wall_width);
+  p.place.brick_width = params::range(pc, "brick_width", 0.05, p.place.floor_width);
   p.place.search_angle = params::range(pc, "search_angle", 0.01, 1.5);
   p.place.mapped_search_angle = params::range(pc, "mapped_search_angle", 0.005, 1.5);
   p.place.min_bin_px = int(params::range(pc, "min_bin_px", 1, 100));

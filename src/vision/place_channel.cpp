@@ -50,8 +50,10 @@ double bestWindow(const std::vector<Eigen::Vector2d>& xy, const Eigen::Vector2d&
 }  // namespace
 
 bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double centre, double half_range, double step,
-               double& axis, double& offset, const std::vector<uint8_t>* unseen_next, double edge_inset)
+               double& axis, double& offset, const std::vector<uint8_t>* unseen_next, double edge_inset,
+               const std::vector<int>* levels, double top_width)
 {
+  const bool by_level = levels && levels->size() == xy.size() && top_width > 0;
   if (xy.size() < 5 || !(width > 0) || !(step > 0))
     return false;
   std::vector<int> hist;
@@ -88,6 +90,33 @@ bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double cent
     const int nb = int((s_hi - s_lo) / bin) + 1;
     std::vector<double> lo(nb, INFINITY), hi(nb, -INFINITY);
     std::vector<uint8_t> lo_cut(nb, 0), hi_cut(nb, 0), crossed(nb, 0);
+    // The cross-section of a bin is that of its highest surface: the wall block's top (level 0,
+    // `width`) or a row of bricks in it (level >= 1, `top_width`).  Over a brick row the block's
+    // lips beside the bricks are no edge to trust: the camera, beside the body, sees the near lip
+    // and not the far one behind the 0.2 m bricks, which pulled the mid-line toward the camera
+    // (full trial seed 2, session 14: layer-2 spots 0.03-0.06 m right of the axis, 4 of 5 bounced).
+    // (A level counts only with a quarter of the bin's points at least: a few returns of the sloped
+    // acrylic wings, at their top 0.1 m above the floor, are classed as a layer's top now and then.)
+    constexpr int kLevels = 5;
+    std::vector<int> top(nb, 0), count(size_t(nb) * kLevels, 0);
+    if (by_level)
+    {
+      for (size_t i = 0; i < xy.size(); ++i)
+        if (std::abs(n.dot(xy[i]) - offset) <= sel)
+        {
+          const int b = std::min(nb - 1, int((u.dot(xy[i]) - s_lo) / bin));
+          ++count[size_t(b) * kLevels + size_t(std::clamp((*levels)[i], 0, kLevels - 1))];
+        }
+      for (int b = 0; b < nb; ++b)
+      {
+        int total = 0;
+        for (int k = 0; k < kLevels; ++k)
+          total += count[size_t(b) * kLevels + k];
+        for (int k = kLevels - 1; k > 0 && top[b] == 0; --k)
+          if (4 * count[size_t(b) * kLevels + k] >= total && count[size_t(b) * kLevels + k] >= 2)
+            top[b] = k;
+      }
+    }
     for (size_t i = 0; i < xy.size(); ++i)
     {
       const Eigen::Vector2d& p = xy[i];
@@ -100,6 +129,8 @@ bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double cent
         continue;
       }
       const int b = std::min(nb - 1, int((sp - s_lo) / bin));
+      if (by_level && std::clamp((*levels)[i], 0, kLevels - 1) != top[b])
+        continue;
       const uint8_t cut = unseen_next && (*unseen_next)[i];
       if (lp < lo[b])
       {
@@ -115,8 +146,9 @@ bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double cent
     // A bin with the cross-section of one wall: both edges seen (not cut by the mask, invalid
     // depth or the image border), nothing beyond them (noise) nor beside them (a crossing neighbour).
     std::vector<double> bs, bm;
+    const auto width_of = [&](int b) { return top[b] > 0 ? top_width : width; };
     for (int b = 0; b < nb; ++b)
-      if (hi[b] - lo[b] >= 0.6 * width && hi[b] - lo[b] <= width + 0.1 && !lo_cut[b] && !hi_cut[b] &&
+      if (hi[b] - lo[b] >= 0.6 * width_of(b) && hi[b] - lo[b] <= width_of(b) + 0.1 && !lo_cut[b] && !hi_cut[b] &&
           !crossed[b])
       {
         bs.push_back(s_lo + (b + 0.5) * bin);
@@ -129,10 +161,11 @@ bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double cent
     // seed 3, BLUE spots -0.05..-0.09 m across, 5 of 6 BLUE bricks bounced off the channel.)
     if (edge_inset >= 0)
     {
-      const double half_seen = 0.5 * width - edge_inset;
       for (int b = 0; b < nb; ++b)
-        if (hi[b] - lo[b] >= 0.25 * width && hi[b] - lo[b] <= width + 0.1 && lo_cut[b] != hi_cut[b] && !crossed[b])
+        if (hi[b] - lo[b] >= 0.25 * width_of(b) && hi[b] - lo[b] <= width_of(b) + 0.1 && lo_cut[b] != hi_cut[b] &&
+            !crossed[b])
         {
+          const double half_seen = 0.5 * width_of(b) - edge_inset;
           bs.push_back(s_lo + (b + 0.5) * bin);
           bm.push_back(lo_cut[b] ? hi[b] - half_seen : lo[b] + half_seen);
         }

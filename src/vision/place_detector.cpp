@@ -50,44 +50,6 @@ struct Bin
 /// The highest level a top can have in view (layer 2 bricks' tops).
 constexpr int kMaxTopLevel = 2;
 
-/// [m] the altitude of the lowest level surface among `zs` within [lo, hi]: the lowest peak of
-/// their histogram (0.01 m bins summed over 0.05 m) holding at least a quarter of the highest
-/// one's count (a side face spreads over a metre, a top's pixels lie within centimetres), refined
-/// to the median of the altitudes within 0.03 m of it; NaN when none lies in the range.
-double levelPeak(const std::vector<float>& zs, double lo, double hi)
-{
-  const double res = 0.01;
-  const int nb = std::max(1, int((hi - lo) / res) + 1), half = 2;
-  std::vector<int> h(size_t(nb), 0), n(size_t(nb), 0);
-  for (float z : zs)
-    if (z >= lo && z < hi)
-      ++h[size_t(std::min(nb - 1, int((z - lo) / res)))];
-  int top = 0;
-  for (int i = 0; i < nb; ++i)
-  {
-    for (int j = std::max(0, i - half); j <= std::min(nb - 1, i + half); ++j)
-      n[size_t(i)] += h[size_t(j)];
-    top = std::max(top, n[size_t(i)]);
-  }
-  int best = -1;
-  for (int i = 0; i < nb && best < 0 && top > 0; ++i)
-    if (4 * n[size_t(i)] >= top)
-    {
-      best = i;
-      while (best + 1 < nb && n[size_t(best + 1)] >= n[size_t(best)])
-        ++best;  // up to the peak's top
-    }
-  if (best < 0)
-    return std::numeric_limits<double>::quiet_NaN();
-  const double c = lo + (best + 0.5) * res;
-  std::vector<float> near;
-  for (float z : zs)
-    if (std::abs(z - c) <= 0.03)
-      near.push_back(z);
-  std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
-  return near[near.size() / 2];
-}
-
 enum class Occ
 {
   UNKNOWN,
@@ -122,7 +84,11 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   // minimum at the ground's range, the wall is nearer.  The wall's tops are level: its altitudes
   // peak there, while its side faces, seen beside the wall by the offset camera and above the
   // threshold, spread over a metre below the floor.  The lowest clear peak is the channel floor or
-  // a layer's top (layer 1 full in view): the expected height tells which.  (The lower 20 % quantile
+  // a layer's top (layer 1 full in view): the expected height tells which.  The peaks are the teeth
+  // of a comb of period layer_height (floorLevel): the wings' tops, half-way between two levels, and
+  // the floor's lips beside a full layer 1 made a peak of their own, 0.07-0.16 m above the floor,
+  // taken for the floor in half the layer-2 views (full trial seed 2, session 14: the channel's
+  // floor 1.65-1.86 m for 1.70, the layer-1 tops dropped as between levels).  (The lower 20 % quantile
   // of the altitudes, used before, fell on the side face when bricks covered most of the floor in
   // view: full ROS trial seed 3, uav3's release check 1.5 m over channel 2, the floor 0.18 m too
   // low, the whole wall "occupied", no spot: a bounced GREEN taken as placed.)
@@ -137,11 +103,10 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   const double floor_expected = f.ground.ground_z + p.wall_height * (1.0 - p.range_bias);
   // (searched from the wall threshold up: the ground estimate, from the image's farthest pixels,
   // was 0.25 m high over a wall whose bricks filled the view, gtest NoSpotBeforeARowThatRunsBeyondTheView)
-  const double low = levelPeak(zs, thr, floor_expected + (kMaxTopLevel + 0.5) * p.layer_height + 0.3);
-  if (!std::isfinite(low))
+  const double floor0 = floorLevel(zs, thr, floor_expected + (kMaxTopLevel + 0.5) * p.layer_height + 0.3,
+                                   p.layer_height, floor_expected, kMaxTopLevel);  // channel floor (level 0)
+  if (!std::isfinite(floor0))
     return res;
-  const int low_level = std::clamp(int(std::lround((low - floor_expected) / p.layer_height)), 0, kMaxTopLevel);
-  const double floor0 = low - p.layer_height * low_level;  // channel floor (level 0)
   const double base_z = floor0 + p.layer_height * (layer - 1);
   // The erosion again, on the tops alone: a wall's side face, seen from a camera beside it, is
   // above the threshold and shielded the top's near edge from the first erosion while the far
@@ -221,7 +186,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   // off each edge of the top.
   const double pix = std::max(0.1, f.world_T_cam.translation().z() - floor0) * (geo.ray(1, 0) - geo.ray(0, 0)).x();
   if (!findStrip(wall_xy, p.wall_width, centre, range, narrow ? std::min(0.01, range / 5) : 0.02, axis,
-                 offset, &wall_cut, 0.5 * (p.erode_px - 1) * pix))
+                 offset, &wall_cut, 0.5 * (p.erode_px - 1) * pix, &wall_level, p.brick_width))
     return res;
   Eigen::Vector2d u(std::cos(axis), std::sin(axis)), n(-u.y(), u.x());
   // Orientation (place_detector.h): away from the channel's start end.

@@ -47,8 +47,9 @@ struct PlaceParams
   double bin = 0.05;          ///< [m] along-channel bins
   double wall_width = 0.30;   ///< [m] width of the wall block top (arena constants)
   double floor_width = 0.24;  ///< [m] width of the channel floor (arena constants)
+  double brick_width = 0.20;  ///< [m] width of a brick's top: the cross-section over a brick row
   double search_angle = 0.35; ///< [rad] axis search around the previous frame's direction
-  double mapped_search_angle = 0.1;  ///< [rad] ... around the mapped direction given by the request
+  double mapped_search_angle = 0.005;  ///< [rad] ... around the mapped direction given by the request
   int min_bin_px = 2;         ///< [px] central pixels a bin needs to be observed (free or occupied)
   int min_brick_bins = 3;     ///< occupied bins in a row that make a brick (shorter runs: noise)
   /// [m] a wall pixel is a surface of its level only within this of the level's plane (between
@@ -168,6 +169,15 @@ struct StripPoint
   bool cut = false;    ///< next to the image border or to masked/invalid depth whatever strict_unseen says
 };
 
+/// [m] the channel floor's altitude (level 0) from the altitudes `zs` of the wall's pixels within
+/// [lo, hi]: the floor and the layers' tops lie on a comb of period `period` (the brick height); its
+/// phase is the one holding most altitudes within +-`tooth` [m] of a tooth; the lowest tooth holding
+/// at least a quarter of the fullest one's is the floor or a layer's top, `expected` [m] (the floor
+/// expected from the ground estimate) tells which level (0..`max_level`); refined to the median of
+/// that tooth's altitudes.  NaN when no altitude lies in the range.
+double floorLevel(const std::vector<float>& zs, double lo, double hi, double period, double expected, int max_level,
+                  double tooth = 0.03);
+
 /// The straight strip of width `width` [m] holding most of `xy`: axis angle (mod pi) searched in
 /// [centre - half_range, centre + half_range] by `step` [rad], refined on the strip's mid-line.
 /// Returns false when fewer than 5 points.  `offset`: lateral position of the strip's centre.
@@ -175,9 +185,12 @@ struct StripPoint
 /// `edge_inset` [m] (>= 0 to use it): how far the points' outermost lie inside the wall's edges (the
 /// erosion): the mid-line is fitted on the bins showing both edges and also on those showing one
 /// edge with the other next to unseen depth, at `width` / 2 - `edge_inset` from the seen one.
+/// `levels` (optional, per point: 0 the channel floor / block top, 1 a layer-1 top, ...) with
+/// `top_width` [m] > 0: a bin holding a brick top (level >= 1) is measured on its highest level's
+/// points alone, at `top_width` (the bricks lie centred in the channel).
 bool findStrip(const std::vector<Eigen::Vector2d>& xy, double width, double centre, double half_range, double step,
                double& axis, double& offset, const std::vector<uint8_t>* unseen_next = nullptr,
-               double edge_inset = -1.0);
+               double edge_inset = -1.0, const std::vector<int>* levels = nullptr, double top_width = -1.0);
 
 }  // namespace vision
 }  // namespace wall_building
