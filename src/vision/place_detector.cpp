@@ -210,6 +210,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   res.heading = std::atan2(u.y(), u.x());
   // The strip's pixels in its frame.
   const double half = 0.5 * p.wall_width, third = p.wall_width / 6.0, centre_half = 0.5 * p.floor_width - 0.02;
+  const double free_half = half - 0.03;  // rays to the ground this close to the axis were inside the strip
   std::vector<StripPoint> pts;
   std::vector<double> beside;  // s of wall pixels beside the strip
   double s_lo = INFINITY, s_hi = -INFINITY;
@@ -264,7 +265,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
   for (const Eigen::Vector2d& xy : free_xy)
   {
     const double l = n.dot(xy) - offset;
-    if (std::abs(l) > half - 0.03)
+    if (std::abs(l) > free_half)
       continue;
     const int b = binOf(u.dot(xy));
     if (b < 0 || b >= nb)
@@ -380,7 +381,7 @@ PlaceResult detectPlace(const ReducedGeometry& geo, const DepthFrame& f, const P
     for (const Eigen::Vector2d& xy : free_xy)
     {
       const double s = u.dot(xy);
-      before += s >= s0 - 2 * p.bin && s < s0 && std::abs(n.dot(xy) - offset) <= half - 0.03;
+      before += s >= s0 - 2 * p.bin && s < s0 && std::abs(n.dot(xy) - offset) <= free_half;
     }
     edge = before < p.min_bin_px;
   }
