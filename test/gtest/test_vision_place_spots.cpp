@@ -407,3 +407,51 @@ TEST(PlacePipeline, NoChannelStartAtTheCarriedBricksShadowSeenFromAside)
     }
   }
 }
+
+// Layer 2 over a full layer 1 (full ROS trial seed 2, session 14: uav1's spots for channel 0's
+// first layer-2 brick 0.03-0.06 m right of the axis, 4 of 5 bricks bounced).  The channel's first
+// 1.4 m hold four RED bricks in layer 1, the body 1.5 m above their tops, 0.3 m along, on the axis
+// or 0.05 m either side, carrying a RED.  Each complete spot is on layer 2 (its z the layer-1 top,
+// 1.9 m: the floor was taken at the wings' or lips' peak, or a layer low, in half the replayed
+// frames) and the spots' median lies within 0.035 m of the axis: measured -0.031 / -0.023 /
+// -0.016 m for the body at -0.05 / 0 / +0.05 m, a bias toward the camera's side that is not
+// explained yet (docs/detectors.md "Layer 2"); with the strip's own axis (mapped_search_angle 0.1)
+// 0.040 m for one of the three here, -0.03..-0.07 m in the trial's replays.
+TEST(PlacePipeline, LayerTwoSpotsOnTheLayerOneTopsAndOnTheAxis)
+{
+  const double h = 0.0, surface = 1.9, zb = surface + 1.5, slot = 0.05 + 0.15;
+  const Eigen::Vector2d start(0.0, 0.0);
+  std::vector<rd::Body> wall = { block("this", start, h) };
+  for (int k = 0; k < 4; ++k)
+    wall.push_back(placed(start, h, 0.2 + 0.35 * k));
+  rd::DepthNoiseParams np;
+  np.noise = true;
+  for (double y : { -0.05, 0.0, 0.05 })
+  {
+    rd::DepthCameraSim sim(d435(), np, 0.0, 11);
+    vn::Pipeline pipe(depthK(), rd::OcamModel(bluefox()), vn::PipelineParams());
+    vn::ModeRequest m = placeRequest(true, h);
+    m.layer = 2;
+    pipe.setMode(m);
+    cv::Mat mm(480, 848, CV_16UC1);
+    std::vector<double> across;
+    for (int i = 0; i < 16; ++i)
+    {
+      std::vector<rd::Body> bodies = wall;
+      bodies.push_back(brick(rd::BodyType::BRICK_RED, { 0.3, y, zb - 0.426 }, h));
+      const Eigen::Isometry3d T = d435OnBody(Eigen::Vector3d(0.3, y, zb), h);
+      sim.render(rd::buildScene(bodies, "", rd::SceneConfig()), T, mm);
+      const vn::PlaceResult p = pipe.processDepth(mm, T, 0.1 * i).place;
+      if (i < 5 || !p.spot || !p.complete)
+        continue;  // (the automatic mask is built from the first frames)
+      EXPECT_NEAR(p.position.z(), surface, 0.1) << "body " << y << " m across, frame " << i;
+      // (the layer-1 tops begin 0.05 m after the channel's start: measured 0.01-0.105 m late, within
+      // the RED brick's half-length)
+      EXPECT_LT(std::abs(p.position.x() - slot), 0.12) << "body " << y << " m across, frame " << i;
+      across.push_back(p.position.y());
+    }
+    ASSERT_GE(across.size(), 4u) << "body " << y << " m across";
+    std::sort(across.begin(), across.end());
+    EXPECT_LT(std::abs(across[across.size() / 2]), 0.035) << "body " << y << " m across: " << across[across.size() / 2];
+  }
+}
