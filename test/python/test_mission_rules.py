@@ -442,3 +442,27 @@ def test_a_vertical_leg_yields_only_to_a_working_peer_whose_column_holds_it():
     other = dict(work, uav1=Peer('uav1', True, (10.0, 16.5, 3.5), target=None,
                                  state='S10_GRASPING/FLY_TO_GRASP'))
     assert yield_point(here, 3.5, ['uav3'], other, TEAM) is None
+
+
+def test_a_uav_standing_in_a_waiters_area_is_not_held_by_its_anticipated_claim():
+    # full trial seed 2 (session 15): uav2 placed 2.4 m from uav1's place and, on its 4 m layer,
+    # held its leg to the stack for uav1's anticipated claim (rule 3b) while uav1's lock waited
+    # for uav2 standing in its area (rule 6 c): 160 s, uav1's brick let go beside the wall, twice
+    wait1 = Peer('uav1', True, (20.0, 34.5, 3.0), target=(20.6, 31.1, 1.8),
+                 state='S12_PLACING/AREA_LOCK')
+    here, stack = (18.3, 31.8, 4.0), (27.8, 19.3, 4.0)
+    u2 = Peer('uav2', True, here, target=(27.8, 19.3, 0.0), state='S10_GRASPING/FLY_TO_GRASP')
+    assert lock_blockers(0, wait1.target, {'uav2': u2}, TEAM, (0.0, 3.5)) == ['uav2']
+    assert path_blockers(here, stack, 4.0, {'uav1': wait1}, TEAM) == ['uav1']      # the cycle
+    ign = deferring(1, 'S10_GRASPING/FLY_TO_GRASP', u2.target, {'uav1': wait1}, TEAM, here)
+    assert ign == {'uav1'}
+    assert level_leg(here, stack, 4.0, {'uav1': wait1}, TEAM, ignore=ign) == ([], stack[:2])
+    # not outside R of uav1's target: there uav1's lock does not wait for uav2 (6 c), and its
+    # descent may begin any tick
+    out = (18.3, 34.8, 4.0)
+    assert math.hypot(out[0] - 20.6, out[1] - 31.1) > TEAM.radius
+    assert deferring(1, 'S10_GRASPING/FLY_TO_GRASP', u2.target, {'uav1': wait1}, TEAM, out) == set()
+    # nor above the waiter's band + c (uav3 on the 5 m layer claims [5, 5]: uav1's band [0, 3.5]
+    # is more than c below, uav1's lock does not wait for it)
+    assert deferring(2, 'S10_GRASPING/FLY_TO_GRASP', u2.target, {'uav1': wait1}, TEAM,
+                     (18.3, 31.8, 5.0)) == set()

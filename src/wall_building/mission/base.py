@@ -313,7 +313,7 @@ class MissionState(smach.State):
                                   False)
                     return r or 'yielded'
             else:
-                ignore = deferring(ctx.index, self.path, ctx.target, peers, rules)
+                ignore = deferring(ctx.index, self.path, ctx.target, peers, rules, od.position)
                 who, xy = level_leg(od.position, leg, leg[2], peers, rules, reach, ignore)
                 via = detour(od.position, leg, leg[2], who, peers, rules, ignore=ignore) \
                     if who and n_detours < 3 and detours else None

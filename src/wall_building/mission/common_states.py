@@ -32,7 +32,7 @@ class AreaLock(MissionState):
             peers = ctx.port.team()
             od = ctx.port.odometry()
             blockers = lock_blockers(ctx.index, ctx.target, peers, rules, band)
-            ignore = deferring(ctx.index, self.path, ctx.target, peers, rules)
+            ignore = deferring(ctx.index, self.path, ctx.target, peers, rules, od.position)
             blockers += [n for n in path_blockers(od.position, ctx.target, z, peers, rules,
                                                   ignore=ignore) if n not in blockers]
             now = ctx.port.now()

@@ -190,25 +190,37 @@ def anticipated(peer, team):
     return [peer.target[:2]], 0.0, work_top(peer.state, team.layers[peer.name][1], team)
 
 
-def deferring(me_index, state, target, peers, team):
+def deferring(me_index, state, target, peers, team, here=None):
     """Peers waiting in an area lock whose anticipated claims (rule 3b) do not hold this UAV's
-    legs (index ``me_index``, in ``state``, for ``target``), since they wait for it: (i) the tie
-    of rule 6 (b): this UAV waits in an area lock too, their targets within R, the peer's index
-    higher; (ii) this UAV works (it holds its lock) and its target alone keeps the peer out of
-    its lock: within R of the peer's target (6 a), or within R + H of it and nearer to it than
-    the peer stands (its level leg there, 6 d).  Otherwise this UAV would wait for a peer that
-    waits for it (full trial seed 1, session 11: uav2 in ABOVE_CHANNEL held its leg 180 s for
-    uav1's anticipated claim while uav1's lock waited for uav2's target 3.2 m away; both let
-    their bricks go)."""
-    if target is None:
-        return frozenset()
+    legs (index ``me_index``, in ``state``, for ``target``, at ``here`` (x, y, z) [m] when
+    given), since they wait for it: (i) the tie of rule 6 (b): this UAV waits in an area lock
+    too, their targets within R, the peer's index higher; (ii) this UAV works (it holds its lock)
+    and its target alone keeps the peer out of its lock: within R of the peer's target (6 a), or
+    within R + H of it and nearer to it than the peer stands (its level leg there, 6 d); (iii) in
+    any state, this UAV stands within R of the peer's target at a height whose claim keeps the
+    peer's lock waiting (6 c: below the top of its working band + c): the peer cannot leave its
+    layer before this UAV has left R, which is what its anticipated claim holds the leg for.
+    Otherwise this UAV would wait for a peer that waits for it (full trial seed 1, session 11:
+    uav2 in ABOVE_CHANNEL held its leg 180 s for uav1's anticipated claim while uav1's lock
+    waited for uav2's target 3.2 m away; both let their bricks go.  Seed 2, session 15: uav2,
+    done placing 2.4 m from uav1's place, held its leg to the stack at 4 m for uav1's claim while
+    uav1 waited for uav2; 160 s and twice, uav1's two bricks let go)."""
     waits, works = waiting_for_lock(state), working(state)
-    if not waits and not works:
-        return frozenset()
+    layer = next((alt for (idx, alt) in team.layers.values() if idx == me_index), None)
     reach = team.radius + team.hold
     out = set()
     for name, peer in peers.items():
-        if name not in team.layers or anticipated(peer, team) is None:
+        if name not in team.layers:
+            continue
+        cl = anticipated(peer, team)
+        if cl is None:
+            continue
+        if here is not None and len(here) > 2 and dist2(here, peer.target) < team.radius:
+            lo = min(here[2], layer) if layer is not None else here[2]
+            if lo < cl[2] + team.clearance - 1e-9:
+                out.add(name)
+                continue
+        if target is None:
             continue
         d = dist2(peer.target, target)
         if waits and team.layers[name][0] > me_index and d < team.radius:
